@@ -1,0 +1,15 @@
+// The `ncslam` subcommands. Each Add*Command registers one subcommand on the CLI11 app, with
+// its options and a callback that does the work; errors are thrown as std::exception and
+// printed by main() as "ncslam: error: ...".
+#pragma once
+
+namespace CLI {
+class App;
+}
+
+namespace ncslam::apps {
+
+void AddDemoCommand(CLI::App& app);
+void AddEvalCommand(CLI::App& app);
+
+}  // namespace ncslam::apps

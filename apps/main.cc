@@ -1,0 +1,26 @@
+// ncslam: model-free pose tracking and reconstruction of a non-cooperative spacecraft.
+// Thin entry point: registers the subcommands and turns exceptions into clear messages.
+#include <CLI/CLI.hpp>
+
+#include <exception>
+#include <iostream>
+
+#include "apps/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "ncslam: 6-DoF pose tracking and 3D reconstruction of an unknown spacecraft from RGB-D "
+      "sequences.\nRun `ncslam <subcommand> --help` for the options of each subcommand."};
+  app.require_subcommand(1);
+  ncslam::apps::AddDemoCommand(app);
+  ncslam::apps::AddEvalCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::cerr << "ncslam: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,3 @@
+ncslam_add_test_suite(ncslam_backend_tests
+  SOURCES ceres_backend_test.cc
+  LIBS ncslam_backends)

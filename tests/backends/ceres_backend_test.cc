@@ -1,0 +1,140 @@
+#include "backends/ceres_backend.h"
+
+#include <ceres/autodiff_cost_function.h>
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "factors/normal_angle_factor.h"
+#include "factors/point_to_point_factor.h"
+#include "tests/test_util.h"
+
+namespace ncslam {
+namespace {
+
+using Solver = CeresBackendOptions::LinearSolver;
+
+struct Window {
+  FactorGraph graph;
+  std::vector<SE3> truth;
+};
+
+// `num_poses` views of a box target, every pair matched with point and normal factors; 1 mm
+// point noise, 0.5 degree normal noise, 20% gross outliers; pose 0 fixed at the truth, the others
+// start perturbed by up to ~8 degrees and 10 cm.
+Window MakeWindow(int num_poses, int matches_per_pair, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.001), n_noise(0.0, 0.5 * M_PI / 180);
+  std::bernoulli_distribution is_outlier(0.2);
+  std::uniform_real_distribution<double> gross(-0.4, 0.4);
+  Window w;
+  for (int k = 0; k < num_poses; ++k) {
+    const SE3 T = SE3(SO3Exp(Eigen::Vector3d(0.0, 0.25 * k, 0.05 * k)),
+                      Eigen::Vector3d(0.1 * k, -0.05 * k, 5.0 - 0.2 * k));
+    w.truth.push_back(T);
+    const SE3 start = k == 0 ? T : T * test::RandomPose(rng, 0.14, 0.06);
+    w.graph.AddPose(PoseKey(k), start);
+  }
+  w.graph.SetFixed(PoseKey(0));
+  for (int i = 0; i < num_poses; ++i) {
+    for (int j = i + 1; j < num_poses; ++j) {
+      for (int m = 0; m < matches_per_pair; ++m) {
+        const test::SurfacePoint s = test::RandomBoxSurfacePoint(rng, {0.8, 0.5, 0.4});
+        Eigen::Vector3d p_i = w.truth[i] * s.p, p_j = w.truth[j] * s.p;
+        p_i += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+        p_j += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+        const Eigen::Vector3d n_i = w.truth[i].rotation() * s.n;
+        const Eigen::Vector3d n_j = SO3Exp(Eigen::Vector3d(n_noise(rng), n_noise(rng), 0.0)) *
+                                    (w.truth[j].rotation() * s.n);
+        if (is_outlier(rng)) p_j += Eigen::Vector3d(gross(rng), gross(rng), gross(rng));
+        w.graph.AddFactor(
+            std::make_unique<PointToPointFactor>(PoseKey(i), PoseKey(j), p_i, p_j, 0.005));
+        w.graph.AddFactor(std::make_unique<NormalAngleFactor>(PoseKey(i), PoseKey(j), p_i, n_i, p_j,
+                                                              n_j, RobustKernel::Huber(0.005)));
+      }
+    }
+  }
+  return w;
+}
+
+void ExpectRecovered(Window& w) {
+  for (size_t k = 0; k < w.truth.size(); ++k) {
+    const SE3 T = w.graph.Get<PoseVariable>(PoseKey(k)).value();
+    EXPECT_LT(RotationGeodesicDistance(T.rotation(), w.truth[k].rotation()), 0.1 * M_PI / 180)
+        << "pose " << k;
+    EXPECT_LT((T.translation() - w.truth[k].translation()).norm(), 0.002) << "pose " << k;
+  }
+}
+
+TEST(CeresBackend, RecoversMultiFrameWindowWithFirstPoseFixed) {
+  Window w = MakeWindow(6, 60, 40);
+  const SE3 T0_before = w.graph.Get<PoseVariable>(PoseKey(0)).value();
+  CeresBackend backend;
+  const double cost_before = backend.EvaluateCost(w.graph);
+  const SolveReport report = backend.Solve(w.graph);
+  ASSERT_TRUE(report.usable) << report.message;
+  EXPECT_EQ(report.termination, "CONVERGENCE");
+  EXPECT_NEAR(report.initial_cost, cost_before, 1e-9 * cost_before);
+  EXPECT_LT(report.final_cost, report.initial_cost);
+  EXPECT_GT(report.iterations, 1);
+  EXPECT_EQ(report.residual_blocks, 2 * 15 * 60);
+  EXPECT_EQ(report.parameter_blocks, 12);
+  EXPECT_NEAR(backend.EvaluateCost(w.graph), report.final_cost, 1e-9);
+  // The fixed pose did not move.
+  EXPECT_EQ(w.graph.Get<PoseVariable>(PoseKey(0)).value().Matrix(), T0_before.Matrix());
+  ExpectRecovered(w);
+}
+
+TEST(CeresBackend, SchurAndDenseSolversAgree) {
+  for (Solver solver :
+       {Solver::kSparseSchur, Solver::kDenseSchur, Solver::kDenseQr, Solver::kIterativeSchur}) {
+    Window w = MakeWindow(5, 40, 41);
+    CeresBackendOptions options;
+    options.linear_solver = solver;
+    const SolveReport report = CeresBackend(options).Solve(w.graph);
+    ASSERT_TRUE(report.usable) << report.message;
+    ExpectRecovered(w);
+  }
+}
+
+TEST(CeresBackend, EmptyGraphIsANoOp) {
+  FactorGraph graph;
+  graph.AddPose(PoseKey(0), SE3());
+  const SolveReport report = CeresBackend().Solve(graph);
+  EXPECT_TRUE(report.usable);
+  EXPECT_EQ(report.termination, "NO_FACTORS");
+}
+
+// A factor whose cost does not fit its variable: 2 blocks expected (4, 3), it declares one of 6.
+struct WrongSizeCost {
+  template <typename T>
+  bool operator()(const T* x, T* r) const {
+    r[0] = x[0];
+    return true;
+  }
+};
+class WrongSizeFactor : public Factor {
+ public:
+  explicit WrongSizeFactor(Key key) : Factor({key}, RobustKernel::None()) {}
+  std::string TypeName() const override { return "WrongSize"; }
+  int ResidualSize() const override { return 1; }
+  std::unique_ptr<ceres::CostFunction> CreateCost() const override {
+    return std::make_unique<ceres::AutoDiffCostFunction<WrongSizeCost, 1, 6>>(new WrongSizeCost);
+  }
+};
+
+TEST(CeresBackend, RejectsCostThatDoesNotFitItsVariables) {
+  FactorGraph graph;
+  graph.AddPose(PoseKey(0), SE3());
+  graph.AddFactor(std::make_unique<WrongSizeFactor>(PoseKey(0)));
+  EXPECT_THROW(CeresBackend().Solve(graph), std::invalid_argument);
+}
+
+TEST(CeresBackend, RejectsBadOptions) {
+  CeresBackendOptions options;
+  options.num_threads = 0;
+  EXPECT_THROW(CeresBackend{options}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ncslam

@@ -1,0 +1,121 @@
+// Shared helpers for the tests: seeded random poses and scenes, and a Jacobian check of a
+// factor through the manifolds of its variables.
+#pragma once
+
+#include <ceres/cost_function.h>
+#include <ceres/manifold.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "core/factor_graph.h"
+#include "core/se3.h"
+
+namespace ncslam::test {
+
+inline SE3 RandomPose(std::mt19937& rng, double max_angle, double max_translation) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Eigen::Vector3d axis(u(rng), u(rng), u(rng));
+  axis.normalize();
+  const double angle = max_angle * std::abs(u(rng));
+  const Eigen::Vector3d t(u(rng), u(rng), u(rng));
+  return SE3(SO3Exp(angle * axis), max_translation * t);
+}
+
+inline Eigen::Vector3d RandomUnit(std::mt19937& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::Vector3d v(n(rng), n(rng), n(rng));
+  return v.normalized();
+}
+
+// A point on the surface of an axis-aligned box of half-sizes h, with its outward normal.
+struct SurfacePoint {
+  Eigen::Vector3d p;
+  Eigen::Vector3d n;
+};
+inline SurfacePoint RandomBoxSurfacePoint(std::mt19937& rng, const Eigen::Vector3d& h) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_int_distribution<int> face(0, 5);
+  const int f = face(rng);
+  const int axis = f / 2;
+  const double sign = (f % 2 == 0) ? 1.0 : -1.0;
+  SurfacePoint s;
+  s.p = Eigen::Vector3d(u(rng) * h.x(), u(rng) * h.y(), u(rng) * h.z());
+  s.p[axis] = sign * h[axis];
+  s.n = Eigen::Vector3d::Zero();
+  s.n[axis] = sign;
+  return s;
+}
+
+// Checks the factor's Ceres Jacobians against central differences taken in the tangent space of
+// each block's manifold (x +/- h e_k through Manifold::Plus), at the graph's current values.
+// Hand-written rather than ceres::GradientChecker: its numeric reference was measured to be off
+// by ~1e-4 (relative) on the normal-angle factor at large angles, where central differences
+// agree with AutoDiff to 1e-10; and its verdict is relative per entry, which fails on entries
+// that are zero up to rounding.
+inline void ExpectJacobiansMatch(const Factor& factor, FactorGraph& graph, double tolerance = 1e-7,
+                                 double step = 1e-6) {
+  std::unique_ptr<ceres::CostFunction> cost = factor.CreateCost();
+  std::vector<std::unique_ptr<ceres::Manifold>> manifolds;
+  std::vector<double*> blocks;
+  std::vector<int> sizes;
+  for (Key key : factor.keys()) {
+    Variable& v = graph.variable(key);
+    for (int b = 0; b < v.NumBlocks(); ++b) {
+      manifolds.push_back(v.CreateManifold(b));
+      blocks.push_back(v.BlockData(b));
+      sizes.push_back(v.BlockSize(b));
+    }
+  }
+  const int num_residuals = cost->num_residuals();
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J_ambient;
+  std::vector<double*> jacobians;
+  for (int size : sizes) {
+    J_ambient.emplace_back(num_residuals, size);
+    jacobians.push_back(J_ambient.back().data());
+  }
+  Eigen::VectorXd r0(num_residuals);
+  ASSERT_TRUE(cost->Evaluate(blocks.data(), r0.data(), jacobians.data()));
+  ASSERT_TRUE(r0.allFinite());
+
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    const int ambient = sizes[b];
+    const int tangent = manifolds[b] ? manifolds[b]->TangentSize() : ambient;
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> plus_J(ambient, tangent);
+    if (manifolds[b]) {
+      manifolds[b]->PlusJacobian(blocks[b], plus_J.data());
+    } else {
+      plus_J.setIdentity();
+    }
+    const Eigen::MatrixXd J = J_ambient[b] * plus_J;
+    ASSERT_TRUE(J.allFinite()) << "block " << b;
+
+    const std::vector<double> x0(blocks[b], blocks[b] + ambient);
+    Eigen::MatrixXd J_numeric(num_residuals, tangent);
+    for (int k = 0; k < tangent; ++k) {
+      Eigen::VectorXd r_plus(num_residuals), r_minus(num_residuals);
+      for (double sign : {1.0, -1.0}) {
+        Eigen::VectorXd delta = Eigen::VectorXd::Zero(tangent);
+        delta[k] = sign * step;
+        if (manifolds[b]) {
+          manifolds[b]->Plus(x0.data(), delta.data(), blocks[b]);
+        } else {
+          for (int a = 0; a < ambient; ++a) blocks[b][a] = x0[a] + delta[a];
+        }
+        ASSERT_TRUE(cost->Evaluate(blocks.data(), (sign > 0 ? r_plus : r_minus).data(), nullptr));
+      }
+      std::copy(x0.begin(), x0.end(), blocks[b]);
+      J_numeric.col(k) = (r_plus - r_minus) / (2.0 * step);
+    }
+    const double scale = std::max(1.0, J_numeric.cwiseAbs().maxCoeff());
+    EXPECT_LE((J - J_numeric).cwiseAbs().maxCoeff(), tolerance * scale)
+        << "block " << b << "\nAutoDiff/analytic:\n"
+        << J << "\ncentral differences:\n"
+        << J_numeric;
+  }
+}
+
+}  // namespace ncslam::test
