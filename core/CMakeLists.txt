@@ -2,6 +2,7 @@ add_library(ncslam_core
   se3.cc
   key.cc
   robust_kernel.cc
+  right_quaternion_manifold.cc
   variable.cc
   factor_graph.cc
   sliding_window.cc

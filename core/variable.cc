@@ -3,6 +3,8 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "core/right_quaternion_manifold.h"
+
 namespace ncslam {
 
 Variable::Variable(const std::vector<int>& block_sizes) {
@@ -21,7 +23,7 @@ int Variable::Dimension() const {
 PoseVariable::PoseVariable(const SE3& value) : Variable({4, 3}) { set_value(value); }
 
 std::unique_ptr<ceres::Manifold> PoseVariable::CreateManifold(int block) const {
-  if (block == kRotationBlock) return std::make_unique<ceres::EigenQuaternionManifold>();
+  if (block == kRotationBlock) return std::make_unique<RightQuaternionManifold>();
   return nullptr;
 }
 

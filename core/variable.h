@@ -1,6 +1,6 @@
 // Variables of the factor graph. A variable owns one or more contiguous parameter blocks (what
 // Ceres optimises); each block may carry a manifold. Poses are two blocks (a unit quaternion
-// stored x, y, z, w on ceres::EigenQuaternionManifold, and a translation); large variables such
+// stored x, y, z, w on RightQuaternionManifold, and a translation); large variables such
 // as a brick of an implicit field are one Euclidean block of any size (VectorVariable).
 #pragma once
 

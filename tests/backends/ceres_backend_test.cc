@@ -5,56 +5,24 @@
 
 #include <random>
 
-#include "factors/normal_angle_factor.h"
-#include "factors/point_to_point_factor.h"
-#include "tests/test_util.h"
+#include "tests/synthetic_window.h"
 
 namespace ncslam {
 namespace {
 
 using Solver = CeresBackendOptions::LinearSolver;
 
-struct Window {
-  FactorGraph graph;
-  std::vector<SE3> truth;
-};
+using test::Window;
 
 // `num_poses` views of a box target, every pair matched with point and normal factors; 1 mm
 // point noise, 0.5 degree normal noise, 20% gross outliers; pose 0 fixed at the truth, the others
-// start perturbed by up to ~8 degrees and 10 cm.
+// start perturbed by up to ~8 degrees and 6 cm.
 Window MakeWindow(int num_poses, int matches_per_pair, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> noise(0.0, 0.001), n_noise(0.0, 0.5 * M_PI / 180);
-  std::bernoulli_distribution is_outlier(0.2);
-  std::uniform_real_distribution<double> gross(-0.4, 0.4);
-  Window w;
-  for (int k = 0; k < num_poses; ++k) {
-    const SE3 T = SE3(SO3Exp(Eigen::Vector3d(0.0, 0.25 * k, 0.05 * k)),
-                      Eigen::Vector3d(0.1 * k, -0.05 * k, 5.0 - 0.2 * k));
-    w.truth.push_back(T);
-    const SE3 start = k == 0 ? T : T * test::RandomPose(rng, 0.14, 0.06);
-    w.graph.AddPose(PoseKey(k), start);
-  }
-  w.graph.SetFixed(PoseKey(0));
-  for (int i = 0; i < num_poses; ++i) {
-    for (int j = i + 1; j < num_poses; ++j) {
-      for (int m = 0; m < matches_per_pair; ++m) {
-        const test::SurfacePoint s = test::RandomBoxSurfacePoint(rng, {0.8, 0.5, 0.4});
-        Eigen::Vector3d p_i = w.truth[i] * s.p, p_j = w.truth[j] * s.p;
-        p_i += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
-        p_j += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
-        const Eigen::Vector3d n_i = w.truth[i].rotation() * s.n;
-        const Eigen::Vector3d n_j = SO3Exp(Eigen::Vector3d(n_noise(rng), n_noise(rng), 0.0)) *
-                                    (w.truth[j].rotation() * s.n);
-        if (is_outlier(rng)) p_j += Eigen::Vector3d(gross(rng), gross(rng), gross(rng));
-        w.graph.AddFactor(
-            std::make_unique<PointToPointFactor>(PoseKey(i), PoseKey(j), p_i, p_j, 0.005));
-        w.graph.AddFactor(std::make_unique<NormalAngleFactor>(PoseKey(i), PoseKey(j), p_i, n_i, p_j,
-                                                              n_j, RobustKernel::Huber(0.005)));
-      }
-    }
-  }
-  return w;
+  test::WindowSpec spec;
+  spec.num_poses = num_poses;
+  spec.matches_per_pair = matches_per_pair;
+  spec.seed = seed;
+  return test::MakeWindow(spec);
 }
 
 void ExpectRecovered(Window& w) {

@@ -1,0 +1,4 @@
+# Google Benchmark programs: built with the project, run by `make bench`, never by `make test`.
+add_executable(ncslam_bench_backend backend_bench.cc)
+target_include_directories(ncslam_bench_backend PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(ncslam_bench_backend PRIVATE ncslam_backends benchmark::benchmark)
