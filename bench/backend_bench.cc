@@ -8,6 +8,8 @@
 //
 // Variants: `star` matches the current frame with each memory frame (10 pairs, 1500 matches);
 // `all` matches every pair of the 11 frames (55 pairs, 8250 matches), the full pose graph.
+// `per_match` uses one AutoDiff PointToPointFactor + NormalAngleFactor per match (two residual
+// blocks each); `match_set` one analytic MatchSetFactor per pair, the same cost.
 #include <benchmark/benchmark.h>
 
 #include "backends/ceres_backend.h"
@@ -16,12 +18,13 @@
 namespace ncslam {
 namespace {
 
-void BM_WindowSolve(benchmark::State& state, bool all_pairs,
-                    CeresBackendOptions::LinearSolver solver) {
+void BM_WindowSolve(benchmark::State& state, bool all_pairs, bool match_sets,
+                    CeresBackendOptions::LinearSolver solver, int threads) {
   test::WindowSpec spec;
   spec.num_poses = 11;
   spec.matches_per_pair = 150;
   spec.all_pairs = all_pairs;
+  spec.match_sets = match_sets;
   spec.seed = 7;
   test::Window window = test::MakeWindow(spec);
   std::vector<SE3> start;
@@ -30,6 +33,7 @@ void BM_WindowSolve(benchmark::State& state, bool all_pairs,
   }
   CeresBackendOptions options;
   options.linear_solver = solver;
+  options.num_threads = threads;
   const CeresBackend backend(options);
   double iterations = 0.0, max_error_deg = 0.0;
   for (auto _ : state) {
@@ -54,11 +58,18 @@ void BM_WindowSolve(benchmark::State& state, bool all_pairs,
 }
 
 using Solver = CeresBackendOptions::LinearSolver;
-BENCHMARK_CAPTURE(BM_WindowSolve, star_sparse_cholesky, false, Solver::kSparseNormalCholesky)
+constexpr Solver kSparse = Solver::kSparseNormalCholesky;
+BENCHMARK_CAPTURE(BM_WindowSolve, star_per_match, false, false, kSparse, 1)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_WindowSolve, star_dense_qr, false, Solver::kDenseQr)
+BENCHMARK_CAPTURE(BM_WindowSolve, star_match_set, false, true, kSparse, 1)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_WindowSolve, all_sparse_cholesky, true, Solver::kSparseNormalCholesky)
+BENCHMARK_CAPTURE(BM_WindowSolve, star_match_set_dense_qr, false, true, Solver::kDenseQr, 1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_WindowSolve, all_per_match, true, false, kSparse, 1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_WindowSolve, all_match_set, true, true, kSparse, 1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_WindowSolve, all_match_set_2threads, true, true, kSparse, 2)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

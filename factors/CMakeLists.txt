@@ -2,5 +2,6 @@ add_library(ncslam_factors
   point_to_point_factor.cc
   normal_angle_factor.cc
   pose_prior_factor.cc
+  match_set_factor.cc
 )
 target_link_libraries(ncslam_factors PUBLIC ncslam_core)

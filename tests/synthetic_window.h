@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/factor_graph.h"
+#include "factors/match_set_factor.h"
 #include "factors/normal_angle_factor.h"
 #include "factors/point_to_point_factor.h"
 #include "tests/test_util.h"
@@ -23,6 +24,7 @@ struct WindowSpec {
   double start_angle = 0.14;        // perturbation of the start, radians (up to)
   double start_translation = 0.06;  // metres (up to, per axis)
   double huber_width = 0.005;
+  bool match_sets = false;  // one MatchSetFactor per pair instead of per-match factors
   unsigned seed = 1;
 };
 
@@ -35,6 +37,7 @@ inline void AddMatches(const WindowSpec& spec, int i, int j, std::mt19937& rng, 
   std::normal_distribution<double> noise(0.0, spec.point_noise), n_noise(0.0, spec.normal_noise);
   std::bernoulli_distribution is_outlier(spec.outlier_ratio);
   std::uniform_real_distribution<double> gross(-0.4, 0.4);
+  std::vector<PointMatch> matches;
   for (int m = 0; m < spec.matches_per_pair; ++m) {
     const SurfacePoint s = RandomBoxSurfacePoint(rng, {0.8, 0.5, 0.4});
     Eigen::Vector3d p_i = w.truth[i] * s.p, p_j = w.truth[j] * s.p;
@@ -44,10 +47,20 @@ inline void AddMatches(const WindowSpec& spec, int i, int j, std::mt19937& rng, 
     const Eigen::Vector3d n_j =
         SO3Exp(Eigen::Vector3d(n_noise(rng), n_noise(rng), 0.0)) * (w.truth[j].rotation() * s.n);
     if (is_outlier(rng)) p_j += Eigen::Vector3d(gross(rng), gross(rng), gross(rng));
+    if (spec.match_sets) {
+      matches.push_back({p_i, n_i, p_j, n_j});
+      continue;
+    }
     w.graph.AddFactor(
         std::make_unique<PointToPointFactor>(PoseKey(i), PoseKey(j), p_i, p_j, spec.huber_width));
     w.graph.AddFactor(std::make_unique<NormalAngleFactor>(
         PoseKey(i), PoseKey(j), p_i, n_i, p_j, n_j, RobustKernel::Huber(spec.huber_width)));
+  }
+  if (spec.match_sets) {
+    MatchSetOptions options;
+    options.huber_width = spec.huber_width;
+    w.graph.AddFactor(
+        std::make_unique<MatchSetFactor>(PoseKey(i), PoseKey(j), std::move(matches), options));
   }
 }
 

@@ -118,4 +118,70 @@ inline void ExpectJacobiansMatch(const Factor& factor, FactorGraph& graph, doubl
   }
 }
 
+// Checks the gradient J^T r of the factor's Ceres cost against central differences of its value
+// 0.5 |r|^2 in the tangent space of each block. For costs whose Jacobian is a Gauss-Newton model
+// rather than the exact derivative of r (robust kernels applied inside the cost), the gradient
+// must still be exact.
+inline void ExpectGradientMatches(const Factor& factor, FactorGraph& graph, double tolerance = 1e-6,
+                                  double step = 1e-6) {
+  std::unique_ptr<ceres::CostFunction> cost = factor.CreateCost();
+  std::vector<std::unique_ptr<ceres::Manifold>> manifolds;
+  std::vector<double*> blocks;
+  std::vector<int> sizes;
+  for (Key key : factor.keys()) {
+    Variable& v = graph.variable(key);
+    for (int b = 0; b < v.NumBlocks(); ++b) {
+      manifolds.push_back(v.CreateManifold(b));
+      blocks.push_back(v.BlockData(b));
+      sizes.push_back(v.BlockSize(b));
+    }
+  }
+  const int n = cost->num_residuals();
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J_ambient;
+  std::vector<double*> jacobians;
+  for (int size : sizes) {
+    J_ambient.emplace_back(n, size);
+    jacobians.push_back(J_ambient.back().data());
+  }
+  Eigen::VectorXd r(n);
+  ASSERT_TRUE(cost->Evaluate(blocks.data(), r.data(), jacobians.data()));
+  auto value = [&]() {
+    Eigen::VectorXd rr(n);
+    EXPECT_TRUE(cost->Evaluate(blocks.data(), rr.data(), nullptr));
+    return 0.5 * rr.squaredNorm();
+  };
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    const int ambient = sizes[b];
+    const int tangent = manifolds[b] ? manifolds[b]->TangentSize() : ambient;
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> plus_J(ambient, tangent);
+    if (manifolds[b]) {
+      manifolds[b]->PlusJacobian(blocks[b], plus_J.data());
+    } else {
+      plus_J.setIdentity();
+    }
+    const Eigen::VectorXd gradient = (J_ambient[b] * plus_J).transpose() * r;
+    const std::vector<double> x0(blocks[b], blocks[b] + ambient);
+    Eigen::VectorXd numeric(tangent);
+    for (int k = 0; k < tangent; ++k) {
+      double f[2];
+      for (int side = 0; side < 2; ++side) {
+        Eigen::VectorXd delta = Eigen::VectorXd::Zero(tangent);
+        delta[k] = side == 0 ? step : -step;
+        if (manifolds[b]) {
+          manifolds[b]->Plus(x0.data(), delta.data(), blocks[b]);
+        } else {
+          for (int a = 0; a < ambient; ++a) blocks[b][a] = x0[a] + delta[a];
+        }
+        f[side] = value();
+      }
+      std::copy(x0.begin(), x0.end(), blocks[b]);
+      numeric[k] = (f[0] - f[1]) / (2.0 * step);
+    }
+    const double scale = std::max(1.0, numeric.cwiseAbs().maxCoeff());
+    EXPECT_LE((gradient - numeric).cwiseAbs().maxCoeff(), tolerance * scale)
+        << "block " << b << "\ngradient: " << gradient.transpose()
+        << "\nnumeric:  " << numeric.transpose();
+  }
+}
+
 }  // namespace ncslam::test

@@ -1,0 +1,63 @@
+// All 3D matches between two frames in one factor: the point-to-point (eq. 2) and normal-angle
+// (eq. 3) residuals of every match, each under its own Huber kernel, so that the total (eq. 4)
+//
+//   E = sum_m  rho(|T_j T_i^-1 p_i - p_j|^2) + rho(|r_angle(R_j R_i^-1 n_i, n_j)|^2)
+//
+// is the same as with one PointToPointFactor and one NormalAngleFactor per match (see those
+// headers for the residuals, frames and units), but as one Ceres residual block per pair of
+// frames with analytic Jacobians. Why: a window of 11 frames with 150 matches per pair is 16,500
+// per-match residual blocks, and Ceres' per-block overhead alone exceeds the 10 ms budget of a
+// 30 Hz tracker (bench/backend_bench.cc measures both).
+//
+// The kernels are applied inside the cost: each 3-vector term becomes 4 rows whose squared norm
+// is the robust cost rho(|r|^2), whose gradient is exact, and whose Gauss-Newton model is the
+// reweighted one Ceres uses for per-block losses (see HuberRows in the .cc). Inside the
+// quadratic zone the rows are [r; 0] with the exact Jacobian. Rows per match:
+// [point (4), normal (4)], or [point (4)] when normals are off.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "core/factor.h"
+#include "core/se3.h"
+
+namespace ncslam {
+
+// One match: a point and its unit normal seen in frame i (camera i) and frame j (camera j).
+struct PointMatch {
+  Eigen::Vector3d p_i;
+  Eigen::Vector3d n_i;
+  Eigen::Vector3d p_j;
+  Eigen::Vector3d n_j;
+};
+
+struct MatchSetOptions {
+  double huber_width = 0.01;  // metres, for both terms (both are in metres, see eq. 3)
+  bool use_normals = true;    // false: point-to-point only
+};
+
+class MatchSetFactor : public Factor {
+ public:
+  // Throws std::invalid_argument for no matches, non-finite values, zero normals (when used) or
+  // a non-positive Huber width.
+  MatchSetFactor(Key pose_i, Key pose_j, std::vector<PointMatch> matches,
+                 const MatchSetOptions& options);
+
+  // 0.5 * E at the given poses, without Ceres (the value Ceres reports as the cost).
+  double Cost(const SE3& T_i, const SE3& T_j) const;
+
+  std::string TypeName() const override { return "MatchSet"; }
+  int ResidualSize() const override;
+  std::unique_ptr<ceres::CostFunction> CreateCost() const override;
+
+  const std::vector<PointMatch>& matches() const { return *matches_; }
+  const MatchSetOptions& options() const { return options_; }
+
+ private:
+  std::shared_ptr<const std::vector<PointMatch>> matches_;  // shared with the Ceres costs
+  MatchSetOptions options_;
+};
+
+}  // namespace ncslam

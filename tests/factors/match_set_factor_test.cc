@@ -1,0 +1,149 @@
+#include "factors/match_set_factor.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "backends/ceres_backend.h"
+#include "tests/synthetic_window.h"
+
+namespace ncslam {
+namespace {
+
+// Matches between two views of a box, some displaced by `outlier` metres.
+std::vector<PointMatch> BoxMatches(const SE3& T_i, const SE3& T_j, int count, double outlier,
+                                   std::mt19937& rng) {
+  std::vector<PointMatch> matches;
+  for (int k = 0; k < count; ++k) {
+    const test::SurfacePoint s = test::RandomBoxSurfacePoint(rng, {0.8, 0.5, 0.4});
+    PointMatch m{T_i * s.p, T_i.rotation() * s.n, T_j * s.p, T_j.rotation() * s.n};
+    if (k % 3 == 0) m.p_j += outlier * test::RandomUnit(rng);
+    if (k % 4 == 0) m.n_j = SO3Exp(0.5 * test::RandomUnit(rng)) * m.n_j;
+    matches.push_back(m);
+  }
+  return matches;
+}
+
+TEST(MatchSetFactor, ZeroAtTruth) {
+  std::mt19937 rng(60);
+  const SE3 T_i = test::RandomPose(rng, 3.0, 5.0), T_j = test::RandomPose(rng, 3.0, 5.0);
+  MatchSetFactor factor(PoseKey(0), PoseKey(1), BoxMatches(T_i, T_j, 30, 0.0, rng), {});
+  // Every 4th normal was turned by 0.5 rad: only those contribute.
+  MatchSetFactor clean(PoseKey(0), PoseKey(1),
+                       [&] {
+                         auto m = BoxMatches(T_i, T_j, 30, 0.0, rng);
+                         for (auto& x : m)
+                           x.n_j = T_j.rotation() * (T_i.rotation().conjugate() * x.n_i);
+                         return m;
+                       }(),
+                       {});
+  EXPECT_LT(clean.Cost(T_i, T_j), 1e-20);
+  EXPECT_GT(factor.Cost(T_i, T_j), 0.0);
+  EXPECT_EQ(clean.ResidualSize(), 30 * 8);
+}
+
+// The factor's cost is exactly the sum of the per-match PointToPoint and NormalAngle factors'.
+TEST(MatchSetFactor, CostEqualsPerMatchFactors) {
+  std::mt19937 rng(61);
+  const SE3 T_i = test::RandomPose(rng, 3.0, 5.0), T_j = test::RandomPose(rng, 3.0, 5.0);
+  const std::vector<PointMatch> matches = BoxMatches(T_i, T_j, 60, 0.3, rng);
+  const SE3 T_j_off = T_j * test::RandomPose(rng, 0.05, 0.02);
+  MatchSetOptions options;
+  options.huber_width = 0.02;
+  FactorGraph aggregated, per_match;
+  for (FactorGraph* g : {&aggregated, &per_match}) {
+    g->AddPose(PoseKey(0), T_i);
+    g->AddPose(PoseKey(1), T_j_off);
+  }
+  aggregated.AddFactor(std::make_unique<MatchSetFactor>(PoseKey(0), PoseKey(1), matches, options));
+  for (const PointMatch& m : matches) {
+    per_match.AddFactor(
+        std::make_unique<PointToPointFactor>(PoseKey(0), PoseKey(1), m.p_i, m.p_j, 0.02));
+    per_match.AddFactor(std::make_unique<NormalAngleFactor>(
+        PoseKey(0), PoseKey(1), m.p_i, m.n_i, m.p_j, m.n_j, RobustKernel::Huber(0.02)));
+  }
+  const CeresBackend backend;
+  const double expected = backend.EvaluateCost(per_match);
+  EXPECT_NEAR(backend.EvaluateCost(aggregated), expected, 1e-12 * expected);
+  const MatchSetFactor factor(PoseKey(0), PoseKey(1), matches, options);
+  EXPECT_NEAR(factor.Cost(T_i, T_j_off), expected, 1e-12 * expected);
+}
+
+// With a kernel wider than every residual, the Jacobian is the exact derivative.
+TEST(MatchSetFactor, JacobiansMatchNumericInsideQuadraticZone) {
+  std::mt19937 rng(62);
+  for (bool use_normals : {true, false}) {
+    for (int trial = 0; trial < 10; ++trial) {
+      const SE3 T_i = test::RandomPose(rng, 3.0, 5.0), T_j = test::RandomPose(rng, 3.0, 5.0);
+      FactorGraph graph;
+      graph.AddPose(PoseKey(0), T_i * test::RandomPose(rng, 0.3, 0.1));
+      graph.AddPose(PoseKey(1), T_j);
+      MatchSetOptions options;
+      options.huber_width = 100.0;
+      options.use_normals = use_normals;
+      MatchSetFactor factor(PoseKey(0), PoseKey(1), BoxMatches(T_i, T_j, 12, 0.3, rng), options);
+      test::ExpectJacobiansMatch(factor, graph);
+    }
+  }
+  // At the truth (zero residuals, the Taylor branch of the angle).
+  const SE3 T_i = test::RandomPose(rng, 3.0, 5.0), T_j = test::RandomPose(rng, 3.0, 5.0);
+  FactorGraph graph;
+  graph.AddPose(PoseKey(0), T_i);
+  graph.AddPose(PoseKey(1), T_j);
+  auto matches = BoxMatches(T_i, T_j, 12, 0.0, rng);
+  for (auto& x : matches) x.n_j = T_j.rotation() * (T_i.rotation().conjugate() * x.n_i);
+  MatchSetFactor factor(PoseKey(0), PoseKey(1), matches, {});
+  test::ExpectJacobiansMatch(factor, graph);
+}
+
+// With most residuals in the linear zone of Huber, the gradient of the robust cost is exact.
+TEST(MatchSetFactor, RobustGradientMatchesNumericAtRandomStates) {
+  std::mt19937 rng(64);
+  for (bool use_normals : {true, false}) {
+    for (int trial = 0; trial < 10; ++trial) {
+      const SE3 T_i = test::RandomPose(rng, 3.0, 5.0), T_j = test::RandomPose(rng, 3.0, 5.0);
+      FactorGraph graph;
+      graph.AddPose(PoseKey(0), T_i * test::RandomPose(rng, 0.3, 0.1));
+      graph.AddPose(PoseKey(1), T_j);
+      MatchSetOptions options;
+      options.huber_width = 0.05;
+      options.use_normals = use_normals;
+      MatchSetFactor factor(PoseKey(0), PoseKey(1), BoxMatches(T_i, T_j, 12, 0.3, rng), options);
+      test::ExpectGradientMatches(factor, graph);
+    }
+  }
+}
+
+TEST(MatchSetFactor, RecoversWindowFromPerturbedStart) {
+  test::WindowSpec spec;
+  spec.num_poses = 6;
+  spec.matches_per_pair = 100;
+  spec.match_sets = true;
+  spec.seed = 63;
+  test::Window w = test::MakeWindow(spec);
+  const SolveReport report = CeresBackend().Solve(w.graph);
+  ASSERT_TRUE(report.usable) << report.message;
+  EXPECT_EQ(report.residual_blocks, 15);
+  for (int k = 0; k < spec.num_poses; ++k) {
+    const SE3 T = w.graph.Get<PoseVariable>(PoseKey(k)).value();
+    EXPECT_LT(RotationGeodesicDistance(T.rotation(), w.truth[k].rotation()), 0.1 * M_PI / 180);
+    EXPECT_LT((T.translation() - w.truth[k].translation()).norm(), 0.002);
+  }
+}
+
+TEST(MatchSetFactor, RejectsBadInput) {
+  const Eigen::Vector3d z = Eigen::Vector3d::Zero(), x = Eigen::Vector3d::UnitX();
+  EXPECT_THROW(MatchSetFactor(PoseKey(0), PoseKey(1), {}, {}), std::invalid_argument);
+  EXPECT_THROW(MatchSetFactor(PoseKey(0), PoseKey(1), {{x, z, x, x}}, {}), std::invalid_argument);
+  const Eigen::Vector3d nan(std::nan(""), 0, 0);
+  EXPECT_THROW(MatchSetFactor(PoseKey(0), PoseKey(1), {{nan, x, x, x}}, {}), std::invalid_argument);
+  MatchSetOptions bad;
+  bad.huber_width = 0.0;
+  EXPECT_THROW(MatchSetFactor(PoseKey(0), PoseKey(1), {{x, x, x, x}}, bad), std::invalid_argument);
+  MatchSetOptions no_normals;
+  no_normals.use_normals = false;
+  EXPECT_NO_THROW(MatchSetFactor(PoseKey(0), PoseKey(1), {{x, z, x, z}}, no_normals));
+}
+
+}  // namespace
+}  // namespace ncslam
