@@ -139,4 +139,28 @@ double CeresBackend::EvaluateCost(FactorGraph& graph) const {
   return cost;
 }
 
+Linearization CeresBackend::Linearize(FactorGraph& graph) const {
+  ceres::Problem problem;
+  BuildProblem(graph, problem, nullptr);
+  std::vector<double*> blocks;
+  for (Key key : graph.Keys()) {
+    if (graph.IsFixed(key)) continue;
+    Variable& v = graph.variable(key);
+    for (int b = 0; b < v.NumBlocks(); ++b) blocks.push_back(v.BlockData(b));
+  }
+  ceres::Problem::EvaluateOptions options;
+  options.parameter_blocks = blocks;
+  Linearization lin;
+  std::vector<double> gradient;
+  ceres::CRSMatrix J;
+  problem.Evaluate(options, &lin.cost, nullptr, &gradient, &J);
+  lin.gradient = Eigen::Map<const Eigen::VectorXd>(gradient.data(), gradient.size());
+  Eigen::MatrixXd J_dense = Eigen::MatrixXd::Zero(J.num_rows, J.num_cols);
+  for (int row = 0; row < J.num_rows; ++row) {
+    for (int k = J.rows[row]; k < J.rows[row + 1]; ++k) J_dense(row, J.cols[k]) = J.values[k];
+  }
+  lin.hessian = J_dense.transpose() * J_dense;
+  return lin;
+}
+
 }  // namespace ncslam

@@ -4,6 +4,7 @@
 // graph's variables (Ceres works on them in place).
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 
 #include "core/factor_graph.h"
@@ -41,6 +42,15 @@ struct SolveReport {
   std::string Brief() const;
 };
 
+// The Gauss-Newton model of a graph at its current values, in the tangent space of the free
+// variables (blocks in key order, each variable's blocks in order): cost = 0.5 sum rho(|r|^2),
+// gradient = J^T r and hessian = J^T J, with robust kernels applied as Ceres applies them.
+struct Linearization {
+  double cost = 0.0;
+  Eigen::VectorXd gradient;
+  Eigen::MatrixXd hessian;
+};
+
 class CeresBackend {
  public:
   explicit CeresBackend(const CeresBackendOptions& options = {});
@@ -51,6 +61,8 @@ class CeresBackend {
   SolveReport Solve(FactorGraph& graph) const;
   // Total cost 0.5 * sum rho(|r|^2) at the graph's current values, without changing them.
   double EvaluateCost(FactorGraph& graph) const;
+  // For diagnostics and tests (dense: meant for small graphs).
+  Linearization Linearize(FactorGraph& graph) const;
 
   const CeresBackendOptions& options() const { return options_; }
 

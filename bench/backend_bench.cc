@@ -9,7 +9,8 @@
 // Variants: `star` matches the current frame with each memory frame (10 pairs, 1500 matches);
 // `all` matches every pair of the 11 frames (55 pairs, 8250 matches), the full pose graph.
 // `per_match` uses one AutoDiff PointToPointFactor + NormalAngleFactor per match (two residual
-// blocks each); `match_set` one analytic MatchSetFactor per pair, the same cost.
+// blocks each); `match_set` one MatchSetFactor per pair: the same cost, gradient and
+// Gauss-Newton model, the same iterations, from 7 rows per pair.
 #include <benchmark/benchmark.h>
 
 #include "backends/ceres_backend.h"

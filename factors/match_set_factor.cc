@@ -2,6 +2,8 @@
 
 #include <ceres/cost_function.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -18,29 +20,16 @@ using Mat3 = Eigen::Matrix3d;
 constexpr double kSmallChordSquared = 1e-12;
 constexpr double kTaylorChordSquared = 1e-6;
 
-// A 3-vector term r (Jacobian J) under Huber of width `delta`, written as 4 residual rows
-//
-//   r' = [ sqrt(rho') r ; sqrt(rho - rho' s) ],   J' = [ sqrt(rho') J ; 0 ]     (s = |r|^2)
-//
-// so that |r'|^2 = rho(s) (the robust cost), J'^T r' = rho' J^T r (its exact gradient) and
-// J'^T J' = rho' J^T J, the iteratively reweighted Gauss-Newton model that Ceres' Corrector uses
-// for a per-block Huber loss. The fourth row carries the rest of the cost and has no Jacobian.
-// Why not r' = sqrt(rho / s) r with its exact derivative: that model has half the true
-// curvature along r, overshoots, and took 20 instead of 7 iterations on the benchmark window.
-template <int Cols>
-void HuberRows(double delta, const Eigen::Vector3d& r, const Eigen::Matrix<double, 3, Cols>& J,
-               Eigen::Vector4d& r_out, Eigen::Matrix<double, 4, Cols>& J_out) {
-  const double s = r.squaredNorm();
+// Huber of width `delta` on a squared norm s: rho(s) and the reweighting rho'(s).
+void Huber(double delta, double s, double* rho, double* rho_prime) {
   if (s <= delta * delta) {
-    r_out << r, 0.0;
-    J_out << J, Eigen::Matrix<double, 1, Cols>::Zero();
+    *rho = s;
+    *rho_prime = 1.0;
     return;
   }
   const double norm = std::sqrt(s);
-  const double rho = 2.0 * delta * norm - delta * delta;
-  const double sqrt_rho_prime = std::sqrt(delta / norm);
-  r_out << sqrt_rho_prime * r, std::sqrt(std::max(0.0, rho - delta * norm));
-  J_out << sqrt_rho_prime * J, Eigen::Matrix<double, 1, Cols>::Zero();
+  *rho = 2.0 * delta * norm - delta * delta;
+  *rho_prime = delta / norm;
 }
 
 // theta / d and (d(theta / d) / dd) / d for the chord d = |a - b| of two unit vectors, with
@@ -59,12 +48,33 @@ void ChordAngleRatio(double d2, double s2, double* f, double* fprime_over_d) {
   *fprime_over_d = (2.0 * d / s - theta) / (d2 * d);
 }
 
+// The reweighted normal equations of one pair, accumulated over its matches in the tangent space
+// of the relative pose T_ji = T_j T_i^-1 under a left perturbation Exp([v; w]) T_ji (the
+// residuals depend on the two poses only through T_ji): H = sum rho' J^T J, g = sum rho' J^T r,
+// cost2 = sum rho. Six dimensions instead of twelve: four times less work per match, and no
+// gauge null space to handle.
+struct PairSystem {
+  Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
+  double cost2 = 0.0;
+
+  void Add(double delta, const Eigen::Vector3d& r, const Eigen::Matrix<double, 3, 6>& J) {
+    double rho, rho_prime;
+    Huber(delta, r.squaredNorm(), &rho, &rho_prime);
+    H.noalias() += rho_prime * J.transpose() * J;
+    g.noalias() += rho_prime * J.transpose() * r;
+    cost2 += rho;
+  }
+};
+
 class MatchSetCost : public ceres::CostFunction {
  public:
+  static constexpr int kRows = 7;
+
   MatchSetCost(std::shared_ptr<const std::vector<PointMatch>> matches,
                const MatchSetOptions& options)
       : matches_(std::move(matches)), options_(options) {
-    set_num_residuals(static_cast<int>(matches_->size()) * RowsPerMatch());
+    set_num_residuals(kRows);
     *mutable_parameter_block_sizes() = {4, 3, 4, 3};
   }
 
@@ -78,68 +88,123 @@ class MatchSetCost : public ceres::CostFunction {
     const Mat3 R_i = q_i.normalized().toRotationMatrix();
     const Mat3 R_j = q_j.normalized().toRotationMatrix();
     const Mat3 R_ji = R_j * R_i.transpose();
-    // Ambient quaternion Jacobians from tangent ones: J_q = J_phi * 4 P^T, P = PlusJacobian
-    // (P^T P = I / 4, and Ceres only ever uses J_q * P).
-    const Eigen::Matrix<double, 3, 4> lift_i = 4.0 * PlusJacobianTransposed(q_i);
-    const Eigen::Matrix<double, 3, 4> lift_j = 4.0 * PlusJacobianTransposed(q_j);
-    const int rows = RowsPerMatch();
-    const double delta = options_.huber_width;
+    const Eigen::Vector3d t_ji = t_j - R_ji * t_i;
+    Eigen::Map<Eigen::Matrix<double, kRows, 1>> r(residuals);
+    r.setZero();
 
-    for (size_t m = 0; m < matches_->size(); ++m) {
-      const PointMatch& match = (*matches_)[m];
-      // Point term (eq. 2); tangent Jacobian columns: [phi_i, t_i, phi_j, t_j].
-      const Eigen::Vector3d p_obj = R_i.transpose() * (match.p_i - t_i);
-      Eigen::Vector3d r = R_j * p_obj + t_j - match.p_j;
-      Eigen::Matrix<double, 3, 12> J;
-      const Mat3 RjHp = R_j * Hat(p_obj);
-      J << RjHp, -R_ji, -RjHp, Mat3::Identity();
-      Eigen::Vector4d r4;
-      Eigen::Matrix<double, 4, 12> J4;
-      HuberRows(delta, r, J, r4, J4);
-      Store(m * rows, r4, J4, residuals, jacobians, lift_i, lift_j);
-      if (!options_.use_normals) continue;
-
-      // Normal term (eq. 3), chord form of NormalAngleFactor.
-      const Eigen::Vector3d n_obj = R_i.transpose() * match.n_i;
-      const Eigen::Vector3d a = R_j * n_obj;
-      const Eigen::Vector3d c = a - match.n_j;
-      double f, fprime_over_d;
-      ChordAngleRatio(c.squaredNorm(), (a + match.n_j).squaredNorm(), &f, &fprime_over_d);
-      const double kappa = (0.5 * (match.p_i + match.p_j)).norm() / M_PI;
-      const Eigen::Vector3d rn = kappa * f * c;
-      const Mat3 dr_da = kappa * (f * Mat3::Identity() + fprime_over_d * c * c.transpose());
-      const Mat3 da_dphi_i = R_j * Hat(n_obj);
-      Eigen::Matrix<double, 3, 12> Jn;
-      Jn << dr_da * da_dphi_i, Mat3::Zero(), -dr_da * da_dphi_i, Mat3::Zero();
-      HuberRows(delta, rn, Jn, r4, J4);
-      Store(m * rows + 4, r4, J4, residuals, jacobians, lift_i, lift_j);
+    if (jacobians == nullptr) {
+      // Ceres asks for residuals alone only to price a candidate step, from |r|^2; skip the
+      // normal equations and put the whole cost in the last row.
+      r[kRows - 1] = std::sqrt(CostOnly(R_ji, t_ji));
+      return true;
     }
+    const PairSystem system = Accumulate(R_ji, t_ji);
+
+    // Square root of the system over the eigenpairs (l_k, v_k) of H: rows sqrt(l_k) v_k^T, with
+    // residuals v_k^T g / sqrt(l_k), so that R^T R = H and R^T r_c = g (directions with l_k = 0,
+    // degenerate geometry, give zero rows); then one row sqrt(cost2 - |r_c|^2) with no Jacobian.
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eigen(system.H);
+    const Eigen::Matrix<double, 6, 1>& lambda = eigen.eigenvalues();
+    const double floor = kRelativeEigenFloor * std::max(lambda.maxCoeff(), 1e-300);
+    Eigen::Matrix<double, 6, 6> R_rel = Eigen::Matrix<double, 6, 6>::Zero();
+    for (int k = 0; k < 6; ++k) {
+      if (lambda[k] <= floor) continue;
+      const double sqrt_lambda = std::sqrt(lambda[k]);
+      r[k] = eigen.eigenvectors().col(k).dot(system.g) / sqrt_lambda;
+      R_rel.row(k) = sqrt_lambda * eigen.eigenvectors().col(k).transpose();
+    }
+    r[kRows - 1] = std::sqrt(std::max(0.0, system.cost2 - r.head<6>().squaredNorm()));
+    StoreJacobians(R_rel * RelativeJacobian(R_j, R_ji, t_j), q_i, q_j, jacobians);
     return true;
   }
 
  private:
-  int RowsPerMatch() const { return options_.use_normals ? 8 : 4; }
+  // Eigenvalues below this fraction of the largest are treated as zero.
+  static constexpr double kRelativeEigenFloor = 1e-12;
 
-  static Eigen::Matrix<double, 3, 4> PlusJacobianTransposed(const Eigen::Quaterniond& q) {
-    // Transpose of RightQuaternionManifold::PlusJacobian (4x3, rows x, y, z, w).
+  // d [v; w] / d [phi_i, t_i, phi_j, t_j] for right perturbations of the rotations and additive
+  // ones of the translations: w = R_j (phi_j - phi_i), v = dt_j - R_ji dt_i + Hat(t_j) w.
+  static Eigen::Matrix<double, 6, 12> RelativeJacobian(const Mat3& R_j, const Mat3& R_ji,
+                                                       const Eigen::Vector3d& t_j) {
+    const Mat3 HtRj = Hat(t_j) * R_j;
+    Eigen::Matrix<double, 6, 12> M;
+    M << -HtRj, -R_ji, HtRj, Mat3::Identity(),  //
+        -R_j, Mat3::Zero(), R_j, Mat3::Zero();
+    return M;
+  }
+
+  // Point residual q - p_j (q = T_ji p_i) and angle residual of a = R_ji n_i against n_j.
+  struct MatchTerms {
+    Eigen::Vector3d q, r_point, a, c, r_normal;
+    double kappa, f, fprime_over_d;
+  };
+  MatchTerms Terms(const PointMatch& m, const Mat3& R_ji, const Eigen::Vector3d& t_ji) const {
+    MatchTerms t;
+    t.q = R_ji * m.p_i + t_ji;
+    t.r_point = t.q - m.p_j;
+    if (!options_.use_normals) return t;
+    t.a = R_ji * m.n_i;
+    t.c = t.a - m.n_j;
+    ChordAngleRatio(t.c.squaredNorm(), (t.a + m.n_j).squaredNorm(), &t.f, &t.fprime_over_d);
+    t.kappa = (0.5 * (m.p_i + m.p_j)).norm() / M_PI;
+    t.r_normal = t.kappa * t.f * t.c;
+    return t;
+  }
+
+  double CostOnly(const Mat3& R_ji, const Eigen::Vector3d& t_ji) const {
+    double cost2 = 0.0, rho, rho_prime;
+    for (const PointMatch& m : *matches_) {
+      const MatchTerms t = Terms(m, R_ji, t_ji);
+      Huber(options_.huber_width, t.r_point.squaredNorm(), &rho, &rho_prime);
+      cost2 += rho;
+      if (!options_.use_normals) continue;
+      Huber(options_.huber_width, t.r_normal.squaredNorm(), &rho, &rho_prime);
+      cost2 += rho;
+    }
+    return cost2;
+  }
+
+  PairSystem Accumulate(const Mat3& R_ji, const Eigen::Vector3d& t_ji) const {
+    PairSystem system;
+    Eigen::Matrix<double, 3, 6> J;
+    for (const PointMatch& m : *matches_) {
+      const MatchTerms t = Terms(m, R_ji, t_ji);
+      // Point term (eq. 2): d q / d [v; w] = [I, -Hat(q)].
+      J << Mat3::Identity(), -Hat(t.q);
+      system.Add(options_.huber_width, t.r_point, J);
+      if (!options_.use_normals) continue;
+      // Normal term (eq. 3), the chord form of NormalAngleFactor: d a / d w = -Hat(a).
+      const Mat3 dr_da =
+          t.kappa * (t.f * Mat3::Identity() + t.fprime_over_d * t.c * t.c.transpose());
+      J << Mat3::Zero(), -dr_da * Hat(t.a);
+      system.Add(options_.huber_width, t.r_normal, J);
+    }
+    return system;
+  }
+
+  // Ambient quaternion Jacobians from tangent ones: J_q = J_phi * 4 P^T with P the manifold's
+  // PlusJacobian (P^T P = I / 4, and Ceres only ever uses J_q * P).
+  static void StoreJacobians(const Eigen::Matrix<double, 6, 12>& J, const Eigen::Quaterniond& q_i,
+                             const Eigen::Quaterniond& q_j, double** jacobians) {
+    using RowQ = Eigen::Matrix<double, kRows, 4, Eigen::RowMajor>;
+    using RowT = Eigen::Matrix<double, kRows, 3, Eigen::RowMajor>;
+    auto rows = [](const Eigen::Matrix<double, 6, Eigen::Dynamic>& top, int cols) {
+      Eigen::Matrix<double, kRows, Eigen::Dynamic> out(kRows, cols);
+      out << top, Eigen::RowVectorXd::Zero(cols);
+      return out;
+    };
+    if (jacobians[0]) Eigen::Map<RowQ>{jacobians[0]} = rows(J.middleCols<3>(0) * Lift(q_i), 4);
+    if (jacobians[1]) Eigen::Map<RowT>{jacobians[1]} = rows(J.middleCols<3>(3), 3);
+    if (jacobians[2]) Eigen::Map<RowQ>{jacobians[2]} = rows(J.middleCols<3>(6) * Lift(q_j), 4);
+    if (jacobians[3]) Eigen::Map<RowT>{jacobians[3]} = rows(J.middleCols<3>(9), 3);
+  }
+
+  static Eigen::Matrix<double, 3, 4> Lift(const Eigen::Quaterniond& q) {
+    // 4 x transpose of RightQuaternionManifold::PlusJacobian (4x3, rows x, y, z, w).
     Eigen::Matrix<double, 4, 3> P;
     P.topRows<3>() = 0.5 * (q.w() * Mat3::Identity() + Hat(q.vec()));
     P.row(3) = -0.5 * q.vec().transpose();
-    return P.transpose();
-  }
-
-  static void Store(size_t row, const Eigen::Vector4d& r, const Eigen::Matrix<double, 4, 12>& J,
-                    double* residuals, double** jacobians,
-                    const Eigen::Matrix<double, 3, 4>& lift_i,
-                    const Eigen::Matrix<double, 3, 4>& lift_j) {
-    using RowJ4x4 = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;
-    using RowJ4x3 = Eigen::Matrix<double, 4, 3, Eigen::RowMajor>;
-    Eigen::Map<Eigen::Vector4d>(residuals + row) = r;
-    if (jacobians == nullptr) return;
-    if (jacobians[0]) Eigen::Map<RowJ4x4>(jacobians[0] + row * 4) = J.block<4, 3>(0, 0) * lift_i;
-    if (jacobians[1]) Eigen::Map<RowJ4x3>(jacobians[1] + row * 3) = J.block<4, 3>(0, 3);
-    if (jacobians[2]) Eigen::Map<RowJ4x4>(jacobians[2] + row * 4) = J.block<4, 3>(0, 6) * lift_j;
-    if (jacobians[3]) Eigen::Map<RowJ4x3>(jacobians[3] + row * 3) = J.block<4, 3>(0, 9);
+    return 4.0 * P.transpose();
   }
 
   std::shared_ptr<const std::vector<PointMatch>> matches_;  // shared with the factor
@@ -181,9 +246,7 @@ MatchSetFactor::MatchSetFactor(Key pose_i, Key pose_j, std::vector<PointMatch> m
   matches_ = std::make_shared<const std::vector<PointMatch>>(std::move(matches));
 }
 
-int MatchSetFactor::ResidualSize() const {
-  return static_cast<int>(matches_->size()) * (options_.use_normals ? 8 : 4);
-}
+int MatchSetFactor::ResidualSize() const { return MatchSetCost::kRows; }
 
 double MatchSetFactor::Cost(const SE3& T_i, const SE3& T_j) const {
   const RobustKernel huber = RobustKernel::Huber(options_.huber_width);

@@ -4,16 +4,21 @@
 //   E = sum_m  rho(|T_j T_i^-1 p_i - p_j|^2) + rho(|r_angle(R_j R_i^-1 n_i, n_j)|^2)
 //
 // is the same as with one PointToPointFactor and one NormalAngleFactor per match (see those
-// headers for the residuals, frames and units), but as one Ceres residual block per pair of
-// frames with analytic Jacobians. Why: a window of 11 frames with 150 matches per pair is 16,500
-// per-match residual blocks, and Ceres' per-block overhead alone exceeds the 10 ms budget of a
-// 30 Hz tracker (bench/backend_bench.cc measures both).
+// headers for the residuals, frames and units), but as one small Ceres residual block per pair
+// of frames. Why: a window of 11 frames with 150 matches per pair is 16,500 per-match residual
+// blocks, and Ceres' per-block overhead and its sparse J^T J on thousands of rows exceed the
+// 10 ms budget of a 30 Hz tracker (bench/backend_bench.cc measures both forms).
 //
-// The kernels are applied inside the cost: each 3-vector term becomes 4 rows whose squared norm
-// is the robust cost rho(|r|^2), whose gradient is exact, and whose Gauss-Newton model is the
-// reweighted one Ceres uses for per-block losses (see HuberRows in the .cc). Inside the
-// quadratic zone the rows are [r; 0] with the exact Jacobian. Rows per match:
-// [point (4), normal (4)], or [point (4)] when normals are off.
+// How: each evaluation accumulates the pair's reweighted normal equations over all matches, with
+// analytic Jacobians in the 6-dimensional tangent space of the relative pose T_j T_i^-1 (the
+// residuals depend on nothing else), H = sum rho' J^T J, g = sum rho' J^T r, and hands Ceres
+// their square root: 6 rows R (R^T R = H, mapped to the two poses' blocks) with residuals r_c
+// (R^T r_c = g), plus one row that carries the rest of the cost so that |r|^2 = sum rho exactly.
+// Ceres therefore sees the same cost, the same gradient and the same Gauss-Newton model (the one
+// its Corrector builds for per-block Huber losses) as with per-match factors, from 7 rows
+// instead of thousands. The 7 residuals are this square root, not per-match errors (and when
+// Ceres asks for residuals without Jacobians, to price a step, the whole cost is in the last
+// row); read per-match residuals from PointToPointFactor::Residual / NormalAngleFactor::Residual.
 #pragma once
 
 #include <Eigen/Core>

@@ -39,7 +39,7 @@ TEST(MatchSetFactor, ZeroAtTruth) {
                        {});
   EXPECT_LT(clean.Cost(T_i, T_j), 1e-20);
   EXPECT_GT(factor.Cost(T_i, T_j), 0.0);
-  EXPECT_EQ(clean.ResidualSize(), 30 * 8);
+  EXPECT_EQ(clean.ResidualSize(), 7);
 }
 
 // The factor's cost is exactly the sum of the per-match PointToPoint and NormalAngle factors'.
@@ -69,45 +69,54 @@ TEST(MatchSetFactor, CostEqualsPerMatchFactors) {
   EXPECT_NEAR(factor.Cost(T_i, T_j_off), expected, 1e-12 * expected);
 }
 
-// With a kernel wider than every residual, the Jacobian is the exact derivative.
-TEST(MatchSetFactor, JacobiansMatchNumericInsideQuadraticZone) {
+// Cost, gradient and Gauss-Newton Hessian are those of the per-match factors under Ceres' own
+// Huber loss, at random states with some matches inside and most outside the quadratic zone.
+TEST(MatchSetFactor, LinearizationEqualsPerMatchFactors) {
   std::mt19937 rng(62);
   for (bool use_normals : {true, false}) {
     for (int trial = 0; trial < 10; ++trial) {
       const SE3 T_i = test::RandomPose(rng, 3.0, 5.0), T_j = test::RandomPose(rng, 3.0, 5.0);
-      FactorGraph graph;
-      graph.AddPose(PoseKey(0), T_i * test::RandomPose(rng, 0.3, 0.1));
-      graph.AddPose(PoseKey(1), T_j);
+      const std::vector<PointMatch> matches = BoxMatches(T_i, T_j, 20, 0.3, rng);
+      const SE3 T_i_off = T_i * test::RandomPose(rng, 0.05, 0.03);
       MatchSetOptions options;
-      options.huber_width = 100.0;
+      options.huber_width = 0.02;
       options.use_normals = use_normals;
-      MatchSetFactor factor(PoseKey(0), PoseKey(1), BoxMatches(T_i, T_j, 12, 0.3, rng), options);
-      test::ExpectJacobiansMatch(factor, graph);
+      FactorGraph aggregated, per_match;
+      for (FactorGraph* g : {&aggregated, &per_match}) {
+        g->AddPose(PoseKey(0), T_i_off);
+        g->AddPose(PoseKey(1), T_j);
+      }
+      aggregated.AddFactor(
+          std::make_unique<MatchSetFactor>(PoseKey(0), PoseKey(1), matches, options));
+      for (const PointMatch& m : matches) {
+        per_match.AddFactor(
+            std::make_unique<PointToPointFactor>(PoseKey(0), PoseKey(1), m.p_i, m.p_j, 0.02));
+        if (!use_normals) continue;
+        per_match.AddFactor(std::make_unique<NormalAngleFactor>(
+            PoseKey(0), PoseKey(1), m.p_i, m.n_i, m.p_j, m.n_j, RobustKernel::Huber(0.02)));
+      }
+      const CeresBackend backend;
+      const Linearization a = backend.Linearize(aggregated), b = backend.Linearize(per_match);
+      EXPECT_NEAR(a.cost, b.cost, 1e-10 * b.cost);
+      const double g_scale = b.gradient.cwiseAbs().maxCoeff();
+      EXPECT_LT((a.gradient - b.gradient).cwiseAbs().maxCoeff(), 1e-9 * g_scale);
+      const double h_scale = b.hessian.cwiseAbs().maxCoeff();
+      EXPECT_LT((a.hessian - b.hessian).cwiseAbs().maxCoeff(), 1e-9 * h_scale);
     }
   }
-  // At the truth (zero residuals, the Taylor branch of the angle).
-  const SE3 T_i = test::RandomPose(rng, 3.0, 5.0), T_j = test::RandomPose(rng, 3.0, 5.0);
-  FactorGraph graph;
-  graph.AddPose(PoseKey(0), T_i);
-  graph.AddPose(PoseKey(1), T_j);
-  auto matches = BoxMatches(T_i, T_j, 12, 0.0, rng);
-  for (auto& x : matches) x.n_j = T_j.rotation() * (T_i.rotation().conjugate() * x.n_i);
-  MatchSetFactor factor(PoseKey(0), PoseKey(1), matches, {});
-  test::ExpectJacobiansMatch(factor, graph);
 }
 
-// With most residuals in the linear zone of Huber, the gradient of the robust cost is exact.
-TEST(MatchSetFactor, RobustGradientMatchesNumericAtRandomStates) {
+// The gradient is also checked against central differences of the cost itself.
+TEST(MatchSetFactor, GradientMatchesNumericAtRandomStates) {
   std::mt19937 rng(64);
-  for (bool use_normals : {true, false}) {
+  for (double width : {0.05, 100.0}) {
     for (int trial = 0; trial < 10; ++trial) {
       const SE3 T_i = test::RandomPose(rng, 3.0, 5.0), T_j = test::RandomPose(rng, 3.0, 5.0);
       FactorGraph graph;
       graph.AddPose(PoseKey(0), T_i * test::RandomPose(rng, 0.3, 0.1));
       graph.AddPose(PoseKey(1), T_j);
       MatchSetOptions options;
-      options.huber_width = 0.05;
-      options.use_normals = use_normals;
+      options.huber_width = width;
       MatchSetFactor factor(PoseKey(0), PoseKey(1), BoxMatches(T_i, T_j, 12, 0.3, rng), options);
       test::ExpectGradientMatches(factor, graph);
     }
