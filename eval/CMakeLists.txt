@@ -4,7 +4,13 @@
 add_library(ncslam_eval
   camera_io.cc
   matrix_text.cc
+  mesh.cc
+  mesh_io.cc
+  ply_header.cc
+  ply_reader.cc
+  ply_writer.cc
   pose_io.cc
+  primitive_meshes.cc
   sequence_meta.cc
   symmetry_io.cc
   tum_trajectory.cc
@@ -12,5 +18,5 @@ add_library(ncslam_eval
 target_include_directories(ncslam_eval PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ncslam_eval
   PUBLIC ncslam_core
-  PRIVATE yaml-cpp fmt::fmt
+  PRIVATE yaml-cpp assimp::assimp fmt::fmt
 )

@@ -1,0 +1,51 @@
+#include "eval/mesh.h"
+
+#include <stdexcept>
+
+namespace ncslam::eval {
+
+void ValidateMesh(const Mesh& mesh, const std::string& what) {
+  if (!mesh.vertices.allFinite()) {
+    throw std::invalid_argument(what + ": a vertex has a non-finite (NaN or inf) coordinate");
+  }
+  if (mesh.triangles.rows() > 0) {
+    const int min_index = mesh.triangles.minCoeff();
+    const int max_index = mesh.triangles.maxCoeff();
+    if (min_index < 0 || max_index >= mesh.NumVertices()) {
+      throw std::invalid_argument(what + ": triangle vertex index out of range (indices " +
+                                  std::to_string(min_index) + ".." + std::to_string(max_index) +
+                                  ", " + std::to_string(mesh.NumVertices()) + " vertices)");
+    }
+  }
+  if (mesh.colors.rows() != 0 && mesh.colors.rows() != mesh.vertices.rows()) {
+    throw std::invalid_argument(what + ": " + std::to_string(mesh.colors.rows()) + " colours for " +
+                                std::to_string(mesh.NumVertices()) + " vertices");
+  }
+}
+
+Mesh TransformMesh(const SE3& T_b_a, const Mesh& mesh_a) {
+  Mesh mesh_b = mesh_a;
+  const Eigen::Matrix3d R_b_a = T_b_a.RotationMatrix();
+  // Row-vector form: p_b^T = p_a^T R^T + t^T.
+  mesh_b.vertices =
+      (mesh_a.vertices * R_b_a.transpose()).rowwise() + T_b_a.translation().transpose();
+  return mesh_b;
+}
+
+double BoundingBoxDiagonal(const Mesh& mesh) {
+  if (mesh.vertices.rows() < 2) return 0.0;
+  return (mesh.vertices.colwise().maxCoeff() - mesh.vertices.colwise().minCoeff()).norm();
+}
+
+double SurfaceArea(const Mesh& mesh) {
+  double area = 0.0;
+  for (int i = 0; i < mesh.NumTriangles(); ++i) {
+    const Eigen::Vector3d a = mesh.vertices.row(mesh.triangles(i, 0));
+    const Eigen::Vector3d b = mesh.vertices.row(mesh.triangles(i, 1));
+    const Eigen::Vector3d c = mesh.vertices.row(mesh.triangles(i, 2));
+    area += 0.5 * (b - a).cross(c - a).norm();
+  }
+  return area;
+}
+
+}  // namespace ncslam::eval

@@ -1,0 +1,42 @@
+// A triangle mesh or point cloud in one frame, as plain matrices (one row per vertex/triangle),
+// and the few operations the metrics need on it. A mesh with no triangles is a point cloud.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+
+#include "core/se3.h"
+
+namespace ncslam::eval {
+
+using PointMatrix = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+using TriangleMatrix = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
+using ColorMatrix = Eigen::Matrix<std::uint8_t, Eigen::Dynamic, 3, Eigen::RowMajor>;
+
+struct Mesh {
+  PointMatrix vertices;      // N x 3, metres (or the file's units)
+  TriangleMatrix triangles;  // M x 3 vertex indices, counter-clockwise seen from outside; may be 0
+  ColorMatrix colors;        // N x 3 RGB per vertex, or 0 rows when the mesh has no colours
+
+  int NumVertices() const { return static_cast<int>(vertices.rows()); }
+  int NumTriangles() const { return static_cast<int>(triangles.rows()); }
+  bool IsPointCloud() const { return triangles.rows() == 0; }
+  bool HasColors() const { return colors.rows() > 0; }
+};
+
+// Throws std::invalid_argument when the mesh is inconsistent: non-finite vertices, triangle
+// indices out of range, or a colour count that is neither 0 nor the vertex count. `what` names
+// the mesh (e.g. its file) in the message.
+void ValidateMesh(const Mesh& mesh, const std::string& what);
+
+// The same mesh with every vertex mapped by T_b_a (the mesh is given in frame a).
+Mesh TransformMesh(const SE3& T_b_a, const Mesh& mesh_a);
+
+// Length of the diagonal of the axis-aligned bounding box of the vertices (0 for < 2 vertices).
+double BoundingBoxDiagonal(const Mesh& mesh);
+
+// Total area of the triangles, in squared units of the vertices.
+double SurfaceArea(const Mesh& mesh);
+
+}  // namespace ncslam::eval

@@ -1,0 +1,78 @@
+#include "eval/ply_writer.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+#include "eval/matrix_text.h"
+
+namespace ncslam::eval {
+namespace {
+
+// Appends the little-endian bytes of a value.
+template <typename T>
+void AppendLittleEndian(T value, std::string* out) {
+  char bytes[sizeof(T)];
+  std::memcpy(bytes, &value, sizeof(T));
+  const uint16_t one = 1;
+  if (*reinterpret_cast<const uint8_t*>(&one) != 1) std::reverse(bytes, bytes + sizeof(T));
+  out->append(bytes, sizeof(T));
+}
+
+}  // namespace
+
+void WritePly(const std::filesystem::path& path, const Mesh& mesh, PlyEncoding encoding) {
+  try {
+    ValidateMesh(mesh, path.string());
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(std::string("cannot write: ") + e.what());
+  }
+  const bool binary = encoding == PlyEncoding::kBinary;
+  std::string out = "ply\n";
+  out += binary ? "format binary_little_endian 1.0\n" : "format ascii 1.0\n";
+  out += "comment written by ncslam\n";
+  out += fmt::format("element vertex {}\n", mesh.NumVertices());
+  out += "property float x\nproperty float y\nproperty float z\n";
+  if (mesh.HasColors()) out += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+  if (!mesh.IsPointCloud()) {
+    out += fmt::format("element face {}\n", mesh.NumTriangles());
+    out += "property list uchar int vertex_indices\n";
+  }
+  out += "end_header\n";
+
+  for (int i = 0; i < mesh.NumVertices(); ++i) {
+    const float x = static_cast<float>(mesh.vertices(i, 0));
+    const float y = static_cast<float>(mesh.vertices(i, 1));
+    const float z = static_cast<float>(mesh.vertices(i, 2));
+    if (binary) {
+      AppendLittleEndian(x, &out);
+      AppendLittleEndian(y, &out);
+      AppendLittleEndian(z, &out);
+      for (int c = 0; c < 3 && mesh.HasColors(); ++c) {
+        out.push_back(static_cast<char>(mesh.colors(i, c)));
+      }
+    } else {
+      out += fmt::format("{} {} {}", x, y, z);
+      if (mesh.HasColors()) {
+        out += fmt::format(" {} {} {}", mesh.colors(i, 0), mesh.colors(i, 1), mesh.colors(i, 2));
+      }
+      out += '\n';
+    }
+  }
+  for (int i = 0; i < mesh.NumTriangles(); ++i) {
+    if (binary) {
+      out.push_back(static_cast<char>(3));
+      for (int k = 0; k < 3; ++k) AppendLittleEndian<int32_t>(mesh.triangles(i, k), &out);
+    } else {
+      out += fmt::format("3 {} {} {}\n", mesh.triangles(i, 0), mesh.triangles(i, 1),
+                         mesh.triangles(i, 2));
+    }
+  }
+  WriteTextFile(path, out);
+}
+
+}  // namespace ncslam::eval

@@ -1,0 +1,19 @@
+// Writes meshes and point clouds as PLY: float x, y, z, uchar red, green, blue when the mesh has
+// colours, and a face element (uchar count, int indices) unless it is a point cloud. Readable by
+// MeshLab, Open3D, CloudCompare, Blender and ReadMesh().
+#pragma once
+
+#include <filesystem>
+
+#include "eval/mesh.h"
+
+namespace ncslam::eval {
+
+enum class PlyEncoding { kBinary, kAscii };  // binary is little-endian
+
+// Throws std::runtime_error naming the file when the mesh is invalid (see ValidateMesh) or the
+// file cannot be written.
+void WritePly(const std::filesystem::path& path, const Mesh& mesh,
+              PlyEncoding encoding = PlyEncoding::kBinary);
+
+}  // namespace ncslam::eval
