@@ -10,14 +10,18 @@ set(NCSLAM_TEST_MESH_DIR "${_ncslam_mesh_dir}"
 ncslam_add_test_suite(ncslam_eval_tests
   SOURCES
     camera_io_test.cc
+    chamfer_test.cc
+    kpec_test.cc
     matrix_text_test.cc
     mesh_io_test.cc
     mesh_test.cc
+    nearest_neighbour_index_test.cc
     ply_reader_test.cc
     ply_writer_test.cc
     pose_io_test.cc
     primitive_meshes_test.cc
     sequence_meta_test.cc
+    surface_sampling_test.cc
     symmetry_io_test.cc
     tum_trajectory_test.cc
   LIBS ncslam_eval

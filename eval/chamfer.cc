@@ -1,0 +1,36 @@
+#include "eval/chamfer.h"
+
+#include <stdexcept>
+#include <utility>
+
+#include "eval/nearest_neighbour_index.h"
+
+namespace ncslam::eval {
+
+ChamferResult ComputeChamfer(const Mesh& estimate, const Mesh& reference,
+                             const ChamferOptions& options) {
+  if (estimate.NumVertices() == 0 || reference.NumVertices() == 0) {
+    throw std::invalid_argument("chamfer: a mesh has no vertices");
+  }
+  ChamferResult result;
+  result.reference_diagonal = BoundingBoxDiagonal(reference);
+  if (!(result.reference_diagonal > 0.0)) {
+    throw std::invalid_argument("chamfer: the reference mesh has a zero-size bounding box");
+  }
+  result.estimate_samples = SampleSurface(estimate, options.sampling);
+  result.reference_samples = SampleSurface(reference, options.sampling);
+  const NearestNeighbourIndex estimate_index(std::move(result.estimate_samples.points));
+  const NearestNeighbourIndex reference_index(std::move(result.reference_samples.points));
+  result.estimate_samples.points.resize(0, 3);
+  result.reference_samples.points.resize(0, 3);
+
+  result.mean_estimate_to_reference =
+      reference_index.MeanDistance(estimate_index.points(), options.num_threads);
+  result.mean_reference_to_estimate =
+      estimate_index.MeanDistance(reference_index.points(), options.num_threads);
+  result.chamfer = 0.5 * (result.mean_estimate_to_reference + result.mean_reference_to_estimate);
+  result.relative = result.chamfer / result.reference_diagonal;
+  return result;
+}
+
+}  // namespace ncslam::eval

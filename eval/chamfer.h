@@ -1,0 +1,38 @@
+// Chamfer distance between an estimated and a reference (ground-truth) surface, paper eq. 20:
+//   CD = 1/2 ( mean_{a in A} min_{b in B} ||a - b||  +  mean_{b in B} min_{a in A} ||a - b|| )
+// with A, B area-uniform samples of the two meshes (surface_sampling.h; a point cloud is used
+// as it is) and exact nearest neighbours from a KD-tree. Both meshes must be in the same frame
+// (bring the estimate over with the pose alignment first). Also reported relative to the
+// reference's bounding-box diagonal.
+//
+// Sampling floor: two independent samplings of the same surface at spacing s are on average
+// about s/2 apart, so CD has a floor near s/2 for meshes that are equal but differently
+// triangulated; identical meshes sampled with the same seed give exactly 0 (docs/METRICS.md).
+#pragma once
+
+#include "eval/mesh.h"
+#include "eval/surface_sampling.h"
+
+namespace ncslam::eval {
+
+struct ChamferOptions {
+  SurfaceSamplingOptions sampling;  // the same options (and seed) for both meshes
+  int num_threads = 0;              // 0: all cores
+};
+
+struct ChamferResult {
+  double chamfer = 0.0;                     // metres, eq. 20
+  double relative = 0.0;                    // chamfer / reference_diagonal
+  double mean_estimate_to_reference = 0.0;  // metres
+  double mean_reference_to_estimate = 0.0;  // metres
+  double reference_diagonal = 0.0;          // bounding-box diagonal of the reference mesh, metres
+  SurfaceSamples estimate_samples;          // how each mesh was sampled (points dropped: 0 rows)
+  SurfaceSamples reference_samples;
+};
+
+// Throws std::invalid_argument when a mesh is empty or has zero area (see SampleSurface), or
+// the reference's bounding box has zero size.
+ChamferResult ComputeChamfer(const Mesh& estimate, const Mesh& reference,
+                             const ChamferOptions& options);
+
+}  // namespace ncslam::eval

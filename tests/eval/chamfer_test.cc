@@ -1,0 +1,86 @@
+#include "eval/chamfer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "eval/primitive_meshes.h"
+
+namespace ncslam::eval {
+namespace {
+
+constexpr double kSpacing = 0.005;  // the paper's 5 mm
+
+ChamferOptions DefaultOptions() {
+  ChamferOptions options;
+  options.sampling.spacing = kSpacing;
+  return options;
+}
+
+TEST(ChamferTest, MeshWithItselfIsZero) {
+  const Mesh cube = MakeBox(Eigen::Vector3d(1.0, 1.0, 1.0));
+  const ChamferResult result = ComputeChamfer(cube, cube, DefaultOptions());
+  EXPECT_EQ(result.chamfer, 0.0);  // same mesh, same seed: the same samples
+  EXPECT_EQ(result.estimate_samples.num_samples, 240000);
+  EXPECT_NEAR(result.reference_diagonal, std::sqrt(3.0), 1e-15);
+}
+
+// The same surface triangulated in another order is sampled at other points. Samples on a face
+// are close to a 2-D Poisson process of density 1/s^2, whose mean nearest-neighbour distance is
+// s/2; so both one-way means, and the chamfer distance, are about s/2 (a little less: near the
+// edges a neighbour on the adjacent face can be closer).
+TEST(ChamferTest, SameSurfaceSampledIndependentlyIsAboutHalfTheSpacing) {
+  const Mesh cube = MakeBox(Eigen::Vector3d(1.0, 1.0, 1.0));
+  Mesh reordered = cube;
+  reordered.triangles = cube.triangles.colwise().reverse();
+  const ChamferResult result = ComputeChamfer(reordered, cube, DefaultOptions());
+  EXPECT_GT(result.chamfer, 0.4 * kSpacing);
+  EXPECT_LT(result.chamfer, 0.55 * kSpacing);
+}
+
+// A sphere of radius R shifted by d (< R): a point at polar angle theta from the shift axis is
+// |sqrt(R^2 + 2 R d cos(theta) + d^2) - R| from the other sphere, whose mean over the sphere is
+// exactly d/2 (integrate over u = cos(theta), uniform in [-1, 1]). Sampling adds about
+// s^2 / (2 pi d) ln(d / s) + (s / d) * s / 2 ~ 0.25 mm at d = 20 s (points near the equator,
+// where the true distance is below s, see a sample spacing instead), and the icosphere's flat
+// facets are < 0.1 mm inside the sphere: hence a 1 mm (0.2 s) tolerance.
+TEST(ChamferTest, SphereShiftedByDIsHalfD) {
+  const double radius = 0.5, d = 0.1;
+  const Mesh sphere = MakeIcosphere(radius, 5);
+  const Mesh shifted =
+      TransformMesh(SE3(Eigen::Quaterniond::Identity(), d * Eigen::Vector3d::UnitX()), sphere);
+  const ChamferResult result = ComputeChamfer(shifted, sphere, DefaultOptions());
+  EXPECT_NEAR(result.chamfer, d / 2.0, 0.2 * kSpacing);
+  EXPECT_NEAR(result.mean_estimate_to_reference, d / 2.0, 0.2 * kSpacing);
+  EXPECT_NEAR(result.mean_reference_to_estimate, d / 2.0, 0.2 * kSpacing);
+  EXPECT_NEAR(result.relative, result.chamfer / (2.0 * radius * std::sqrt(3.0)), 1e-4);
+}
+
+TEST(ChamferTest, HalvesTheSumOfBothDirections) {
+  // Point clouds are used as they are, so the distances are exact: the estimate is the
+  // reference plus one outlier point about 2 m off the unit sphere.
+  Mesh reference;
+  reference.vertices = MakeIcosphere(1.0, 2).vertices;  // 162 points
+  Mesh estimate = reference;
+  estimate.vertices.conservativeResize(163, 3);
+  estimate.vertices.row(162) << 3.0, 0.2, 0.1;
+  const Eigen::Index n = reference.vertices.rows();
+  const double outlier =
+      (reference.vertices.rowwise() - estimate.vertices.row(162)).rowwise().norm().minCoeff();
+  const ChamferResult result = ComputeChamfer(estimate, reference, DefaultOptions());
+  EXPECT_NEAR(result.mean_estimate_to_reference, outlier / (n + 1.0), 1e-15);
+  EXPECT_EQ(result.mean_reference_to_estimate, 0.0);
+  EXPECT_NEAR(result.chamfer, 0.5 * outlier / (n + 1.0), 1e-15);
+  EXPECT_TRUE(result.estimate_samples.from_point_cloud);
+}
+
+TEST(ChamferTest, DegenerateMeshesThrow) {
+  const Mesh cube = MakeBox(Eigen::Vector3d::Ones());
+  EXPECT_THROW(ComputeChamfer(Mesh(), cube, DefaultOptions()), std::invalid_argument);
+  Mesh point;
+  point.vertices = PointMatrix::Zero(1, 3);
+  EXPECT_THROW(ComputeChamfer(cube, point, DefaultOptions()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ncslam::eval
