@@ -6,6 +6,7 @@ find_package(Threads REQUIRED)
 add_library(ncslam_eval
   camera_io.cc
   chamfer.cc
+  evaluation_report.cc
   kpec.cc
   matrix_text.cc
   mesh.cc
@@ -16,6 +17,7 @@ add_library(ncslam_eval
   ply_writer.cc
   pose_io.cc
   primitive_meshes.cc
+  run_evaluation.cc
   sequence_meta.cc
   surface_sampling.cc
   symmetry_io.cc

@@ -11,6 +11,7 @@ ncslam_add_test_suite(ncslam_eval_tests
   SOURCES
     camera_io_test.cc
     chamfer_test.cc
+    evaluation_report_test.cc
     kpec_test.cc
     matrix_text_test.cc
     mesh_io_test.cc
@@ -20,6 +21,7 @@ ncslam_add_test_suite(ncslam_eval_tests
     ply_writer_test.cc
     pose_io_test.cc
     primitive_meshes_test.cc
+    run_evaluation_test.cc
     sequence_meta_test.cc
     surface_sampling_test.cc
     symmetry_io_test.cc

@@ -1,0 +1,101 @@
+#include "eval/evaluation_report.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace ncslam::eval {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+constexpr size_t kMaxListedFrames = 20;  // the table lists at most this many missing frames
+
+std::string FrameList(const std::vector<int>& frames, size_t max_listed) {
+  std::string list;
+  for (size_t i = 0; i < frames.size() && i < max_listed; ++i) {
+    list += (i == 0 ? "" : ", ") + std::to_string(frames[i]);
+  }
+  if (frames.size() > max_listed)
+    list += fmt::format(", ... ({} more)", frames.size() - max_listed);
+  return list;
+}
+
+}  // namespace
+
+std::string FormatEvaluationTable(const RunEvaluation& evaluation) {
+  const KpecResult& kpec = evaluation.kpec;
+  const size_t num_gt = kpec.frames.size() + kpec.missing_frames.size();
+  std::string alignment = AlignmentName(kpec.alignment);
+  alignment += kpec.alignment == Alignment::kFirstFrame
+                   ? fmt::format(" (estimate frame fixed to the true frame at frame {})",
+                                 kpec.reference_frame)
+                   : " (estimate scored in the true body frame, best symmetry per frame)";
+  std::string out;
+  auto row = [&out](const std::string& name, const std::string& value) {
+    out += fmt::format("  {:<16}{}\n", name, value);
+  };
+  out += "ncslam eval\n";
+  row("ground truth", evaluation.options.sequence_dir.string());
+  row("estimate", evaluation.options.run_dir.string());
+  row("alignment", alignment);
+  row("frames scored", fmt::format("{} of {} ground-truth frames", kpec.frames.size(), num_gt));
+  row("frames missing", kpec.missing_frames.empty()
+                            ? std::string("0")
+                            : fmt::format("{}: {}", kpec.missing_frames.size(),
+                                          FrameList(kpec.missing_frames, kMaxListedFrames)));
+  if (kpec.num_ignored_estimates > 0) {
+    row("ignored",
+        fmt::format("{} estimates of frames without ground truth", kpec.num_ignored_estimates));
+  }
+  row("E_T", fmt::format("{:<12.6f}mean relative translation error (eq. 17)", kpec.e_t));
+  row("E_R", fmt::format("{:<12}mean rotation error (eq. 18)",
+                         fmt::format("{:.4f} deg", kpec.e_r * kRadToDeg)));
+  row("E_P", fmt::format("{:<12.6f}KPEC score: mean of E_R [rad] + E_T (eq. 19)", kpec.e_p));
+  if (evaluation.chamfer) {
+    const ChamferResult& c = *evaluation.chamfer;
+    row("chamfer", fmt::format("{:<12}{:.5f} of the true model's bounding-box diagonal (eq. 20)",
+                               fmt::format("{:.4f} cm", 100.0 * c.chamfer), c.relative));
+  }
+  return out;
+}
+
+std::string FormatEvaluationJson(const RunEvaluation& evaluation) {
+  const KpecResult& kpec = evaluation.kpec;
+  std::string json = fmt::format(
+      "{{\"align\": \"{}\", \"E_T\": {}, \"E_R_deg\": {}, \"E_P\": {}, \"frames\": {}, "
+      "\"missing\": {}, \"missing_frames\": [{}], \"ignored_estimates\": {}",
+      AlignmentName(kpec.alignment), kpec.e_t, kpec.e_r * kRadToDeg, kpec.e_p, kpec.frames.size(),
+      kpec.missing_frames.size(), FrameList(kpec.missing_frames, kpec.missing_frames.size()),
+      kpec.num_ignored_estimates);
+  if (kpec.alignment == Alignment::kFirstFrame) {
+    json += fmt::format(", \"reference_frame\": {}", kpec.reference_frame);
+  }
+  if (evaluation.chamfer) {
+    const ChamferResult& c = *evaluation.chamfer;
+    json +=
+        fmt::format(", \"chamfer_cm\": {}, \"chamfer_rel\": {}, \"chamfer_spacing_mm\": {}",
+                    100.0 * c.chamfer, c.relative, 1000.0 * c.reference_samples.effective_spacing);
+  }
+  return json + "}\n";
+}
+
+std::vector<std::string> EvaluationWarnings(const RunEvaluation& evaluation) {
+  std::vector<std::string> warnings;
+  if (!evaluation.chamfer) return warnings;
+  const ChamferResult& c = *evaluation.chamfer;
+  const auto& options = evaluation.options;
+  const std::pair<const SurfaceSamples*, std::string> meshes[] = {
+      {&c.reference_samples, options.gt_mesh ? options.gt_mesh->string() : ""},
+      {&c.estimate_samples, options.est_mesh ? options.est_mesh->string() : ""}};
+  for (const auto& [samples, name] : meshes) {
+    if (!samples->capped) continue;
+    warnings.push_back(fmt::format(
+        "{}: {:.1f} m^2 of surface needs more than the cap of {} samples at {} mm spacing; "
+        "sampled at {:.2f} mm instead, so the chamfer distance is coarser than asked",
+        name, samples->area, options.chamfer.sampling.max_samples,
+        1000.0 * options.chamfer.sampling.spacing, 1000.0 * samples->effective_spacing));
+  }
+  return warnings;
+}
+
+}  // namespace ncslam::eval

@@ -1,0 +1,35 @@
+// Scores a run's output directory against a sequence's ground truth, reading only the files of
+// DESIGN.md section 4: SEQ/ob_in_cam/, RUN/ob_in_cam/, SEQ/model/symmetries.txt (trf only, when
+// present) and, for the chamfer distance, the two given mesh files. What `ncslam eval` runs.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+
+#include "eval/chamfer.h"
+#include "eval/kpec.h"
+
+namespace ncslam::eval {
+
+struct RunEvaluationOptions {
+  std::filesystem::path sequence_dir;  // ground truth: ob_in_cam/ (+ model/symmetries.txt)
+  std::filesystem::path run_dir;       // estimates: ob_in_cam/
+  Alignment alignment = Alignment::kFirstFrame;
+  // Chamfer distance when both are set: the true mesh (object frame) and the estimated mesh
+  // (the estimate's frame; moved into the object frame with the pose alignment).
+  std::optional<std::filesystem::path> gt_mesh;
+  std::optional<std::filesystem::path> est_mesh;
+  ChamferOptions chamfer;
+};
+
+struct RunEvaluation {
+  RunEvaluationOptions options;
+  KpecResult kpec;
+  std::optional<ChamferResult> chamfer;
+};
+
+// Throws std::runtime_error naming the directory or file when an input is missing or
+// malformed, when only one of the meshes is given, or when no frame can be scored.
+RunEvaluation EvaluateRun(const RunEvaluationOptions& options);
+
+}  // namespace ncslam::eval

@@ -1,0 +1,8 @@
+# End-to-end tests of the `ncslam` program: they run the built binary on files they write.
+ncslam_add_test_suite(ncslam_apps_tests
+  SOURCES
+    eval_command_test.cc
+  LIBS ncslam_eval
+)
+target_compile_definitions(ncslam_apps_tests PRIVATE NCSLAM_BINARY="$<TARGET_FILE:ncslam>")
+add_dependencies(ncslam_apps_tests ncslam)

@@ -1,0 +1,92 @@
+#include "eval/evaluation_report.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tests/eval/eval_test_util.h"
+
+namespace ncslam::eval {
+namespace {
+
+using test::Contains;
+
+RunEvaluation Example() {
+  RunEvaluation evaluation;
+  evaluation.options.sequence_dir = "/data/seq";
+  evaluation.options.run_dir = "/runs/a";
+  KpecResult& kpec = evaluation.kpec;
+  kpec.alignment = Alignment::kFirstFrame;
+  kpec.reference_frame = 0;
+  kpec.frames.resize(9);
+  kpec.missing_frames = {4, 8};
+  kpec.num_ignored_estimates = 1;
+  kpec.e_t = 0.0125;
+  kpec.e_r = 2.0 * M_PI / 180.0;
+  kpec.e_p = kpec.e_t + kpec.e_r;
+  return evaluation;
+}
+
+TEST(EvaluationReportTest, TableIsLabelled) {
+  RunEvaluation evaluation = Example();
+  std::string table = FormatEvaluationTable(evaluation);
+  EXPECT_TRUE(Contains(table, "alignment       first-frame"));
+  EXPECT_TRUE(Contains(table, "frames scored   9 of 11 ground-truth frames"));
+  EXPECT_TRUE(Contains(table, "frames missing  2: 4, 8"));
+  EXPECT_TRUE(Contains(table, "ignored         1 estimates"));
+  EXPECT_TRUE(Contains(table, "E_T             0.012500"));
+  EXPECT_TRUE(Contains(table, "E_R             2.0000 deg"));
+  EXPECT_TRUE(Contains(table, "E_P             0.047407"));
+  EXPECT_FALSE(Contains(table, "chamfer"));
+
+  evaluation.chamfer = ChamferResult();
+  evaluation.chamfer->chamfer = 0.00603;
+  evaluation.chamfer->relative = 0.0012;
+  evaluation.kpec.alignment = Alignment::kTrf;
+  table = FormatEvaluationTable(evaluation);
+  EXPECT_TRUE(Contains(table, "alignment       trf"));
+  EXPECT_TRUE(Contains(table, "chamfer         0.6030 cm   0.00120 of the true model"));
+}
+
+TEST(EvaluationReportTest, LongMissingListsAreShortened) {
+  RunEvaluation evaluation = Example();
+  evaluation.kpec.missing_frames.clear();
+  for (int k = 100; k < 130; ++k) evaluation.kpec.missing_frames.push_back(k);
+  EXPECT_TRUE(Contains(FormatEvaluationTable(evaluation), "119, ... (10 more)"));
+  EXPECT_TRUE(Contains(FormatEvaluationJson(evaluation), "128, 129]"));
+}
+
+TEST(EvaluationReportTest, JsonHasTheDocumentedKeys) {
+  RunEvaluation evaluation = Example();
+  std::string json = FormatEvaluationJson(evaluation);
+  EXPECT_EQ(json,
+            "{\"align\": \"first-frame\", \"E_T\": 0.0125, \"E_R_deg\": 2, \"E_P\": "
+            "0.047406585039886595, \"frames\": 9, \"missing\": 2, \"missing_frames\": [4, 8], "
+            "\"ignored_estimates\": 1, \"reference_frame\": 0}\n");
+  evaluation.chamfer = ChamferResult();
+  evaluation.chamfer->chamfer = 0.00603;
+  evaluation.chamfer->relative = 0.0012;
+  evaluation.chamfer->reference_samples.effective_spacing = 0.005;
+  json = FormatEvaluationJson(evaluation);
+  EXPECT_TRUE(Contains(json, "\"chamfer_cm\": 0.603, \"chamfer_rel\": 0.0012"));
+  EXPECT_TRUE(Contains(json, "\"chamfer_spacing_mm\": 5}"));
+}
+
+TEST(EvaluationReportTest, WarnsWhenTheSampleCapWasReached) {
+  RunEvaluation evaluation = Example();
+  EXPECT_TRUE(EvaluationWarnings(evaluation).empty());
+  evaluation.options.gt_mesh = "hubble.glb";
+  evaluation.options.est_mesh = "model.ply";
+  evaluation.chamfer = ChamferResult();
+  EXPECT_TRUE(EvaluationWarnings(evaluation).empty());
+  evaluation.chamfer->reference_samples.capped = true;
+  evaluation.chamfer->reference_samples.area = 4000.0;
+  evaluation.chamfer->reference_samples.effective_spacing = 0.0365;
+  const std::vector<std::string> warnings = EvaluationWarnings(evaluation);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_TRUE(Contains(warnings[0], "hubble.glb"));
+  EXPECT_TRUE(Contains(warnings[0], "sampled at 36.50 mm"));
+}
+
+}  // namespace
+}  // namespace ncslam::eval
