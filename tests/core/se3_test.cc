@@ -106,7 +106,7 @@ Eigen::Matrix<double, Eigen::Dynamic, N> NumericJacobian(F f, double h = 1e-6) {
 }
 
 TEST(SO3, RightAndLeftJacobiansMatchNumeric) {
-  for (const Eigen::Vector3d phi :
+  for (const Eigen::Vector3d& phi :
        {Eigen::Vector3d(0.3, -0.5, 0.9), Eigen::Vector3d(1e-8, 0.0, 2e-8),
         Eigen::Vector3d(2.5, 0.4, -0.3)}) {
     // Log(Exp(phi)^-1 Exp(phi + d)) ~= Jr d ; Log(Exp(phi + d) Exp(phi)^-1) ~= Jl d
