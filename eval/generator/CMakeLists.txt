@@ -1,0 +1,21 @@
+# ncslam_generator: the synthetic sequence generator (procedural spacecraft, materials,
+# Embree renderer, depth sensor models, trajectories, sequence writing). Embree stays private:
+# users see Eigen, core and eval types alone.
+find_package(embree 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+set(NCSLAM_GENERATOR_SOURCES
+  depth_sensor.cc
+  embree_scene.cc
+  local_contrast.cc
+  renderer.cc
+  shading.cc
+  star_field.cc
+)
+
+add_library(ncslam_generator ${NCSLAM_GENERATOR_SOURCES})
+target_include_directories(ncslam_generator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../..)
+target_link_libraries(ncslam_generator
+  PUBLIC ncslam_eval ncslam_core
+  PRIVATE embree Threads::Threads
+)
