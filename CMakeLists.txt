@@ -27,6 +27,7 @@ find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(assimp REQUIRED)
 find_package(nanoflann REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
@@ -34,6 +35,7 @@ add_subdirectory(core)
 add_subdirectory(factors)
 add_subdirectory(backends)
 add_subdirectory(eval)
+add_subdirectory(eval/generator)
 add_subdirectory(apps)
 
 if(NCSLAM_BUILD_TESTS)

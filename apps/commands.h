@@ -11,5 +11,6 @@ namespace ncslam::apps {
 
 void AddDemoCommand(CLI::App& app);
 void AddEvalCommand(CLI::App& app);
+void AddGenerateCommand(CLI::App& app);
 
 }  // namespace ncslam::apps

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   ncslam::apps::AddDemoCommand(app);
   ncslam::apps::AddEvalCommand(app);
+  ncslam::apps::AddGenerateCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

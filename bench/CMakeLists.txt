@@ -2,3 +2,7 @@
 add_executable(ncslam_bench_backend backend_bench.cc)
 target_include_directories(ncslam_bench_backend PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ncslam_bench_backend PRIVATE ncslam_backends benchmark::benchmark)
+
+add_executable(ncslam_bench_render render_bench.cc)
+target_include_directories(ncslam_bench_render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(ncslam_bench_render PRIVATE ncslam_generator benchmark::benchmark)

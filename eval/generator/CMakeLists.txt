@@ -7,15 +7,23 @@ find_package(Threads REQUIRED)
 set(NCSLAM_GENERATOR_SOURCES
   depth_sensor.cc
   embree_scene.cc
+  generate_sequence.cc
   local_contrast.cc
+  material.cc
+  mesh_builder.cc
+  mesh_model_loader.cc
+  presets.cc
+  procedural_spacecraft.cc
   renderer.cc
   shading.cc
+  spacecraft_model.cc
   star_field.cc
+  trajectory.cc
 )
 
 add_library(ncslam_generator ${NCSLAM_GENERATOR_SOURCES})
 target_include_directories(ncslam_generator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 target_link_libraries(ncslam_generator
   PUBLIC ncslam_eval ncslam_core
-  PRIVATE embree Threads::Threads
+  PRIVATE embree Threads::Threads opencv_core opencv_imgproc opencv_imgcodecs
 )

@@ -2,8 +2,11 @@ ncslam_add_test_suite(ncslam_generator_tests
   SOURCES
     depth_sensor_test.cc
     embree_scene_test.cc
+    generate_sequence_test.cc
     local_contrast_test.cc
+    procedural_spacecraft_test.cc
     renderer_test.cc
     shading_test.cc
-  LIBS ncslam_generator
+    trajectory_test.cc
+  LIBS ncslam_generator opencv_core opencv_imgcodecs
 )

@@ -1,0 +1,135 @@
+#include "eval/generator/procedural_spacecraft.h"
+
+#include <gtest/gtest.h>
+
+#include "eval/chamfer.h"
+#include "eval/generator/mesh_builder.h"
+
+namespace ncslam::gen {
+namespace {
+
+// Chamfer distance between the model and itself moved by S, relative to the sampling spacing:
+// about 0.5 or less when S is a symmetry (two samplings of the same surface), large otherwise.
+double SymmetryDefect(const SpacecraftModel& model, const SE3& S, double spacing) {
+  eval::ChamferOptions options;
+  options.sampling.spacing = spacing;
+  options.sampling.max_samples = 200000;
+  const eval::Mesh moved = eval::TransformMesh(S, model.mesh);
+  return eval::ComputeChamfer(moved, model.mesh, options).chamfer / spacing;
+}
+
+double Spacing(const SpacecraftModel& model) {
+  return std::max(0.002, eval::BoundingBoxDiagonal(model.mesh) / 150.0);
+}
+
+Eigen::Vector3d SurfaceCentroid(const eval::Mesh& mesh) {
+  Eigen::Vector3d weighted = Eigen::Vector3d::Zero();
+  double area = 0.0;
+  for (int t = 0; t < mesh.NumTriangles(); ++t) {
+    const Eigen::Vector3d a = mesh.vertices.row(mesh.triangles(t, 0));
+    const Eigen::Vector3d b = mesh.vertices.row(mesh.triangles(t, 1));
+    const Eigen::Vector3d c = mesh.vertices.row(mesh.triangles(t, 2));
+    const double A = 0.5 * (b - a).cross(c - a).norm();
+    weighted += A * (a + b + c) / 3.0;
+    area += A;
+  }
+  return weighted / area;
+}
+
+class ProceduralModelTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ProceduralModelTest, ValidCentredAndItsSymmetriesHold) {
+  const SpacecraftModel model = MakeProceduralModel(GetParam());
+  EXPECT_NO_THROW(model.Validate());
+  EXPECT_EQ(model.name, GetParam());
+  EXPECT_GE(model.mesh.NumTriangles(), 12);  // a bare box bus has 12
+  // TRF origin: the surface centroid.
+  EXPECT_LT(SurfaceCentroid(model.mesh).norm(), 1e-9 * eval::BoundingBoxDiagonal(model.mesh));
+  ASSERT_FALSE(model.symmetries.empty());
+  EXPECT_TRUE(model.symmetries.front().Matrix().isIdentity(1e-12));
+  const double spacing = Spacing(model);
+  // Every listed symmetry maps the surface onto itself (axial ones checked every 45 degrees).
+  const size_t step = model.symmetries.size() > 24 ? model.symmetries.size() / 8 : 1;
+  for (size_t k = 1; k < model.symmetries.size(); k += step) {
+    EXPECT_LT(SymmetryDefect(model, model.symmetries[k], spacing), 0.7) << "symmetry " << k;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Library, ProceduralModelTest,
+                         ::testing::Values("cubesat_1u", "cubesat_3u", "cubesat_6u",
+                                           "cubesat_3u_panels", "hubble", "gaofen",
+                                           "random_nosym_3", "random_twofold_4", "random_axial_5"));
+
+// A rotation that is not a symmetry must show: the half turn about X for the one-wing Gaofen and
+// the door-open Hubble, a quarter turn about Y for the long CubeSat.
+TEST(ProceduralSpacecraft, NonSymmetriesAreDetected) {
+  const SE3 half_x = RotationAbout(Eigen::Vector3d::UnitX(), M_PI);
+  const SpacecraftModel gaofen = MakeGaofenLike();
+  EXPECT_GT(SymmetryDefect(gaofen, half_x, Spacing(gaofen)), 5.0);
+  const SpacecraftModel hubble = MakeHubbleLike();
+  EXPECT_GT(SymmetryDefect(hubble, RotationAbout(Eigen::Vector3d::UnitZ(), M_PI), Spacing(hubble)),
+            5.0);
+  const SpacecraftModel cubesat = MakeCubeSat({3, false});
+  EXPECT_GT(
+      SymmetryDefect(cubesat, RotationAbout(Eigen::Vector3d::UnitY(), M_PI / 2), Spacing(cubesat)),
+      5.0);
+}
+
+TEST(ProceduralSpacecraft, TrfAxesFollowTheConvention) {
+  // Gaofen: the wing extends along +Y, the camera looks along +X.
+  const SpacecraftModel gaofen = MakeGaofenLike();
+  EXPECT_GT(gaofen.mesh.vertices.col(1).maxCoeff(), 2.0 * -gaofen.mesh.vertices.col(1).minCoeff());
+  EXPECT_GT(gaofen.mesh.vertices.col(0).maxCoeff(), -gaofen.mesh.vertices.col(0).minCoeff());
+  // Hubble: wings along +-Y are the longest extent.
+  const SpacecraftModel hubble = MakeHubbleLike();
+  const Eigen::Vector3d extent =
+      hubble.mesh.vertices.colwise().maxCoeff() - hubble.mesh.vertices.colwise().minCoeff();
+  EXPECT_GT(extent.y(), extent.x());
+  EXPECT_GT(extent.y(), extent.z());
+  // CubeSats: the 3U body is 34 cm along X.
+  const SpacecraftModel cubesat = MakeCubeSat({3, false});
+  EXPECT_NEAR(cubesat.mesh.vertices.col(0).maxCoeff() - cubesat.mesh.vertices.col(0).minCoeff(),
+              0.3405 + 0.013, 1e-3);
+}
+
+TEST(ProceduralSpacecraft, RandomModelsAreDeterministicAndVaried) {
+  const SpacecraftModel a = MakeRandomSpacecraft(ShapeCategory::kNoSymmetry, 11);
+  const SpacecraftModel b = MakeRandomSpacecraft(ShapeCategory::kNoSymmetry, 11);
+  const SpacecraftModel c = MakeRandomSpacecraft(ShapeCategory::kNoSymmetry, 12);
+  EXPECT_EQ(a.mesh.vertices, b.mesh.vertices);
+  EXPECT_FALSE(a.mesh.vertices.rows() == c.mesh.vertices.rows() &&
+               a.mesh.vertices == c.mesh.vertices);
+  EXPECT_EQ(MakeRandomSpacecraft(ShapeCategory::kTwoFold, 1).symmetries.size(), 4u);
+  EXPECT_EQ(MakeRandomSpacecraft(ShapeCategory::kAxial, 1).symmetries.size(), 360u);
+}
+
+TEST(ProceduralSpacecraft, UnknownNamesAreClearErrors) {
+  try {
+    MakeProceduralModel("voyager");
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("voyager"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("cubesat_3u"), std::string::npos);
+  }
+  EXPECT_THROW(MakeProceduralModel("random_axial_x1"), std::invalid_argument);
+  EXPECT_THROW(MakeCubeSat({2, false}), std::invalid_argument);
+}
+
+TEST(MeshBuilder, SymmetrySetsAreGroupsOfRotations) {
+  for (const auto& set : {TwoFoldSymmetries(), SquarePrismSymmetries(), CubeSymmetries()}) {
+    for (const SE3& a : set) {
+      EXPECT_NEAR(a.RotationMatrix().determinant(), 1.0, 1e-12);
+      for (const SE3& b : set) {
+        // Closed under composition.
+        bool found = false;
+        for (const SE3& c : set) found |= (a * b).Matrix().isApprox(c.Matrix(), 1e-9);
+        EXPECT_TRUE(found);
+      }
+    }
+  }
+  EXPECT_EQ(CubeSymmetries().size(), 24u);
+  EXPECT_EQ(SquarePrismSymmetries().size(), 8u);
+}
+
+}  // namespace
+}  // namespace ncslam::gen
