@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 
+#include "tests/apps/run_ncslam.h"
 #include "tests/eval/eval_test_util.h"
 
 namespace ncslam {
@@ -22,30 +23,6 @@ using test::TempDir;
 using test::WriteFile;
 
 constexpr double kDeg = M_PI / 180.0;
-
-struct Result {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-  std::string stdout_only;
-};
-
-Result RunNcslam(const std::string& args) {
-  Result result;
-  for (const bool merge : {true, false}) {
-    const std::string command =
-        std::string(NCSLAM_BINARY) + " " + args + (merge ? " 2>&1" : " 2>/dev/null");
-    FILE* pipe = popen(command.c_str(), "r");
-    if (pipe == nullptr) return result;
-    std::string output;
-    std::array<char, 4096> buffer;
-    size_t n = 0;
-    while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) output.append(buffer.data(), n);
-    const int status = pclose(pipe);
-    (merge ? result.output : result.stdout_only) = output;
-    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  }
-  return result;
-}
 
 std::string PoseText(const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
   std::ostringstream out;
@@ -112,7 +89,7 @@ class EvalCommandTest : public ::testing::Test {
 };
 
 TEST_F(EvalCommandTest, PrintsALabelledTable) {
-  const Result result = RunNcslam("eval " + Dirs());
+  const CommandResult result = RunNcslam("eval " + Dirs());
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_TRUE(Contains(result.output, "alignment       first-frame"));
   EXPECT_TRUE(Contains(result.output, "frames scored   3 of 4 ground-truth frames"));
@@ -126,7 +103,7 @@ TEST_F(EvalCommandTest, PrintsALabelledTable) {
 
 TEST_F(EvalCommandTest, JsonIsOneObjectWithTheScores) {
   for (const char* align : {"trf", "first-frame"}) {
-    const Result result = RunNcslam("eval " + Dirs() + " --json --align " + align);
+    const CommandResult result = RunNcslam("eval " + Dirs() + " --json --align " + align);
     ASSERT_EQ(result.exit_code, 0) << result.output;
     const std::string& json = result.stdout_only;
     ASSERT_FALSE(json.empty());
@@ -148,11 +125,11 @@ TEST_F(EvalCommandTest, FirstFrameAlignmentRemovesTheTrackerFrame) {
   // The estimate in a tracker frame rotated 90 degrees and shifted from the target's frame.
   WriteEstimate({Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).matrix(),
                  Eigen::Vector3d(0.3, -0.2, 0.1)});
-  const Result aligned = RunNcslam("eval " + Dirs() + " --json --align first-frame");
+  const CommandResult aligned = RunNcslam("eval " + Dirs() + " --json --align first-frame");
   ASSERT_EQ(aligned.exit_code, 0) << aligned.output;
   EXPECT_NEAR(JsonNumber(aligned.stdout_only, "E_T"), e_t_, 1e-12);
   EXPECT_NEAR(JsonNumber(aligned.stdout_only, "E_R_deg"), e_r_deg_, 1e-9);
-  const Result direct = RunNcslam("eval " + Dirs() + " --json --align trf");
+  const CommandResult direct = RunNcslam("eval " + Dirs() + " --json --align trf");
   ASSERT_EQ(direct.exit_code, 0) << direct.output;
   EXPECT_GT(JsonNumber(direct.stdout_only, "E_R_deg"), 80.0);
 }
@@ -166,19 +143,19 @@ TEST_F(EvalCommandTest, ChamferWithMeshes) {
   WriteFile(run() / "model.obj", cube);
   const std::string meshes = " --gt-mesh " + (seq() / "model" / "cube.obj").string() +
                              " --est-mesh " + (run() / "model.obj").string();
-  const Result json = RunNcslam("eval " + Dirs() + meshes + " --json --spacing-mm 20");
+  const CommandResult json = RunNcslam("eval " + Dirs() + meshes + " --json --spacing-mm 20");
   ASSERT_EQ(json.exit_code, 0) << json.output;
   EXPECT_EQ(JsonNumber(json.stdout_only, "chamfer_cm"), 0.0);
   EXPECT_EQ(JsonNumber(json.stdout_only, "chamfer_rel"), 0.0);
   EXPECT_EQ(JsonNumber(json.stdout_only, "chamfer_spacing_mm"), 20.0);
-  const Result table = RunNcslam("eval " + Dirs() + meshes + " --spacing-mm 20");
+  const CommandResult table = RunNcslam("eval " + Dirs() + meshes + " --spacing-mm 20");
   EXPECT_TRUE(Contains(table.output, "chamfer         0.0000 cm"));
 
-  const Result capped = RunNcslam("eval " + Dirs() + meshes + " --max-samples 1000");
+  const CommandResult capped = RunNcslam("eval " + Dirs() + meshes + " --max-samples 1000");
   ASSERT_EQ(capped.exit_code, 0) << capped.output;
   EXPECT_TRUE(Contains(capped.output, "warning: " + (seq() / "model" / "cube.obj").string()));
 
-  const Result one_mesh =
+  const CommandResult one_mesh =
       RunNcslam("eval " + Dirs() + " --gt-mesh " + (run() / "model.obj").string());
   EXPECT_NE(one_mesh.exit_code, 0);
   EXPECT_TRUE(Contains(one_mesh.output, "--est-mesh")) << one_mesh.output;
@@ -187,7 +164,7 @@ TEST_F(EvalCommandTest, ChamferWithMeshes) {
 TEST_F(EvalCommandTest, MalformedPoseFileIsAnErrorNamingIt) {
   const std::filesystem::path bad = run() / "ob_in_cam" / "000001.txt";
   WriteFile(bad, "1 0 0 0\n0 1 0 nan\n0 0 1 5\n0 0 0 1\n");
-  const Result result = RunNcslam("eval " + Dirs());
+  const CommandResult result = RunNcslam("eval " + Dirs());
   EXPECT_EQ(result.exit_code, 1);
   EXPECT_TRUE(Contains(result.output, "ncslam: error: " + bad.string()));
   EXPECT_TRUE(Contains(result.output, "non-finite"));
@@ -199,7 +176,7 @@ TEST_F(EvalCommandTest, MalformedPoseFileIsAnErrorNamingIt) {
 
 TEST_F(EvalCommandTest, MissingDirectoriesAndBadOptionsAreErrors) {
   const std::string absent = (dir_.path() / "absent").string();
-  Result result = RunNcslam("eval --gt " + absent + " --est " + run().string());
+  CommandResult result = RunNcslam("eval --gt " + absent + " --est " + run().string());
   EXPECT_NE(result.exit_code, 0);
   EXPECT_TRUE(Contains(result.output, absent));
 
@@ -219,7 +196,7 @@ TEST_F(EvalCommandTest, MissingDirectoriesAndBadOptionsAreErrors) {
 }
 
 TEST(EvalCommandHelpTest, HelpExplainsTheOptions) {
-  const Result result = RunNcslam("eval --help");
+  const CommandResult result = RunNcslam("eval --help");
   EXPECT_EQ(result.exit_code, 0);
   for (const char* text : {"--gt", "--est", "--align", "first-frame", "trf", "--gt-mesh",
                            "--est-mesh", "--json", "docs/METRICS.md"}) {

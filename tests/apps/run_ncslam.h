@@ -1,0 +1,38 @@
+// Runs the built `ncslam` binary (NCSLAM_BINARY, set by tests/apps/CMakeLists.txt) as a user
+// would, for the end-to-end tests of the subcommands.
+#pragma once
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <string>
+
+namespace ncslam {
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+  std::string stdout_only;
+};
+
+// Runs `ncslam ARGS` twice: once with stderr merged into `output`, once for stdout alone.
+inline CommandResult RunNcslam(const std::string& args) {
+  CommandResult result;
+  for (const bool merge : {true, false}) {
+    const std::string command =
+        std::string(NCSLAM_BINARY) + " " + args + (merge ? " 2>&1" : " 2>/dev/null");
+    FILE* pipe = popen(command.c_str(), "r");
+    if (pipe == nullptr) return result;
+    std::string output;
+    std::array<char, 4096> buffer;
+    size_t n = 0;
+    while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) output.append(buffer.data(), n);
+    const int status = pclose(pipe);
+    (merge ? result.output : result.stdout_only) = output;
+    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  return result;
+}
+
+}  // namespace ncslam
