@@ -1,0 +1,24 @@
+# ncslam_frontends: everything that turns sensor data into variables and factors (DESIGN.md
+# section 2): sequence reading and depth preprocessing (paper III-A). Frontends may
+# use OpenCV (cv::Mat in the frame structs); core and factors must not.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d)
+
+# Add a source with one line.
+set(NCSLAM_FRONTEND_SOURCES
+  depth_denoise.cc
+  depth_outliers.cc
+  flying_pixels.cc
+  heap_tuning.cc
+  normal_map.cc
+  preprocess.cc
+  rgbd_frame.cc
+  sequence_reader.cc
+)
+
+add_library(ncslam_frontends ${NCSLAM_FRONTEND_SOURCES})
+target_include_directories(ncslam_frontends PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(ncslam_frontends
+  PUBLIC ncslam_backends ncslam_eval
+         opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_calib3d
+  PRIVATE fmt::fmt
+)

@@ -1,0 +1,186 @@
+#include "frontends/sequence_reader.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <map>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+#include "eval/camera_io.h"
+#include "eval/dataset_layout.h"
+
+namespace ncslam {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string DescribeType(const cv::Mat& image) {
+  const char* depth = "unknown-depth";
+  switch (image.depth()) {
+    case CV_8U:
+      depth = "8-bit";
+      break;
+    case CV_8S:
+      depth = "8-bit signed";
+      break;
+    case CV_16U:
+      depth = "16-bit";
+      break;
+    case CV_16S:
+      depth = "16-bit signed";
+      break;
+    case CV_32S:
+      depth = "32-bit integer";
+      break;
+    case CV_32F:
+      depth = "32-bit float";
+      break;
+    case CV_64F:
+      depth = "64-bit float";
+      break;
+  }
+  return fmt::format("{} {}-channel", depth, image.channels());
+}
+
+// Reads an image as stored (no conversion). Throws naming the file when it is missing or does
+// not decode.
+cv::Mat ReadImage(const fs::path& path, const char* what) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) {
+    throw std::runtime_error(fmt::format("{}: {} image not found", path.string(), what));
+  }
+  cv::Mat image;
+  try {
+    image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error(
+        fmt::format("{}: cannot decode the {} image ({})", path.string(), what, e.what()));
+  }
+  if (image.empty()) {
+    throw std::runtime_error(fmt::format("{}: cannot decode the {} image (corrupt or not an image)",
+                                         path.string(), what));
+  }
+  return image;
+}
+
+void CheckSize(const fs::path& path, const cv::Mat& image, const cv::Mat& rgb, const char* what) {
+  if (image.size() != rgb.size()) {
+    throw std::runtime_error(fmt::format("{}: {} image is {}x{}, but the colour image is {}x{}",
+                                         path.string(), what, image.cols, image.rows, rgb.cols,
+                                         rgb.rows));
+  }
+}
+
+// The frame index of a file name NNNNNN.png (digits only), or -1.
+int ParseFrameIndex(const fs::path& file) {
+  if (file.extension() != ".png") return -1;
+  const std::string stem = file.stem().string();
+  if (stem.empty() || stem.size() > 9) return -1;
+  if (!std::all_of(stem.begin(), stem.end(), [](char c) { return std::isdigit(c) != 0; })) {
+    return -1;
+  }
+  return std::stoi(stem);
+}
+
+}  // namespace
+
+SequenceReader::SequenceReader(const fs::path& directory, const SequenceReaderConfig& config)
+    : directory_(directory), config_(config) {
+  std::error_code ec;
+  if (!fs::is_directory(directory_, ec)) {
+    throw std::runtime_error(fmt::format("{}: sequence directory not found", directory_.string()));
+  }
+  const fs::path rgb_dir = directory_ / eval::kRgbDir;
+  if (!fs::is_directory(rgb_dir, ec)) {
+    throw std::runtime_error(
+        fmt::format("{}: colour image directory not found (a sequence needs rgb/, depth/, "
+                    "cam_K.txt and meta.yaml, see docs/DATASET.md)",
+                    rgb_dir.string()));
+  }
+  K_ = eval::ReadCameraIntrinsics(directory_ / eval::kCameraFile);
+  meta_ = eval::ReadSequenceMeta(directory_ / eval::kMetaFile);
+  has_masks_ = config_.use_masks && fs::is_directory(directory_ / eval::kMaskDir, ec);
+
+  std::map<int, std::string> by_index;
+  for (const fs::directory_entry& entry : fs::directory_iterator(rgb_dir)) {
+    const int index = ParseFrameIndex(entry.path().filename());
+    if (index < 0) continue;
+    const std::string name = entry.path().filename().string();
+    const auto [it, inserted] = by_index.emplace(index, name);
+    if (!inserted) {
+      throw std::runtime_error(fmt::format("{}: {} and {} are both frame {}", rgb_dir.string(),
+                                           std::min(it->second, name), std::max(it->second, name),
+                                           index));
+    }
+  }
+  if (by_index.empty()) {
+    throw std::runtime_error(fmt::format(
+        "{}: no frames (expected files named by frame index, 000000.png, ...)", rgb_dir.string()));
+  }
+  for (const auto& [index, name] : by_index) frames_.push_back({index, name});
+}
+
+int SequenceReader::FrameIndex(int k) const {
+  if (k < 0 || k >= NumFrames()) {
+    throw std::out_of_range(
+        fmt::format("{}: frame {} out of range [0, {})", directory_.string(), k, NumFrames()));
+  }
+  return frames_[k].index;
+}
+
+RgbdFrame SequenceReader::Read(int k) const {
+  RgbdFrame frame;
+  frame.index = FrameIndex(k);
+  frame.K = K_;
+  const std::string& name = frames_[k].file_name;
+
+  const fs::path rgb_path = directory_ / eval::kRgbDir / name;
+  const cv::Mat rgb = ReadImage(rgb_path, "colour");
+  if (rgb.depth() != CV_8U || (rgb.channels() != 1 && rgb.channels() != 3 && rgb.channels() != 4)) {
+    throw std::runtime_error(
+        fmt::format("{}: colour image must be 8-bit grey, RGB or RGBA, found {}", rgb_path.string(),
+                    DescribeType(rgb)));
+  }
+  if (rgb.channels() == 1) {
+    cv::cvtColor(rgb, frame.rgb, cv::COLOR_GRAY2BGR);
+  } else if (rgb.channels() == 4) {
+    cv::cvtColor(rgb, frame.rgb, cv::COLOR_BGRA2BGR);
+  } else {
+    frame.rgb = rgb;
+  }
+
+  const fs::path depth_path = directory_ / eval::kDepthDir / name;
+  const cv::Mat depth = ReadImage(depth_path, "depth");
+  if (depth.type() != CV_16UC1) {
+    throw std::runtime_error(
+        fmt::format("{}: depth image must be 16-bit single-channel (metres = value * depth_scale), "
+                    "found {}",
+                    depth_path.string(), DescribeType(depth)));
+  }
+  CheckSize(depth_path, depth, frame.rgb, "depth");
+  depth.convertTo(frame.depth, CV_32FC1, meta_.depth_scale);  // 0 stays 0: no measurement
+
+  if (has_masks_) {
+    const fs::path mask_path = directory_ / eval::kMaskDir / name;
+    const cv::Mat mask = ReadImage(mask_path, "mask");
+    if (mask.depth() != CV_8U) {
+      throw std::runtime_error(fmt::format("{}: mask image must be 8-bit, found {}",
+                                           mask_path.string(), DescribeType(mask)));
+    }
+    CheckSize(mask_path, mask, frame.rgb, "mask");
+    cv::Mat single = mask;
+    if (mask.channels() > 1) {  // any non-zero channel marks the target
+      std::vector<cv::Mat> channels;
+      cv::split(mask, channels);
+      single = channels[0].clone();
+      for (size_t c = 1; c < channels.size() && c < 3; ++c) cv::max(single, channels[c], single);
+    }
+    frame.mask = single > 0;  // 255 where non-zero
+  }
+  return frame;
+}
+
+}  // namespace ncslam

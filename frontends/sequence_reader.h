@@ -1,0 +1,63 @@
+// Reads a sequence directory (docs/DATASET.md): cam_K.txt and meta.yaml when opened, then one
+// RgbdFrame per rgb/NNNNNN.png on request, with depth/NNNNNN.png (16-bit, times depth_scale)
+// and masks/NNNNNN.png when the sequence has masks.
+//
+// Every error a user can cause throws std::runtime_error naming the file and what was wrong: a
+// missing directory or file, a PNG that does not decode, a depth PNG that is not 16-bit
+// single-channel, a colour or mask PNG that is not 8-bit, images of different sizes. A depth
+// image without any valid pixel is not an error (see rgbd_frame.h).
+#pragma once
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "eval/sequence_meta.h"
+#include "frontends/rgbd_frame.h"
+
+namespace ncslam {
+
+struct SequenceReaderConfig {
+  // Read masks/ when the sequence has it. When masks/ exists every frame must have its mask;
+  // false ignores masks/ (the target is then segmented from the depth, see preprocess.h).
+  bool use_masks = true;
+};
+
+class SequenceReader {
+ public:
+  // Reads cam_K.txt and meta.yaml and lists the frames of rgb/ (files NNNNNN.png, any number of
+  // digits, sorted by frame index; other files are ignored). Throws std::runtime_error naming
+  // the path when the directory, rgb/, cam_K.txt or meta.yaml is missing or malformed, rgb/ has
+  // no frame, or two files give the same frame index (12.png and 000012.png).
+  explicit SequenceReader(const std::filesystem::path& directory,
+                          const SequenceReaderConfig& config = {});
+
+  int NumFrames() const { return static_cast<int>(frames_.size()); }
+  // The k-th frame in index order, k in [0, NumFrames()) (normally k is also the frame index;
+  // RgbdFrame::index is the index of the file name). Throws std::out_of_range for a bad k and
+  // std::runtime_error naming the file for a missing, corrupt or wrong-type image.
+  RgbdFrame Read(int k) const;
+  // The frame index of the k-th frame, without reading it.
+  int FrameIndex(int k) const;
+
+  bool has_masks() const { return has_masks_; }
+  const Eigen::Matrix3d& K() const { return K_; }
+  const eval::SequenceMeta& meta() const { return meta_; }
+  const std::filesystem::path& directory() const { return directory_; }
+
+ private:
+  struct FrameFile {
+    int index;
+    std::string file_name;  // as found in rgb/, e.g. 000012.png
+  };
+
+  std::filesystem::path directory_;
+  SequenceReaderConfig config_;
+  Eigen::Matrix3d K_;
+  eval::SequenceMeta meta_;
+  bool has_masks_ = false;
+  std::vector<FrameFile> frames_;
+};
+
+}  // namespace ncslam
