@@ -1,17 +1,23 @@
 # ncslam_frontends: everything that turns sensor data into variables and factors (DESIGN.md
-# section 2): sequence reading and depth preprocessing (paper III-A). Frontends may
+# section 2): sequence reading, depth preprocessing (paper III-A), 2D features lifted to 3D,
+# descriptor matching, the 3D consistency filter and RANSAC for the coarse pose. Frontends may
 # use OpenCV (cv::Mat in the frame structs); core and factors must not.
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d)
 
 # Add a source with one line.
 set(NCSLAM_FRONTEND_SOURCES
+  consistency_filter.cc
   depth_denoise.cc
   depth_outliers.cc
+  descriptor_matching.cc
+  feature_extraction.cc
   flying_pixels.cc
   heap_tuning.cc
   normal_map.cc
   preprocess.cc
+  ransac.cc
   rgbd_frame.cc
+  rigid_fit.cc
   sequence_reader.cc
 )
 

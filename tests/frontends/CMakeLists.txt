@@ -1,10 +1,15 @@
 ncslam_add_test_suite(ncslam_frontend_tests
   SOURCES
+    consistency_filter_test.cc
     depth_denoise_test.cc
     depth_outliers_test.cc
+    descriptor_matching_test.cc
+    feature_extraction_test.cc
     flying_pixels_test.cc
     normal_map_test.cc
     preprocess_test.cc
+    ransac_test.cc
+    rigid_fit_test.cc
     sequence_reader_test.cc
   LIBS ncslam_frontends
 )
