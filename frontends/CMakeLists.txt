@@ -28,3 +28,9 @@ target_link_libraries(ncslam_frontends
          opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_calib3d
   PRIVATE fmt::fmt
 )
+
+# Measures the frontend on a sequence directory with ground truth: per-stage timings and, per
+# detector, the inlier ratio and the rotation error of the RANSAC pose between frames k and k+gap.
+find_package(CLI11 REQUIRED)
+add_executable(ncslam_frontend_eval tools/frontend_eval.cc)
+target_link_libraries(ncslam_frontend_eval PRIVATE ncslam_frontends CLI11::CLI11 fmt::fmt)

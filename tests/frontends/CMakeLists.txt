@@ -6,10 +6,11 @@ ncslam_add_test_suite(ncslam_frontend_tests
     descriptor_matching_test.cc
     feature_extraction_test.cc
     flying_pixels_test.cc
+    frontend_pipeline_test.cc
     normal_map_test.cc
     preprocess_test.cc
     ransac_test.cc
     rigid_fit_test.cc
     sequence_reader_test.cc
-  LIBS ncslam_frontends
+  LIBS ncslam_frontends ncslam_generator
 )
