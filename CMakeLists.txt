@@ -36,6 +36,7 @@ add_subdirectory(factors)
 add_subdirectory(backends)
 add_subdirectory(eval)
 add_subdirectory(eval/generator)
+add_subdirectory(frontends)
 add_subdirectory(apps)
 
 if(NCSLAM_BUILD_TESTS)

@@ -1,9 +1,9 @@
 add_executable(ncslam
   main.cc
-  demo_command.cc
   eval_command.cc
   generate_command.cc
   progress_bar.cc
+  track_command.cc
 )
 target_include_directories(ncslam PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(ncslam PRIVATE ncslam_eval ncslam_generator CLI11::CLI11 fmt::fmt)
+target_link_libraries(ncslam PRIVATE ncslam_eval ncslam_generator ncslam_frontends CLI11::CLI11 fmt::fmt)

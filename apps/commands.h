@@ -12,5 +12,6 @@ namespace ncslam::apps {
 void AddDemoCommand(CLI::App& app);
 void AddEvalCommand(CLI::App& app);
 void AddGenerateCommand(CLI::App& app);
+void AddTrackCommand(CLI::App& app);
 
 }  // namespace ncslam::apps

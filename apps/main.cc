@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   ncslam::apps::AddDemoCommand(app);
   ncslam::apps::AddEvalCommand(app);
   ncslam::apps::AddGenerateCommand(app);
+  ncslam::apps::AddTrackCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -13,12 +13,18 @@ set(NCSLAM_FRONTEND_SOURCES
   feature_extraction.cc
   flying_pixels.cc
   heap_tuning.cc
+  memory_pool.cc
   normal_map.cc
+  pose_graph.cc
+  pose_plot.cc
   preprocess.cc
   ransac.cc
   rgbd_frame.cc
   rigid_fit.cc
   sequence_reader.cc
+  track_sequence.cc
+  tracker.cc
+  tracker_config.cc
 )
 
 add_library(ncslam_frontends ${NCSLAM_FRONTEND_SOURCES})
@@ -26,7 +32,7 @@ target_include_directories(ncslam_frontends PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.
 target_link_libraries(ncslam_frontends
   PUBLIC ncslam_backends ncslam_eval
          opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_calib3d
-  PRIVATE fmt::fmt
+  PRIVATE fmt::fmt yaml-cpp
 )
 
 # Measures the frontend on a sequence directory with ground truth: per-stage timings and, per

@@ -7,10 +7,15 @@ ncslam_add_test_suite(ncslam_frontend_tests
     feature_extraction_test.cc
     flying_pixels_test.cc
     frontend_pipeline_test.cc
+    memory_pool_test.cc
     normal_map_test.cc
+    pose_graph_test.cc
     preprocess_test.cc
     ransac_test.cc
     rigid_fit_test.cc
     sequence_reader_test.cc
+    tracker_config_test.cc
+    tracker_test.cc
   LIBS ncslam_frontends ncslam_generator
 )
+target_compile_definitions(ncslam_frontend_tests PRIVATE NCSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

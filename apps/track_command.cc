@@ -1,0 +1,127 @@
+// `ncslam track` and `ncslam demo`: track a sequence and write a run directory; the demo
+// generates its own short sequence first and scores the run.
+#include <fmt/core.h>
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+#include "apps/commands.h"
+#include "apps/progress_bar.h"
+#include "eval/evaluation_report.h"
+#include "eval/generator/generate_sequence.h"
+#include "frontends/track_sequence.h"
+
+namespace ncslam::apps {
+namespace {
+
+struct TrackArgs {
+  std::string data;
+  std::string out;
+  std::string config;
+  int max_frames = 0;
+  bool no_temporal = false;
+  bool no_3d_filter = false;
+  bool print_config = false;
+  bool no_plot = false;
+};
+
+TrackerConfig ConfigFrom(const TrackArgs& args) {
+  TrackerConfig config = args.config.empty() ? TrackerConfig{} : LoadTrackerConfig(args.config);
+  if (args.no_temporal) config.tracking.temporal = false;
+  if (args.no_3d_filter) config.tracking.use_3d_filter = false;
+  return config;
+}
+
+void PrintSummary(const TrackSummary& s, const std::string& out) {
+  std::string states;
+  for (const auto& [name, count] : s.states) states += fmt::format(" {} {},", name, count);
+  if (!states.empty()) states.pop_back();
+  const StageTimings& m = s.median_ms;
+  std::cout << fmt::format(
+      "Tracked {} frames at {:.1f} Hz (tracking only; reading images took {:.1f} s more), {} "
+      "keyframes;{}\n  median ms per frame: preprocess {:.1f}, features {:.1f}, matching {:.1f}, "
+      "3D filter {:.1f}, RANSAC {:.1f}, graph {:.1f}, total {:.1f}\n",
+      s.frames, s.frame_rate_hz, s.reading_seconds, s.keyframes, states, m.preprocess_ms,
+      m.features_ms, m.matching_ms, m.filter_ms, m.ransac_ms, m.graph_ms, m.total_ms);
+  if (s.evaluation) std::cout << "\n" << eval::FormatEvaluationTable(*s.evaluation) << "\n";
+  std::cout << "Outputs in " << out << ": ob_in_cam/, trajectory_tum.txt, run.yaml"
+            << (s.evaluation ? ", report.txt, euler_angles.png" : ", euler_angles.png") << "\n";
+}
+
+TrackSummary RunTracking(const std::string& data, const std::string& out,
+                         const TrackerConfig& config, int max_frames, bool plot) {
+  TrackOptions options;
+  options.data = data;
+  options.out = out;
+  options.config = config;
+  if (max_frames > 0) options.max_frames = max_frames;
+  options.plot = plot;
+  ProgressBar bar("track");
+  options.progress = [&bar](int done, int total, const FrameResult&) { bar.Update(done, total); };
+  TrackSummary summary = TrackSequence(options);
+  bar.Finish();
+  return summary;
+}
+
+}  // namespace
+
+void AddTrackCommand(CLI::App& app) {
+  auto args = std::make_shared<TrackArgs>();
+  auto* cmd = app.add_subcommand(
+      "track",
+      "Track the target's 6-DoF pose through an RGB-D sequence (docs/DATASET.md) and write the "
+      "run directory: ob_in_cam/, trajectory_tum.txt, run.yaml, and with ground truth "
+      "report.txt and euler_angles.png.");
+  cmd->add_option("--data", args->data, "Sequence directory (rgb/, depth/, cam_K.txt, ...)")
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("--out", args->out, "Run directory to write (created if missing)");
+  cmd->add_option("--config", args->config,
+                  "YAML file overriding parameters (see --print-config and docs/CONFIG.md)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--max-frames", args->max_frames, "Track only the first N frames")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--no-temporal", args->no_temporal,
+                "Frame-to-frame only, no memory pool (the paper's 'w/o temporal context')");
+  cmd->add_flag("--no-3d-filter", args->no_3d_filter,
+                "Keep RGB-only matches (the paper's 'w/o 3D feature match')");
+  cmd->add_flag("--no-plot", args->no_plot, "Do not write euler_angles.png");
+  cmd->add_flag("--print-config", args->print_config,
+                "Print every parameter with its value and exit");
+  cmd->callback([args] {
+    const TrackerConfig config = ConfigFrom(*args);
+    if (args->print_config) {
+      std::cout << TrackerConfigYaml(config, true);
+      return;
+    }
+    if (args->data.empty() || args->out.empty()) {
+      throw std::invalid_argument("--data SEQ_DIR and --out RUN_DIR are required");
+    }
+    PrintSummary(RunTracking(args->data, args->out, config, args->max_frames, !args->no_plot),
+                 args->out);
+  });
+}
+
+void AddDemoCommand(CLI::App& app) {
+  auto out = std::make_shared<std::string>("runs/demo");
+  auto* cmd = app.add_subcommand(
+      "demo",
+      "The main job on a built-in default: generate the short `demo` sequence (a tumbling "
+      "Gaofen-like satellite), track it and score it against its ground truth.");
+  cmd->add_option("--out", *out, "Directory for the sequence (sequence/) and the run (run/)")
+      ->capture_default_str();
+  cmd->callback([out] {
+    const std::string sequence = *out + "/sequence", run = *out + "/run";
+    gen::GenerateOptions generate;
+    generate.preset = "demo";
+    generate.out = sequence;
+    ProgressBar bar("generate demo");
+    generate.progress = [&bar](int done, int total) { bar.Update(done, total); };
+    const gen::GenerateSummary g = gen::GenerateSequence(generate);
+    bar.Finish();
+    std::cout << fmt::format("Generated {} frames of the demo sequence in {:.1f} s: {}\n", g.frames,
+                             g.seconds, sequence);
+    PrintSummary(RunTracking(sequence, run, TrackerConfig{}, 0, true), run);
+  });
+}
+
+}  // namespace ncslam::apps

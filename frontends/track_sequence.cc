@@ -1,0 +1,144 @@
+#include "frontends/track_sequence.h"
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "eval/dataset_layout.h"
+#include "eval/evaluation_report.h"
+#include "eval/pose_io.h"
+#include "eval/tum_trajectory.h"
+#include "frontends/pose_plot.h"
+#include "frontends/sequence_reader.h"
+
+namespace ncslam {
+namespace fs = std::filesystem;
+namespace {
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+StageTimings MedianTimings(const std::vector<FrameResult>& results) {
+  auto median = [&](double StageTimings::*field) {
+    std::vector<double> v;
+    for (const FrameResult& r : results) v.push_back(r.timings.*field);
+    return Median(v);
+  };
+  StageTimings m;
+  m.preprocess_ms = median(&StageTimings::preprocess_ms);
+  m.features_ms = median(&StageTimings::features_ms);
+  m.matching_ms = median(&StageTimings::matching_ms);
+  m.filter_ms = median(&StageTimings::filter_ms);
+  m.ransac_ms = median(&StageTimings::ransac_ms);
+  m.graph_ms = median(&StageTimings::graph_ms);
+  m.total_ms = median(&StageTimings::total_ms);
+  return m;
+}
+
+void WriteRunYaml(const fs::path& path, const TrackOptions& options, const TrackSummary& s,
+                  const std::vector<FrameResult>& results) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path.string() + ": cannot write");
+  out << "# ncslam track: the run's settings, timings and per-frame states\n";
+  out << "sequence: " << fs::absolute(options.data).string() << "\n";
+  out << "frames: " << s.frames << "\n";
+  out << "pose_frame: srf  # poses are T_cam_srf (scene-centric, SRF fixed by frame 0)\n";
+  out << "frame_rate_hz: " << s.frame_rate_hz << "  # tracking only, excluding image I/O\n";
+  out << "tracking_seconds: " << s.tracking_seconds << "\n";
+  out << "reading_seconds: " << s.reading_seconds << "\n";
+  out << "keyframes: " << s.keyframes << "\n";
+  out << "median_ms:\n";
+  const StageTimings& m = s.median_ms;
+  out << "  preprocess: " << m.preprocess_ms << "\n  features: " << m.features_ms
+      << "\n  matching: " << m.matching_ms << "\n  filter_3d: " << m.filter_ms
+      << "\n  ransac: " << m.ransac_ms << "\n  graph: " << m.graph_ms << "\n  total: " << m.total_ms
+      << "\n";
+  out << "states:\n";
+  for (const auto& [name, count] : s.states) out << "  " << name << ": " << count << "\n";
+  out << "per_frame:  # frame, state, inliers, references, graph vertices/edges, keyframe, ms\n";
+  for (const FrameResult& r : results) {
+    out << "  - {frame: " << r.frame_index << ", state: " << TrackingStateName(r.state)
+        << ", inliers: " << r.inliers << ", references: " << r.references
+        << ", vertices: " << r.graph_vertices << ", edges: " << r.graph_edges
+        << ", keyframe: " << (r.keyframe ? "true" : "false") << ", ms: " << r.timings.total_ms;
+    if (!r.note.empty()) out << ", note: \"" << r.note << "\"";
+    out << "}\n";
+  }
+  out << "config:\n";
+  std::istringstream config(TrackerConfigYaml(options.config, false));
+  for (std::string line; std::getline(config, line);) out << "  " << line << "\n";
+  if (!out) throw std::runtime_error(path.string() + ": write failed");
+}
+
+}  // namespace
+
+TrackSummary TrackSequence(const TrackOptions& options) {
+  const SequenceReader reader(options.data);
+  Tracker tracker(options.config);
+  const fs::path pose_dir = options.out / eval::kPoseDir;
+  std::error_code ec;
+  fs::create_directories(pose_dir, ec);
+  if (ec) throw std::runtime_error(pose_dir.string() + ": cannot create: " + ec.message());
+
+  int total = reader.NumFrames();
+  if (options.max_frames) total = std::min(total, *options.max_frames);
+  TrackSummary summary;
+  std::vector<FrameResult> results;
+  eval::PoseMap estimates;
+  for (int k = 0; k < total; ++k) {
+    auto start = std::chrono::steady_clock::now();
+    const RgbdFrame frame = reader.Read(k);
+    summary.reading_seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    start = std::chrono::steady_clock::now();
+    const FrameResult result = tracker.Track(frame);
+    summary.tracking_seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (result.has_pose) {
+      estimates[result.frame_index] = result.T_cam_srf;
+      eval::WritePoseFile(pose_dir / eval::PoseFileName(result.frame_index), result.T_cam_srf);
+    }
+    ++summary.states[TrackingStateName(result.state)];
+    results.push_back(result);
+    if (options.progress) options.progress(k + 1, total, result);
+  }
+  summary.frames = total;
+  summary.frame_rate_hz = summary.tracking_seconds > 0 ? total / summary.tracking_seconds : 0.0;
+  summary.keyframes = tracker.pool().size();
+  summary.median_ms = MedianTimings(results);
+
+  eval::WriteTumTrajectory(options.out / eval::kTumTrajectoryFile, estimates, reader.meta().fps);
+  WriteRunYaml(options.out / eval::kRunYamlFile, options, summary, results);
+
+  if (fs::exists(options.data / eval::kPoseDir) && !estimates.empty()) {
+    eval::RunEvaluationOptions eval_options;
+    eval_options.sequence_dir = options.data;
+    eval_options.run_dir = options.out;
+    summary.evaluation = eval::EvaluateRun(eval_options);
+    const fs::path report = options.out / eval::kReportFile;
+    std::ofstream out(report);
+    out << eval::FormatEvaluationTable(*summary.evaluation);
+    if (!out) throw std::runtime_error(report.string() + ": cannot write");
+    if (options.plot) {
+      // The estimate in the true object frame: T_cam_srf * T_srf_obj (first-frame alignment).
+      const eval::PoseMap truth = eval::ReadPoseDirectory(options.data / eval::kPoseDir);
+      std::map<int, SE3> aligned;
+      for (const auto& [f, T] : estimates) aligned[f] = T * summary.evaluation->kpec.T_est_obj;
+      WriteEulerPlot(
+          options.out / "euler_angles.png", aligned, truth,
+          "ncslam track: " + options.data.filename().string() + " (first-frame aligned)");
+    }
+  } else if (options.plot && !estimates.empty()) {
+    WriteEulerPlot(options.out / "euler_angles.png", estimates, {},
+                   "ncslam track: " + options.data.filename().string() + " (T_cam_srf)");
+  }
+  return summary;
+}
+
+}  // namespace ncslam

@@ -1,0 +1,44 @@
+// Tracks a whole sequence directory and writes a run directory (docs/DATASET.md): ob_in_cam/
+// (one T_cam_obj per frame, written as soon as the frame is tracked, so an interrupted run keeps
+// what it did), trajectory_tum.txt, run.yaml (the config, timings per stage, frame rate, the
+// state of every frame) and, when the sequence has ground truth, report.txt with the
+// first-frame scores and euler_angles.png (estimate against ground truth per frame).
+//
+// The estimate's object frame is the SRF (scene-centric): poses are T_cam_srf.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+
+#include "eval/run_evaluation.h"
+#include "frontends/tracker.h"
+
+namespace ncslam {
+
+struct TrackOptions {
+  std::filesystem::path data;
+  std::filesystem::path out;
+  TrackerConfig config;
+  std::optional<int> max_frames;
+  bool plot = true;
+  std::function<void(int done, int total, const FrameResult& frame)> progress;
+};
+
+struct TrackSummary {
+  int frames = 0;
+  double tracking_seconds = 0.0;  // inside Tracker::Track only (not image reading or writing)
+  double reading_seconds = 0.0;
+  double frame_rate_hz = 0.0;  // frames / tracking_seconds
+  std::map<std::string, int> states;
+  int keyframes = 0;
+  StageTimings median_ms;                         // per stage, median over frames
+  std::optional<eval::RunEvaluation> evaluation;  // when the sequence has ground truth
+};
+
+// Throws std::runtime_error naming the file for unreadable inputs or unwritable outputs.
+TrackSummary TrackSequence(const TrackOptions& options);
+
+}  // namespace ncslam

@@ -1,0 +1,289 @@
+#include "frontends/tracker.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "frontends/pose_graph.h"
+
+namespace ncslam {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+double MsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+std::vector<PointMatch> Select(const std::vector<PointMatch>& matches,
+                               const std::vector<int>& indices) {
+  std::vector<PointMatch> out;
+  out.reserve(indices.size());
+  for (int i : indices) out.push_back(matches[i]);
+  return out;
+}
+
+}  // namespace
+
+std::string TrackingStateName(TrackingState state) {
+  switch (state) {
+    case TrackingState::kWaiting:
+      return "waiting";
+    case TrackingState::kInitialised:
+      return "initialised";
+    case TrackingState::kTracking:
+      return "tracking";
+    case TrackingState::kRelocalised:
+      return "relocalised";
+    case TrackingState::kLost:
+      return "lost";
+  }
+  return "unknown";
+}
+
+Tracker::Tracker(const TrackerConfig& config) : config_(config), pool_(config.pool) {
+  ValidateTrackerConfig(config_);
+}
+
+SE3 Tracker::Predict(int frame_index) const {
+  const SE3& T_prev = previous_->T_cam_srf;
+  if (!velocity_) return T_prev;
+  const double gap = std::max(1, frame_index - previous_index_);
+  return SE3::Exp(gap * velocity_->Log()) * T_prev;
+}
+
+std::vector<Tracker::Reference> Tracker::References(const SE3& T_pred) const {
+  std::vector<Reference> refs;
+  refs.push_back({previous_, false});
+  if (!config_.tracking.temporal) return refs;
+  for (const auto& kf : pool_.Select(T_pred, config_.tracking.memory_frames)) {
+    if (kf->frame_index == previous_->frame_index) {
+      refs.front().in_pool = true;  // the previous frame is itself a keyframe
+      refs.front().keyframe = kf;
+      continue;
+    }
+    refs.push_back({kf, true});
+  }
+  return refs;
+}
+
+Tracker::RefMatch Tracker::MatchReference(const Reference& ref, const FrameFeatures& current,
+                                          StageTimings& timings) const {
+  RefMatch out;
+  out.ref = ref;
+  auto start = std::chrono::steady_clock::now();
+  const std::vector<DescriptorMatch> dm =
+      MatchFeatures(ref.keyframe->features, current, config_.matching);
+  out.matches = ToPointMatches(ref.keyframe->features, current, dm);
+  timings.matching_ms += MsSince(start);
+  if (config_.tracking.use_3d_filter && out.matches.size() >= 3) {
+    start = std::chrono::steady_clock::now();
+    out.matches = Select(out.matches, FilterConsistentMatches(out.matches, config_.filter).kept);
+    timings.filter_ms += MsSince(start);
+  }
+  start = std::chrono::steady_clock::now();
+  out.ransac = EstimateRigidTransformRansac(out.matches, config_.ransac);
+  timings.ransac_ms += MsSince(start);
+  return out;
+}
+
+const std::vector<PointMatch>& Tracker::KeyframeMatches(const Keyframe& a, const Keyframe& b) {
+  const auto key = std::make_pair(a.frame_index, b.frame_index);
+  auto it = keyframe_matches_.find(key);
+  if (it != keyframe_matches_.end()) return it->second;
+  std::vector<PointMatch> matches = ToPointMatches(
+      a.features, b.features, MatchFeatures(a.features, b.features, config_.matching));
+  if (config_.tracking.use_3d_filter && matches.size() >= 3) {
+    matches = Select(matches, FilterConsistentMatches(matches, config_.filter).kept);
+  }
+  // Only matches consistent with the two keyframes' current poses: the pool's estimate is the
+  // better prior than a fresh RANSAC between two possibly distant views.
+  const SE3 T_b_a = b.T_cam_srf * a.T_cam_srf.Inverse();
+  std::vector<PointMatch> inliers = Select(matches, RansacInliers(matches, T_b_a, config_.ransac));
+  if (static_cast<int>(inliers.size()) < config_.tracking.min_inliers) inliers.clear();
+  return keyframe_matches_.emplace(key, std::move(inliers)).first->second;
+}
+
+bool Tracker::IsJump(const SE3& T, const SE3& T_pred) const {
+  const double rotation = RotationGeodesicDistance(T.rotation(), T_pred.rotation());
+  const double range = std::max(T_pred.translation().norm(), 1e-6);
+  const double translation = (T.translation() - T_pred.translation()).norm();
+  return rotation > config_.tracking.max_jump_rotation_deg * kDeg ||
+         translation > config_.tracking.max_jump_translation_ratio * range;
+}
+
+bool Tracker::Localise(const std::vector<RefMatch>& matched, const FrameFeatures& current,
+                       const SE3& T_pred, bool check_jump, int min_inliers, FrameResult& result) {
+  const RefMatch* best = nullptr;
+  for (const RefMatch& m : matched) {
+    if (!m.ransac.success) continue;
+    if (!best || m.ransac.inliers.size() > best->ransac.inliers.size()) best = &m;
+  }
+  result.inliers = best ? static_cast<int>(best->ransac.inliers.size()) : 0;
+  if (!best || result.inliers < min_inliers) {
+    result.note = "too few inliers (" + std::to_string(result.inliers) + ")";
+    return false;
+  }
+  const SE3 T_coarse = best->ransac.T_j_i * best->ref.keyframe->T_cam_srf;
+  if (check_jump && IsJump(T_coarse, T_pred)) {
+    result.note = "coarse pose jumps from the prediction";
+    return false;
+  }
+
+  // Vertices: the current frame (0) and every reference with enough inliers under the coarse
+  // pose; edges to the current frame, and between memory keyframes.
+  const auto graph_start = std::chrono::steady_clock::now();
+  std::vector<GraphVertex> vertices{{current.index, T_coarse, false}};
+  std::vector<GraphEdge> edges;
+  std::vector<const RefMatch*> used;
+  for (const RefMatch& m : matched) {
+    const SE3 T_cur_ref = T_coarse * m.ref.keyframe->T_cam_srf.Inverse();
+    std::vector<PointMatch> inliers =
+        Select(m.matches, RansacInliers(m.matches, T_cur_ref, config_.ransac));
+    if (static_cast<int>(inliers.size()) < config_.ransac.min_inliers) continue;
+    const int v = static_cast<int>(vertices.size());
+    const bool free = config_.graph.optimize_memory_poses && m.ref.in_pool &&
+                      !m.ref.keyframe->fixed && m.ref.keyframe.get() != &pool_.anchor();
+    vertices.push_back({m.ref.keyframe->frame_index, m.ref.keyframe->T_cam_srf, !free});
+    edges.push_back({v, 0, std::move(inliers)});
+    used.push_back(&m);
+  }
+  // The gauge: the anchor when it is a vertex, else the reference with the most inliers.
+  bool gauge = false;
+  for (size_t v = 1; v < vertices.size(); ++v) gauge |= vertices[v].fixed;
+  if (!gauge) {
+    size_t best_v = 1;
+    for (size_t v = 1; v < vertices.size(); ++v) {
+      if (edges[v - 1].matches.size() > edges[best_v - 1].matches.size()) best_v = v;
+    }
+    vertices[best_v].fixed = true;
+  }
+  if (config_.graph.memory_edges) {
+    for (size_t a = 0; a < used.size(); ++a) {
+      for (size_t b = a + 1; b < used.size(); ++b) {
+        if (!used[a]->ref.in_pool || !used[b]->ref.in_pool) continue;
+        const auto& matches = KeyframeMatches(*used[a]->ref.keyframe, *used[b]->ref.keyframe);
+        if (!matches.empty()) {
+          edges.push_back({static_cast<int>(a) + 1, static_cast<int>(b) + 1, matches});
+        }
+      }
+    }
+  }
+  const PoseGraphResult solved = OptimizePoseGraph(vertices, edges, config_.graph);
+  result.timings.graph_ms += MsSince(graph_start);
+  result.graph_vertices = static_cast<int>(vertices.size());
+  result.graph_edges = static_cast<int>(edges.size());
+  const SE3& T_refined = solved.T_cam_srf[0];
+  if (!solved.report.usable || (check_jump && IsJump(T_refined, T_pred))) {
+    result.note = solved.report.usable ? "refined pose jumps from the prediction"
+                                       : "pose graph failed: " + solved.report.message;
+    return false;
+  }
+  for (size_t v = 1; v < vertices.size(); ++v) {
+    if (!vertices[v].fixed) used[v - 1]->ref.keyframe->T_cam_srf = solved.T_cam_srf[v];
+  }
+  result.T_cam_srf = T_refined;
+  result.has_pose = true;
+  return true;
+}
+
+FrameResult Tracker::Track(const RgbdFrame& frame) {
+  const auto start = std::chrono::steady_clock::now();
+  FrameResult result;
+  result.frame_index = frame.index;
+
+  auto t = std::chrono::steady_clock::now();
+  const PreprocessedFrame pre = Preprocess(frame, config_.preprocess);
+  result.timings.preprocess_ms = MsSince(t);
+  t = std::chrono::steady_clock::now();
+  auto keyframe = std::make_shared<Keyframe>();
+  keyframe->frame_index = frame.index;
+  keyframe->features = ExtractFeatures(frame, pre, config_.features);
+  keyframe->features.index = frame.index;
+  result.timings.features_ms = MsSince(t);
+  auto finish = [&]() {
+    result.timings.total_ms = MsSince(start);
+    return result;
+  };
+
+  if (!previous_) {
+    // Initialisation: the SRF (identity rotation, origin at the target's centroid).
+    if (pre.num_points == 0 || keyframe->features.size() < config_.tracking.min_inliers) {
+      result.state = TrackingState::kWaiting;
+      result.note = pre.num_points == 0 ? "no target depth" : "too few features";
+      return finish();
+    }
+    keyframe->T_cam_srf = SE3(Eigen::Quaterniond::Identity(), pre.centroid_cam);
+    const OrientedCloud cloud = ExtractCloud(pre, config_.pool.cloud_stride);
+    keyframe->p_cam = cloud.p_cam;
+    keyframe->n_cam = cloud.n_cam;
+    pool_.Insert(keyframe);
+    previous_ = keyframe;
+    previous_index_ = frame.index;
+    result.state = TrackingState::kInitialised;
+    result.has_pose = true;
+    result.T_cam_srf = keyframe->T_cam_srf;
+    result.keyframe = true;
+    return finish();
+  }
+
+  const SE3 T_pred = Predict(frame.index);
+  const bool lost_before = frame.index - previous_index_ > 1;
+  bool ok = false;
+  if (pre.num_points == 0 || keyframe->features.size() < 3) {
+    result.note = pre.num_points == 0 ? "no target depth" : "too few features";
+  } else {
+    std::vector<RefMatch> matched;
+    for (const Reference& ref : References(T_pred)) {
+      matched.push_back(MatchReference(ref, keyframe->features, result.timings));
+    }
+    result.references = static_cast<int>(matched.size());
+    ok = Localise(matched, keyframe->features, T_pred, velocity_.has_value() && !lost_before,
+                  config_.tracking.min_inliers, result);
+    result.state = lost_before ? TrackingState::kRelocalised : TrackingState::kTracking;
+    if (!ok) {
+      // Re-localisation against the whole pool, without the prediction.
+      std::vector<RefMatch> all;
+      for (const auto& kf : pool_.keyframes()) {
+        all.push_back(MatchReference({kf, true}, keyframe->features, result.timings));
+      }
+      const std::string why = result.note;
+      ok = Localise(all, keyframe->features, T_pred, false, config_.tracking.relocalize_min_inliers,
+                    result);
+      result.state = TrackingState::kRelocalised;
+      if (ok) result.note = "relocalised after: " + why;
+      if (!ok) result.note = why;
+    }
+  }
+  if (!ok) {
+    result.state = TrackingState::kLost;
+    result.has_pose = true;
+    result.T_cam_srf = T_pred;
+    return finish();
+  }
+
+  velocity_ = frame.index - previous_index_ == 1
+                  ? std::optional<SE3>(result.T_cam_srf * previous_->T_cam_srf.Inverse())
+                  : std::nullopt;
+  keyframe->T_cam_srf = result.T_cam_srf;
+  if (pool_.ShouldInsert(result.T_cam_srf)) {
+    const OrientedCloud cloud = ExtractCloud(pre, config_.pool.cloud_stride);
+    keyframe->p_cam = cloud.p_cam;
+    keyframe->n_cam = cloud.n_cam;
+    const int evicted = pool_.Insert(keyframe);
+    if (evicted >= 0) {
+      for (auto it = keyframe_matches_.begin(); it != keyframe_matches_.end();) {
+        it = (it->first.first == evicted || it->first.second == evicted)
+                 ? keyframe_matches_.erase(it)
+                 : std::next(it);
+      }
+    }
+    result.keyframe = true;
+  }
+  previous_ = keyframe;
+  previous_index_ = frame.index;
+  return finish();
+}
+
+}  // namespace ncslam

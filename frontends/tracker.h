@@ -1,0 +1,99 @@
+// The pose tracker (paper III-A, DESIGN.md 1.1): per frame, preprocessing, features, matching
+// against the previous frame and up to K memory keyframes, the 3D filter, RANSAC for the coarse
+// pose, the sliding-window pose graph for the refined pose, and the memory pool's keyframe
+// rules. Poses are T_cam_srf: the SRF is fixed by frame 0 (identity rotation with respect to
+// camera 0, origin at the centroid of frame 0's target points).
+//
+// States, per frame:
+//   initialised   the first frame with enough target features; it defines the SRF
+//   tracking      matched and refined
+//   relocalised   tracking was lost (too few inliers, or an implausible jump from the
+//                 constant-velocity prediction) and the frame was found again against the
+//                 whole memory pool
+//   lost          neither: the pose is the constant-velocity prediction, nothing is learnt
+//                 from the frame (no keyframe, no velocity update). Frames without target
+//                 depth (the target out of view, empty depth) are lost with that reason.
+//   waiting       before initialisation (no target seen yet): no pose
+#pragma once
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "frontends/memory_pool.h"
+#include "frontends/rgbd_frame.h"
+#include "frontends/tracker_config.h"
+
+namespace ncslam {
+
+enum class TrackingState { kWaiting, kInitialised, kTracking, kRelocalised, kLost };
+std::string TrackingStateName(TrackingState state);
+
+struct StageTimings {
+  double preprocess_ms = 0.0;
+  double features_ms = 0.0;
+  double matching_ms = 0.0;  // descriptor matching and lifting, all references
+  double filter_ms = 0.0;    // 3D consistency filter
+  double ransac_ms = 0.0;
+  double graph_ms = 0.0;  // building and solving the pose graph
+  double total_ms = 0.0;
+};
+
+struct FrameResult {
+  int frame_index = -1;
+  TrackingState state = TrackingState::kWaiting;
+  bool has_pose = false;
+  SE3 T_cam_srf;
+  int references = 0;  // frames matched (previous frame and memory keyframes)
+  int inliers = 0;     // RANSAC inliers against the best reference
+  int graph_vertices = 0;
+  int graph_edges = 0;
+  bool keyframe = false;
+  std::string note;  // why a frame was lost, etc.
+  StageTimings timings;
+};
+
+class Tracker {
+ public:
+  // Throws std::invalid_argument for an invalid config (ValidateTrackerConfig).
+  explicit Tracker(const TrackerConfig& config);
+
+  FrameResult Track(const RgbdFrame& frame);
+
+  const MemoryPool& pool() const { return pool_; }
+  const TrackerConfig& config() const { return config_; }
+
+ private:
+  struct Reference {
+    std::shared_ptr<Keyframe> keyframe;  // the frame's data (the previous frame: not in the pool)
+    bool in_pool = false;
+  };
+  struct RefMatch {
+    Reference ref;
+    std::vector<PointMatch> matches;  // p_i in the reference, p_j in the current frame
+    RansacResult ransac;
+  };
+
+  SE3 Predict(int frame_index) const;
+  std::vector<Reference> References(const SE3& T_pred) const;
+  RefMatch MatchReference(const Reference& ref, const FrameFeatures& current,
+                          StageTimings& timings) const;
+  // Matches between two memory keyframes (cached): inliers of their RANSAC.
+  const std::vector<PointMatch>& KeyframeMatches(const Keyframe& a, const Keyframe& b);
+  // Coarse pose from the best reference, then the pose graph. Returns false when too few
+  // inliers or the result jumps from the prediction.
+  bool Localise(const std::vector<RefMatch>& matched, const FrameFeatures& current,
+                const SE3& T_pred, bool check_jump, int min_inliers, FrameResult& result);
+  bool IsJump(const SE3& T, const SE3& T_pred) const;
+
+  TrackerConfig config_;
+  MemoryPool pool_;
+  std::shared_ptr<Keyframe> previous_;  // last successfully tracked frame
+  std::optional<SE3> velocity_;         // T_c(k)_c(k-1) between the last two tracked frames
+  int previous_index_ = -1;
+  std::map<std::pair<int, int>, std::vector<PointMatch>> keyframe_matches_;
+};
+
+}  // namespace ncslam

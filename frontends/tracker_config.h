@@ -1,0 +1,160 @@
+// Every parameter of the tracker in one struct with defaults (docs/CONFIG.md lists them), and
+// its YAML form: a YAML file sets any subset, nested by section, e.g.
+//
+//   tracker:
+//     memory_frames: 8
+//   features:
+//     detector: akaze
+//   ransac:
+//     inlier_threshold: 0.03
+//
+// VisitTrackerConfig enumerates the parameters (dotted name, field, description) so that the
+// YAML reader, the writer of run.yaml, --print-config and the docs test share one list.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "backends/ceres_backend.h"
+#include "factors/match_set_factor.h"
+#include "frontends/consistency_filter.h"
+#include "frontends/descriptor_matching.h"
+#include "frontends/feature_extraction.h"
+#include "frontends/memory_pool.h"
+#include "frontends/preprocess.h"
+#include "frontends/ransac.h"
+
+namespace ncslam {
+
+struct TrackingConfig {
+  int memory_frames = 10;                   // K: memory keyframes matched and put in the pose graph
+  bool temporal = true;                     // false: frame-to-frame only ("w/o temporal context")
+  bool use_3d_filter = true;                // false: RGB-only matches ("w/o 3D feature match")
+  int min_inliers = 12;                     // fewer RANSAC inliers against every reference: lost
+  double max_jump_rotation_deg = 30.0;      // a refined pose farther than this from the
+  double max_jump_translation_ratio = 0.3;  // prediction (or this times the range) is a jump
+  int relocalize_min_inliers = 20;          // inliers needed to re-localise against the pool
+};
+
+struct GraphConfig {
+  double huber_width = 0.01;          // metres, both terms of eq. 2-3
+  bool use_normals = true;            // the normal-angle term (eq. 3)
+  int max_iterations = 10;            // Ceres iterations per frame
+  bool optimize_memory_poses = true;  // free the memory keyframes (else only the current frame)
+  bool memory_edges = true;           // edges between memory keyframes too (all pairs), not only to
+                                      // the current frame
+};
+
+struct TrackerConfig {
+  TrackingConfig tracking;
+  PreprocessConfig preprocess;
+  FeatureConfig features;
+  MatchConfig matching;
+  ConsistencyFilterConfig filter;
+  RansacConfig ransac;
+  MemoryPoolConfig pool;
+  GraphConfig graph;
+};
+
+// Calls visit(name, field, description) for every parameter, in a fixed order.
+template <class Visitor>
+void VisitTrackerConfig(TrackerConfig& c, Visitor&& visit) {
+  auto& t = c.tracking;
+  visit("tracking.memory_frames", t.memory_frames, "K: memory keyframes in the pose graph");
+  visit("tracking.temporal", t.temporal, "use the memory pool (false: frame-to-frame only)");
+  visit("tracking.use_3d_filter", t.use_3d_filter, "3D consistency filter of the matches");
+  visit("tracking.min_inliers", t.min_inliers, "fewer RANSAC inliers: the frame is lost");
+  visit("tracking.max_jump_rotation_deg", t.max_jump_rotation_deg,
+        "refined minus predicted rotation above this (deg): a jump, re-localise");
+  visit("tracking.max_jump_translation_ratio", t.max_jump_translation_ratio,
+        "refined minus predicted translation above this times the range: a jump");
+  visit("tracking.relocalize_min_inliers", t.relocalize_min_inliers,
+        "inliers needed to re-localise against the whole pool");
+  auto& p = c.preprocess;
+  visit("preprocess.min_depth", p.min_depth, "metres: nearer returns are invalid");
+  visit("preprocess.max_depth", p.max_depth, "metres: farther returns are invalid");
+  visit("preprocess.mask_close_pixels", p.mask_close_pixels, "closing radius of the target mask");
+  visit("preprocess.denoise.enabled", p.denoise.enabled, "edge-preserving depth denoising");
+  visit("preprocess.denoise.radius", p.denoise.radius, "pixels");
+  visit("preprocess.denoise.sigma_space", p.denoise.sigma_space, "pixels");
+  visit("preprocess.denoise.sigma_depth", p.denoise.sigma_depth, "metres at z = 0");
+  visit("preprocess.denoise.sigma_depth_per_metre", p.denoise.sigma_depth_per_metre,
+        "added per metre of depth");
+  visit("preprocess.denoise.max_sigmas", p.denoise.max_sigmas, "range kernel cut-off");
+  visit("preprocess.flying_pixels.enabled", p.flying_pixels.enabled, "remove flying pixels");
+  visit("preprocess.flying_pixels.step", p.flying_pixels.step, "pixels to the neighbours");
+  visit("preprocess.flying_pixels.max_jump_per_pixel", p.flying_pixels.max_jump_per_pixel,
+        "times z per pixel");
+  visit("preprocess.outliers.enabled", p.outliers.enabled, "remove small or far surfaces");
+  visit("preprocess.outliers.min_component_pixels", p.outliers.min_component_pixels,
+        "smaller surfaces are removed");
+  visit("preprocess.outliers.gap_pixels", p.outliers.gap_pixels, "gaps bridged");
+  visit("preprocess.outliers.max_jump_per_pixel", p.outliers.max_jump_per_pixel,
+        "times z per pixel");
+  visit("preprocess.outliers.max_relative_deviation", p.outliers.max_relative_deviation,
+        "|z - median| / median above this is removed");
+  visit("preprocess.normals.step", p.normals.step, "pixels of the central differences");
+  visit("preprocess.normals.max_jump_per_pixel", p.normals.max_jump_per_pixel, "times z per pixel");
+  auto& f = c.features;
+  visit("features.detector", f.detector, "orb, akaze or sift");
+  visit("features.max_features", f.max_features, "strongest keypoints kept");
+  visit("features.mask_erosion_pixels", f.mask_erosion_pixels, "mask erosion before detection");
+  visit("features.lift_search_radius", f.lift_search_radius, "pixels searched for depth");
+  visit("features.roi_margin", f.roi_margin, "pixels around the mask's bounding box");
+  visit("features.orb_fast_threshold", f.orb_fast_threshold, "ORB FAST threshold");
+  visit("features.orb_levels", f.orb_levels, "ORB pyramid levels");
+  visit("features.orb_scale_factor", f.orb_scale_factor, "ORB pyramid scale step");
+  visit("features.akaze_threshold", f.akaze_threshold, "AKAZE detector threshold");
+  visit("features.sift_contrast_threshold", f.sift_contrast_threshold, "SIFT contrast threshold");
+  auto& m = c.matching;
+  visit("matching.ratio", m.ratio, "Lowe's ratio test");
+  visit("matching.mutual_check", m.mutual_check, "keep mutual best matches only");
+  visit("matching.max_matches", m.max_matches, "lowest-distance matches kept");
+  auto& q = c.filter;
+  visit("filter.distance_tolerance", q.distance_tolerance, "metres at zero range");
+  visit("filter.distance_tolerance_per_metre", q.distance_tolerance_per_metre,
+        "added per metre of depth");
+  visit("filter.use_normals", q.use_normals, "normal-angle tests");
+  visit("filter.max_angle_change", q.max_angle_change, "radians");
+  visit("filter.min_separation_factor", q.min_separation_factor, "times the distance tolerance");
+  visit("filter.check_handedness", q.check_handedness, "reject mirrored configurations");
+  visit("filter.max_handedness_change", q.max_handedness_change, "of the triple product");
+  visit("filter.num_anchors", q.num_anchors, "clique members new members are tested with");
+  visit("filter.max_seeds", q.max_seeds, "cliques grown");
+  auto& r = c.ransac;
+  visit("ransac.inlier_threshold", r.inlier_threshold, "metres at zero range");
+  visit("ransac.inlier_threshold_per_metre", r.inlier_threshold_per_metre,
+        "added per metre of depth");
+  visit("ransac.max_normal_angle", r.max_normal_angle, "radians; 0: normals unused");
+  visit("ransac.confidence", r.confidence, "of one all-inlier sample");
+  visit("ransac.max_iterations", r.max_iterations, "samples drawn at most");
+  visit("ransac.min_inliers", r.min_inliers, "fewer: RANSAC fails");
+  visit("ransac.refit_iterations", r.refit_iterations, "refits on all inliers");
+  visit("ransac.seed", r.seed, "random seed");
+  auto& k = c.pool;
+  visit("pool.keyframe_rotation_deg", k.keyframe_rotation_deg, "new keyframe beyond this");
+  visit("pool.keyframe_displacement_ratio", k.keyframe_displacement_ratio,
+        "or beyond this camera displacement / range");
+  visit("pool.max_keyframes", k.max_keyframes, "bound on the pool");
+  visit("pool.cloud_stride", k.cloud_stride, "pixels between kept target points");
+  visit("pool.visibility_cos", k.visibility_cos, "a point faces the camera above this");
+  visit("pool.min_visible_fraction", k.min_visible_fraction, "to be selectable");
+  auto& g = c.graph;
+  visit("graph.huber_width", g.huber_width, "metres");
+  visit("graph.use_normals", g.use_normals, "normal-angle term (eq. 3)");
+  visit("graph.max_iterations", g.max_iterations, "Ceres iterations per frame");
+  visit("graph.optimize_memory_poses", g.optimize_memory_poses, "free the memory keyframes");
+  visit("graph.memory_edges", g.memory_edges, "edges between memory keyframes too");
+}
+
+// Reads a YAML file over the defaults. Throws std::runtime_error naming the file and the key
+// for a missing or malformed file, an unknown key, or a value of the wrong type; then
+// ValidateTrackerConfig.
+TrackerConfig LoadTrackerConfig(const std::filesystem::path& path);
+// Throws std::invalid_argument naming the parameter for a value out of its range.
+void ValidateTrackerConfig(const TrackerConfig& config);
+// The whole config as nested YAML (for run.yaml and --print-config), with descriptions as
+// comments when `comments`.
+std::string TrackerConfigYaml(const TrackerConfig& config, bool comments);
+
+}  // namespace ncslam

@@ -1,0 +1,115 @@
+// The tracker end to end on a short generated sequence, and its degraded states.
+#include "frontends/tracker.h"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "eval/generator/generate_sequence.h"
+#include "eval/pose_io.h"
+#include "frontends/sequence_reader.h"
+#include "frontends/track_sequence.h"
+#include "tests/eval/eval_test_util.h"
+
+namespace ncslam {
+namespace {
+
+namespace fs = std::filesystem;
+
+// 40 frames of the demo preset, generated once for the whole suite.
+class TrackerTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new test::TempDir();
+    gen::GenerateOptions options;
+    options.preset = "demo";
+    options.frames = 40;
+    options.out = dir_->path() / "seq";
+    gen::GenerateSequence(options);
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static fs::path Sequence() { return dir_->path() / "seq"; }
+  static test::TempDir* dir_;
+};
+test::TempDir* TrackerTest::dir_ = nullptr;
+
+// The demo preset is tracked to well under 3 degrees on average (measured: 0.7 degrees over 60
+// frames); a broken stage (wrong frame convention, a lost track) gives tens of degrees.
+TEST_F(TrackerTest, TracksTheDemoSequence) {
+  test::TempDir run;
+  TrackOptions options;
+  options.data = Sequence();
+  options.out = run.path();
+  const TrackSummary s = TrackSequence(options);
+  EXPECT_EQ(s.frames, 40);
+  EXPECT_EQ(s.states.count("lost"), 0u);
+  ASSERT_TRUE(s.evaluation.has_value());
+  EXPECT_EQ(s.evaluation->kpec.missing_frames.size(), 0u);
+  EXPECT_LT(s.evaluation->kpec.e_r * 180 / M_PI, 3.0);
+  EXPECT_LT(s.evaluation->kpec.e_t, 0.03);
+  EXPECT_GE(s.keyframes, 2);
+  for (const char* f : {"trajectory_tum.txt", "run.yaml", "report.txt", "euler_angles.png"}) {
+    EXPECT_TRUE(fs::exists(run / f)) << f;
+  }
+  EXPECT_EQ(eval::ReadPoseDirectory(run / "ob_in_cam").size(), 40u);
+  EXPECT_NE(test::ReadFile(run / "run.yaml").find("state: tracking"), std::string::npos);
+}
+
+TEST_F(TrackerTest, FrameZeroDefinesTheSrf) {
+  const SequenceReader reader(Sequence());
+  Tracker tracker{TrackerConfig{}};
+  const FrameResult r = tracker.Track(reader.Read(0));
+  EXPECT_EQ(r.state, TrackingState::kInitialised);
+  EXPECT_TRUE(r.has_pose);
+  EXPECT_TRUE(r.T_cam_srf.rotation().isApprox(Eigen::Quaterniond::Identity()));
+  EXPECT_GT(r.T_cam_srf.translation().z(), 5.0);  // the target's centroid, ~10 m away
+  EXPECT_TRUE(r.keyframe);
+}
+
+// Frames with empty depth (the target out of range, a sensor dropout) are lost with the
+// prediction as pose; tracking comes back after them.
+TEST_F(TrackerTest, EmptyDepthIsLostThenRecovered) {
+  const SequenceReader reader(Sequence());
+  Tracker tracker{TrackerConfig{}};
+  std::vector<FrameResult> results;
+  for (int k = 0; k < 16; ++k) {
+    RgbdFrame frame = reader.Read(k);
+    if (k >= 8 && k < 11) frame.depth.setTo(0.0f);
+    results.push_back(tracker.Track(frame));
+  }
+  for (int k = 8; k < 11; ++k) {
+    EXPECT_EQ(results[k].state, TrackingState::kLost) << k;
+    EXPECT_TRUE(results[k].has_pose);
+    EXPECT_NE(results[k].note.find("no target depth"), std::string::npos);
+  }
+  EXPECT_EQ(results[11].state, TrackingState::kRelocalised);
+  for (int k = 12; k < 16; ++k) EXPECT_EQ(results[k].state, TrackingState::kTracking) << k;
+}
+
+// Before the target is seen there is nothing to track: no pose, no SRF.
+TEST_F(TrackerTest, WaitsForTheTarget) {
+  const SequenceReader reader(Sequence());
+  Tracker tracker{TrackerConfig{}};
+  RgbdFrame blank = reader.Read(0);
+  blank.depth.setTo(0.0f);
+  const FrameResult r = tracker.Track(blank);
+  EXPECT_EQ(r.state, TrackingState::kWaiting);
+  EXPECT_FALSE(r.has_pose);
+  EXPECT_EQ(tracker.Track(reader.Read(1)).state, TrackingState::kInitialised);
+}
+
+TEST_F(TrackerTest, UnreadableFramesAreErrorsNamingTheFile) {
+  test::TempDir copy;
+  fs::copy(Sequence(), copy / "seq", fs::copy_options::recursive);
+  test::WriteFile(copy / "seq" / "depth" / "000003.png", "not a png");
+  TrackOptions options;
+  options.data = copy / "seq";
+  options.out = copy / "run";
+  const std::string e = test::ErrorOf([&] { TrackSequence(options); });
+  EXPECT_NE(e.find("000003.png"), std::string::npos) << e;
+  // What was tracked before the bad frame is on disk.
+  EXPECT_TRUE(fs::exists(copy / "run" / "ob_in_cam" / "000002.txt"));
+}
+
+}  // namespace
+}  // namespace ncslam
