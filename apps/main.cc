@@ -6,8 +6,11 @@
 #include <iostream>
 
 #include "apps/commands.h"
+#include "frontends/heap_tuning.h"
 
 int main(int argc, char** argv) {
+  // Per-frame image buffers stay in the heap instead of costing page faults every frame.
+  ncslam::KeepLargeBlocksInHeap();
   CLI::App app{
       "ncslam: 6-DoF pose tracking and 3D reconstruction of an unknown spacecraft from RGB-D "
       "sequences.\nRun `ncslam <subcommand> --help` for the options of each subcommand."};

@@ -6,7 +6,7 @@
 //   features:
 //     detector: akaze
 //   ransac:
-//     inlier_threshold: 0.03
+//     max_iterations: 1000
 //
 // VisitTrackerConfig enumerates the parameters (dotted name, field, description) so that the
 // YAML reader, the writer of run.yaml, --print-config and the docs test share one list.
@@ -74,6 +74,7 @@ void VisitTrackerConfig(TrackerConfig& c, Visitor&& visit) {
   visit("preprocess.min_depth", p.min_depth, "metres: nearer returns are invalid");
   visit("preprocess.max_depth", p.max_depth, "metres: farther returns are invalid");
   visit("preprocess.mask_close_pixels", p.mask_close_pixels, "closing radius of the target mask");
+  visit("preprocess.fill_holes", p.fill_holes, "enclosed holes belong to the target mask");
   visit("preprocess.denoise.enabled", p.denoise.enabled, "edge-preserving depth denoising");
   visit("preprocess.denoise.radius", p.denoise.radius, "pixels");
   visit("preprocess.denoise.sigma_space", p.denoise.sigma_space, "pixels");
@@ -81,6 +82,13 @@ void VisitTrackerConfig(TrackerConfig& c, Visitor&& visit) {
   visit("preprocess.denoise.sigma_depth_per_metre", p.denoise.sigma_depth_per_metre,
         "added per metre of depth");
   visit("preprocess.denoise.max_sigmas", p.denoise.max_sigmas, "range kernel cut-off");
+  visit("preprocess.denoise.estimate_noise", p.denoise.estimate_noise,
+        "range sigma from the frame's own noise");
+  visit("preprocess.denoise.noise_sigmas", p.denoise.noise_sigmas, "range sigma / noise sigma");
+  visit("preprocess.denoise.min_sigma_depth", p.denoise.min_sigma_depth,
+        "metres, floor of the range sigma");
+  visit("preprocess.denoise.min_noise_samples", p.denoise.min_noise_samples,
+        "fewer: the fixed noise model is used");
   visit("preprocess.flying_pixels.enabled", p.flying_pixels.enabled, "remove flying pixels");
   visit("preprocess.flying_pixels.step", p.flying_pixels.step, "pixels to the neighbours");
   visit("preprocess.flying_pixels.max_jump_per_pixel", p.flying_pixels.max_jump_per_pixel,
@@ -126,6 +134,8 @@ void VisitTrackerConfig(TrackerConfig& c, Visitor&& visit) {
   visit("ransac.inlier_threshold_per_metre", r.inlier_threshold_per_metre,
         "added per metre of depth");
   visit("ransac.max_normal_angle", r.max_normal_angle, "radians; 0: normals unused");
+  visit("ransac.min_sample_spread", r.min_sample_spread,
+        "times the threshold: samples closer to a line are skipped");
   visit("ransac.confidence", r.confidence, "of one all-inlier sample");
   visit("ransac.max_iterations", r.max_iterations, "samples drawn at most");
   visit("ransac.min_inliers", r.min_inliers, "fewer: RANSAC fails");
