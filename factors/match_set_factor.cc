@@ -146,7 +146,7 @@ class MatchSetCost : public ceres::CostFunction {
     t.a = R_ji * m.n_i;
     t.c = t.a - m.n_j;
     ChordAngleRatio(t.c.squaredNorm(), (t.a + m.n_j).squaredNorm(), &t.f, &t.fprime_over_d);
-    t.kappa = (0.5 * (m.p_i + m.p_j)).norm() / M_PI;
+    t.kappa = options_.normal_weight * (0.5 * (m.p_i + m.p_j)).norm() / M_PI;
     t.r_normal = t.kappa * t.f * t.c;
     return t;
   }
@@ -216,6 +216,9 @@ void Validate(const std::vector<PointMatch>& matches, const MatchSetOptions& opt
   if (!(options.huber_width > 0.0)) {
     throw std::invalid_argument("MatchSetFactor: huber_width must be positive");
   }
+  if (!(options.normal_weight >= 0.0)) {
+    throw std::invalid_argument("MatchSetFactor: normal_weight must be >= 0");
+  }
   for (size_t m = 0; m < matches.size(); ++m) {
     const PointMatch& x = matches[m];
     const bool finite = x.p_i.allFinite() && x.p_j.allFinite() &&
@@ -254,8 +257,9 @@ double MatchSetFactor::Cost(const SE3& T_i, const SE3& T_j) const {
   for (const PointMatch& m : *matches_) {
     cost += huber.Evaluate(PointToPointFactor::Residual(T_i, T_j, m.p_i, m.p_j).squaredNorm());
     if (options_.use_normals) {
-      cost += huber.Evaluate(
-          NormalAngleFactor::Residual(T_i, T_j, m.p_i, m.n_i, m.p_j, m.n_j).squaredNorm());
+      cost += huber.Evaluate((options_.normal_weight *
+                              NormalAngleFactor::Residual(T_i, T_j, m.p_i, m.n_i, m.p_j, m.n_j))
+                                 .squaredNorm());
     }
   }
   return 0.5 * cost;

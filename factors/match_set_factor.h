@@ -41,6 +41,11 @@ struct PointMatch {
 struct MatchSetOptions {
   double huber_width = 0.01;  // metres, for both terms (both are in metres, see eq. 3)
   bool use_normals = true;    // false: point-to-point only
+  // Weight w of the normal-angle term: its residual is w * r_angle before the kernel. The
+  // paper's lambda scaling makes the term a range times an angle, so normal noise of a few
+  // degrees at 10 m weighs metres against the centimetres of the point term; w < 1 keeps it a
+  // regulariser (docs/CONFIG.md, graph.normal_weight).
+  double normal_weight = 1.0;
 };
 
 class MatchSetFactor : public Factor {

@@ -117,10 +117,22 @@ FrameFeatures ExtractFeatures(const RgbdFrame& frame, const PreprocessedFrame& p
     if (best_u < 0) continue;
     const double z = preprocessed.depth.at<float>(best_v, best_u);
     const cv::Vec3f& n = preprocessed.normals.at<cv::Vec3f>(best_v, best_u);
+    const Eigen::Vector3d n_cam(n[0], n[1], n[2]);
     kept.push_back(k);
     out.keypoints.push_back(kp);
-    out.p_cam.push_back(BackProject(frame.K, kp.pt.x, kp.pt.y, z));
-    out.n_cam.emplace_back(n[0], n[1], n[2]);
+    // The keypoint's ray meets the surface on the tangent plane of the pixel that carries the
+    // depth, not at that pixel's z: on a tilted surface seen through sparse lidar rows the two
+    // differ by up to the depth gradient times the search radius, a bias that changes with the
+    // viewpoint (centimetres at 40 m).
+    const Eigen::Vector3d ray = BackProject(frame.K, kp.pt.x, kp.pt.y, 1.0);
+    const Eigen::Vector3d p_nb = BackProject(frame.K, best_u, best_v, z);
+    const double n_dot_ray = n_cam.dot(ray);
+    const double t = n_dot_ray != 0.0 ? n_cam.dot(p_nb) / n_dot_ray : z;
+    const bool plane_ok = std::abs(n_dot_ray) > config.min_plane_cos * ray.norm() &&
+                          std::abs(t - z) <= config.max_plane_correction * z;
+    out.p_cam.push_back(plane_ok ? Eigen::Vector3d(t * ray)
+                                 : BackProject(frame.K, kp.pt.x, kp.pt.y, z));
+    out.n_cam.push_back(n_cam);
   }
   out.descriptors = cv::Mat(static_cast<int>(kept.size()), descriptors.cols, descriptors.type());
   for (size_t row = 0; row < kept.size(); ++row) {

@@ -2,9 +2,10 @@
 // to 3D with the depth"). Keypoints are detected in the grey image inside the target mask,
 // eroded by mask_erosion_pixels so that no descriptor straddles the silhouette (the background
 // is black or stars, different in every frame); each keypoint gets the point
-// p_cam = z K^-1 [u v 1]^T at its sub-pixel position, with z and the normal n_cam from the
-// nearest pixel within lift_search_radius that has a valid depth and normal. Keypoints without
-// one are dropped.
+// p_cam on its sub-pixel ray K^-1 [u v 1]^T where the ray meets the tangent plane (point and
+// normal n_cam) of the nearest pixel within lift_search_radius that has a valid depth and
+// normal (that pixel's z on the ray when the plane is grazing). Keypoints without one are
+// dropped.
 //
 // Detector choice (tools/frontend_eval.cc, defaults, frames k and k + 5 of generated sequences,
 // RANSAC on the 3D-filtered matches; rotation error median / 90th percentile in degrees, then
@@ -44,6 +45,10 @@ struct FeatureConfig {
   int mask_erosion_pixels = 3;  // the target mask is eroded by this before detection
   int lift_search_radius = 1;   // pixels searched for a valid depth and normal (sparse rows)
   int roi_margin = 32;          // pixels around the mask's bounding box given to the detector
+  // Lifting on the tangent plane of the depth pixel (see feature_extraction.cc): used when the
+  // ray meets the plane at more than this cosine and moves z by at most this fraction.
+  double min_plane_cos = 0.2;
+  double max_plane_correction = 0.05;
   // ORB (cv::ORB)
   int orb_fast_threshold = 10;    // FAST intensity threshold, 8-bit grey levels
   int orb_levels = 8;             // pyramid levels

@@ -17,6 +17,7 @@ PoseGraphResult OptimizePoseGraph(const std::vector<GraphVertex>& vertices,
   MatchSetOptions options;
   options.huber_width = config.huber_width;
   options.use_normals = config.use_normals;
+  options.normal_weight = config.normal_weight;
   for (const GraphEdge& e : edges) {
     if (e.a < 0 || e.b < 0 || e.a >= static_cast<int>(vertices.size()) ||
         e.b >= static_cast<int>(vertices.size()) || e.a == e.b) {

@@ -129,6 +129,7 @@ void ValidateTrackerConfig(const TrackerConfig& c) {
   Check(c.tracking.max_jump_translation_ratio > 0, "tracking.max_jump_translation_ratio",
         "positive");
   Check(c.graph.huber_width > 0, "graph.huber_width", "positive");
+  Check(c.graph.normal_weight >= 0, "graph.normal_weight", "non-negative");
   Check(c.graph.max_iterations >= 0, "graph.max_iterations", "non-negative");
   Check(c.pool.max_keyframes >= 2, "pool.max_keyframes", "at least 2");
   Check(c.pool.cloud_stride >= 1, "pool.cloud_stride", "at least 1");

@@ -39,6 +39,8 @@ struct TrackingConfig {
 struct GraphConfig {
   double huber_width = 0.01;          // metres, both terms of eq. 2-3
   bool use_normals = true;            // the normal-angle term (eq. 3)
+  double normal_weight = 0.05;        // its weight (factors/match_set_factor.h): the lambda-scaled
+                                      // angle of noisy normals outweighs the points at w = 1
   int max_iterations = 10;            // Ceres iterations per frame
   bool optimize_memory_poses = true;  // free the memory keyframes (else only the current frame)
   bool memory_edges = true;           // edges between memory keyframes too (all pairs), not only to
@@ -152,6 +154,7 @@ void VisitTrackerConfig(TrackerConfig& c, Visitor&& visit) {
   auto& g = c.graph;
   visit("graph.huber_width", g.huber_width, "metres");
   visit("graph.use_normals", g.use_normals, "normal-angle term (eq. 3)");
+  visit("graph.normal_weight", g.normal_weight, "weight of the normal-angle term");
   visit("graph.max_iterations", g.max_iterations, "Ceres iterations per frame");
   visit("graph.optimize_memory_poses", g.optimize_memory_poses, "free the memory keyframes");
   visit("graph.memory_edges", g.memory_edges, "edges between memory keyframes too");

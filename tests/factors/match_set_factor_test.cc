@@ -123,6 +123,31 @@ TEST(MatchSetFactor, GradientMatchesNumericAtRandomStates) {
   }
 }
 
+// The normal term's weight scales its residual before the kernel: w = 0 is point-to-point only,
+// and inside the quadratic zone the normal cost scales with w^2.
+TEST(MatchSetFactor, NormalWeightScalesTheNormalTerm) {
+  std::mt19937 rng(65);
+  const SE3 T_i = test::RandomPose(rng, 3.0, 5.0), T_j = test::RandomPose(rng, 3.0, 5.0);
+  const std::vector<PointMatch> matches = BoxMatches(T_i, T_j, 30, 0.0, rng);
+  const SE3 T_j_off = T_j * test::RandomPose(rng, 0.01, 0.005);
+  MatchSetOptions wide;
+  wide.huber_width = 100.0;  // quadratic everywhere
+  MatchSetOptions points = wide, half = wide, zero = wide;
+  points.use_normals = false;
+  half.normal_weight = 0.5;
+  zero.normal_weight = 0.0;
+  const auto cost = [&](const MatchSetOptions& o) {
+    return MatchSetFactor(PoseKey(0), PoseKey(1), matches, o).Cost(T_i, T_j_off);
+  };
+  const double point_cost = cost(points), normal_cost = cost(wide) - point_cost;
+  EXPECT_GT(normal_cost, 0.0);
+  EXPECT_NEAR(cost(zero), point_cost, 1e-12 * point_cost);
+  EXPECT_NEAR(cost(half), point_cost + 0.25 * normal_cost, 1e-9 * cost(wide));
+  MatchSetOptions negative;
+  negative.normal_weight = -1.0;
+  EXPECT_THROW(MatchSetFactor(PoseKey(0), PoseKey(1), matches, negative), std::invalid_argument);
+}
+
 TEST(MatchSetFactor, RecoversWindowFromPerturbedStart) {
   test::WindowSpec spec;
   spec.num_poses = 6;
