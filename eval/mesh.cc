@@ -48,4 +48,18 @@ double SurfaceArea(const Mesh& mesh) {
   return area;
 }
 
+Eigen::Vector3d SurfaceCentroid(const Mesh& mesh) {
+  Eigen::Vector3d weighted = Eigen::Vector3d::Zero();
+  double area = 0.0;
+  for (int t = 0; t < mesh.NumTriangles(); ++t) {
+    const Eigen::Vector3d a = mesh.vertices.row(mesh.triangles(t, 0));
+    const Eigen::Vector3d b = mesh.vertices.row(mesh.triangles(t, 1));
+    const Eigen::Vector3d c = mesh.vertices.row(mesh.triangles(t, 2));
+    const double A = 0.5 * (b - a).cross(c - a).norm();
+    weighted += A * (a + b + c) / 3.0;
+    area += A;
+  }
+  return area > 0.0 ? Eigen::Vector3d(weighted / area) : Eigen::Vector3d::Zero();
+}
+
 }  // namespace ncslam::eval

@@ -39,4 +39,8 @@ double BoundingBoxDiagonal(const Mesh& mesh);
 // Total area of the triangles, in squared units of the vertices.
 double SurfaceArea(const Mesh& mesh);
 
+// Area-weighted mean of the triangle centroids (the TRF origin of a model); zero for a mesh
+// without area.
+Eigen::Vector3d SurfaceCentroid(const Mesh& mesh);
+
 }  // namespace ncslam::eval

@@ -50,6 +50,56 @@ inline SurfacePoint RandomBoxSurfacePoint(std::mt19937& rng, const Eigen::Vector
   return s;
 }
 
+// A factor's Ceres cost with its parameter blocks (pointing into the graph's variables), their
+// manifolds and one evaluation's residuals and ambient Jacobians.
+struct CostProbe {
+  std::unique_ptr<ceres::CostFunction> cost;
+  std::vector<std::unique_ptr<ceres::Manifold>> manifolds;
+  std::vector<double*> blocks;
+  std::vector<int> sizes;
+  Eigen::VectorXd r;
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J_ambient;
+
+  CostProbe(const Factor& factor, FactorGraph& graph) : cost(factor.CreateCost()) {
+    for (Key key : factor.keys()) {
+      Variable& v = graph.variable(key);
+      for (int b = 0; b < v.NumBlocks(); ++b) {
+        manifolds.push_back(v.CreateManifold(b));
+        blocks.push_back(v.BlockData(b));
+        sizes.push_back(v.BlockSize(b));
+      }
+    }
+    r.resize(cost->num_residuals());
+    std::vector<double*> jacobians;
+    for (int size : sizes) {
+      J_ambient.emplace_back(cost->num_residuals(), size);
+      jacobians.push_back(J_ambient.back().data());
+    }
+    ok = cost->Evaluate(blocks.data(), r.data(), jacobians.data());
+  }
+  int TangentSize(size_t b) const { return manifolds[b] ? manifolds[b]->TangentSize() : sizes[b]; }
+  // d Plus(x, d) / d d at the block's value (identity for a Euclidean block).
+  Eigen::MatrixXd PlusJacobian(size_t b) const {
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> P(sizes[b],
+                                                                             TangentSize(b));
+    if (manifolds[b]) {
+      manifolds[b]->PlusJacobian(blocks[b], P.data());
+    } else {
+      P.setIdentity();
+    }
+    return P;
+  }
+  // Sets block b to Plus(x0, delta).
+  void Move(size_t b, const std::vector<double>& x0, const Eigen::VectorXd& delta) {
+    if (manifolds[b]) {
+      manifolds[b]->Plus(x0.data(), delta.data(), blocks[b]);
+    } else {
+      for (int a = 0; a < sizes[b]; ++a) blocks[b][a] = x0[a] + delta[a];
+    }
+  }
+  bool ok = false;
+};
+
 // Checks the factor's Ceres Jacobians against central differences taken in the tangent space of
 // each block's manifold (x +/- h e_k through Manifold::Plus), at the graph's current values.
 // Hand-written rather than ceres::GradientChecker: its numeric reference was measured to be off
@@ -58,57 +108,25 @@ inline SurfacePoint RandomBoxSurfacePoint(std::mt19937& rng, const Eigen::Vector
 // that are zero up to rounding.
 inline void ExpectJacobiansMatch(const Factor& factor, FactorGraph& graph, double tolerance = 1e-7,
                                  double step = 1e-6) {
-  std::unique_ptr<ceres::CostFunction> cost = factor.CreateCost();
-  std::vector<std::unique_ptr<ceres::Manifold>> manifolds;
-  std::vector<double*> blocks;
-  std::vector<int> sizes;
-  for (Key key : factor.keys()) {
-    Variable& v = graph.variable(key);
-    for (int b = 0; b < v.NumBlocks(); ++b) {
-      manifolds.push_back(v.CreateManifold(b));
-      blocks.push_back(v.BlockData(b));
-      sizes.push_back(v.BlockSize(b));
-    }
-  }
-  const int num_residuals = cost->num_residuals();
-  std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J_ambient;
-  std::vector<double*> jacobians;
-  for (int size : sizes) {
-    J_ambient.emplace_back(num_residuals, size);
-    jacobians.push_back(J_ambient.back().data());
-  }
-  Eigen::VectorXd r0(num_residuals);
-  ASSERT_TRUE(cost->Evaluate(blocks.data(), r0.data(), jacobians.data()));
-  ASSERT_TRUE(r0.allFinite());
-
-  for (size_t b = 0; b < blocks.size(); ++b) {
-    const int ambient = sizes[b];
-    const int tangent = manifolds[b] ? manifolds[b]->TangentSize() : ambient;
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> plus_J(ambient, tangent);
-    if (manifolds[b]) {
-      manifolds[b]->PlusJacobian(blocks[b], plus_J.data());
-    } else {
-      plus_J.setIdentity();
-    }
-    const Eigen::MatrixXd J = J_ambient[b] * plus_J;
+  CostProbe probe(factor, graph);
+  ASSERT_TRUE(probe.ok);
+  ASSERT_TRUE(probe.r.allFinite());
+  const int n = probe.cost->num_residuals();
+  for (size_t b = 0; b < probe.blocks.size(); ++b) {
+    const Eigen::MatrixXd J = probe.J_ambient[b] * probe.PlusJacobian(b);
     ASSERT_TRUE(J.allFinite()) << "block " << b;
-
-    const std::vector<double> x0(blocks[b], blocks[b] + ambient);
-    Eigen::MatrixXd J_numeric(num_residuals, tangent);
-    for (int k = 0; k < tangent; ++k) {
-      Eigen::VectorXd r_plus(num_residuals), r_minus(num_residuals);
-      for (double sign : {1.0, -1.0}) {
-        Eigen::VectorXd delta = Eigen::VectorXd::Zero(tangent);
-        delta[k] = sign * step;
-        if (manifolds[b]) {
-          manifolds[b]->Plus(x0.data(), delta.data(), blocks[b]);
-        } else {
-          for (int a = 0; a < ambient; ++a) blocks[b][a] = x0[a] + delta[a];
-        }
-        ASSERT_TRUE(cost->Evaluate(blocks.data(), (sign > 0 ? r_plus : r_minus).data(), nullptr));
+    const std::vector<double> x0(probe.blocks[b], probe.blocks[b] + probe.sizes[b]);
+    Eigen::MatrixXd J_numeric(n, probe.TangentSize(b));
+    for (int k = 0; k < probe.TangentSize(b); ++k) {
+      Eigen::VectorXd r_side[2] = {Eigen::VectorXd(n), Eigen::VectorXd(n)};
+      for (int side = 0; side < 2; ++side) {
+        Eigen::VectorXd delta = Eigen::VectorXd::Zero(probe.TangentSize(b));
+        delta[k] = side == 0 ? step : -step;
+        probe.Move(b, x0, delta);
+        ASSERT_TRUE(probe.cost->Evaluate(probe.blocks.data(), r_side[side].data(), nullptr));
       }
-      std::copy(x0.begin(), x0.end(), blocks[b]);
-      J_numeric.col(k) = (r_plus - r_minus) / (2.0 * step);
+      std::copy(x0.begin(), x0.end(), probe.blocks[b]);
+      J_numeric.col(k) = (r_side[0] - r_side[1]) / (2.0 * step);
     }
     const double scale = std::max(1.0, J_numeric.cwiseAbs().maxCoeff());
     EXPECT_LE((J - J_numeric).cwiseAbs().maxCoeff(), tolerance * scale)
@@ -124,57 +142,27 @@ inline void ExpectJacobiansMatch(const Factor& factor, FactorGraph& graph, doubl
 // must still be exact.
 inline void ExpectGradientMatches(const Factor& factor, FactorGraph& graph, double tolerance = 1e-6,
                                   double step = 1e-6) {
-  std::unique_ptr<ceres::CostFunction> cost = factor.CreateCost();
-  std::vector<std::unique_ptr<ceres::Manifold>> manifolds;
-  std::vector<double*> blocks;
-  std::vector<int> sizes;
-  for (Key key : factor.keys()) {
-    Variable& v = graph.variable(key);
-    for (int b = 0; b < v.NumBlocks(); ++b) {
-      manifolds.push_back(v.CreateManifold(b));
-      blocks.push_back(v.BlockData(b));
-      sizes.push_back(v.BlockSize(b));
-    }
-  }
-  const int n = cost->num_residuals();
-  std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J_ambient;
-  std::vector<double*> jacobians;
-  for (int size : sizes) {
-    J_ambient.emplace_back(n, size);
-    jacobians.push_back(J_ambient.back().data());
-  }
-  Eigen::VectorXd r(n);
-  ASSERT_TRUE(cost->Evaluate(blocks.data(), r.data(), jacobians.data()));
+  CostProbe probe(factor, graph);
+  ASSERT_TRUE(probe.ok);
   auto value = [&]() {
-    Eigen::VectorXd rr(n);
-    EXPECT_TRUE(cost->Evaluate(blocks.data(), rr.data(), nullptr));
+    Eigen::VectorXd rr(probe.cost->num_residuals());
+    EXPECT_TRUE(probe.cost->Evaluate(probe.blocks.data(), rr.data(), nullptr));
     return 0.5 * rr.squaredNorm();
   };
-  for (size_t b = 0; b < blocks.size(); ++b) {
-    const int ambient = sizes[b];
-    const int tangent = manifolds[b] ? manifolds[b]->TangentSize() : ambient;
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> plus_J(ambient, tangent);
-    if (manifolds[b]) {
-      manifolds[b]->PlusJacobian(blocks[b], plus_J.data());
-    } else {
-      plus_J.setIdentity();
-    }
-    const Eigen::VectorXd gradient = (J_ambient[b] * plus_J).transpose() * r;
-    const std::vector<double> x0(blocks[b], blocks[b] + ambient);
-    Eigen::VectorXd numeric(tangent);
-    for (int k = 0; k < tangent; ++k) {
+  for (size_t b = 0; b < probe.blocks.size(); ++b) {
+    const Eigen::VectorXd gradient =
+        (probe.J_ambient[b] * probe.PlusJacobian(b)).transpose() * probe.r;
+    const std::vector<double> x0(probe.blocks[b], probe.blocks[b] + probe.sizes[b]);
+    Eigen::VectorXd numeric(probe.TangentSize(b));
+    for (int k = 0; k < probe.TangentSize(b); ++k) {
       double f[2];
       for (int side = 0; side < 2; ++side) {
-        Eigen::VectorXd delta = Eigen::VectorXd::Zero(tangent);
+        Eigen::VectorXd delta = Eigen::VectorXd::Zero(probe.TangentSize(b));
         delta[k] = side == 0 ? step : -step;
-        if (manifolds[b]) {
-          manifolds[b]->Plus(x0.data(), delta.data(), blocks[b]);
-        } else {
-          for (int a = 0; a < ambient; ++a) blocks[b][a] = x0[a] + delta[a];
-        }
+        probe.Move(b, x0, delta);
         f[side] = value();
       }
-      std::copy(x0.begin(), x0.end(), blocks[b]);
+      std::copy(x0.begin(), x0.end(), probe.blocks[b]);
       numeric[k] = (f[0] - f[1]) / (2.0 * step);
     }
     const double scale = std::max(1.0, numeric.cwiseAbs().maxCoeff());

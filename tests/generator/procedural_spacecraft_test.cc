@@ -22,20 +22,6 @@ double Spacing(const SpacecraftModel& model) {
   return std::max(0.002, eval::BoundingBoxDiagonal(model.mesh) / 150.0);
 }
 
-Eigen::Vector3d SurfaceCentroid(const eval::Mesh& mesh) {
-  Eigen::Vector3d weighted = Eigen::Vector3d::Zero();
-  double area = 0.0;
-  for (int t = 0; t < mesh.NumTriangles(); ++t) {
-    const Eigen::Vector3d a = mesh.vertices.row(mesh.triangles(t, 0));
-    const Eigen::Vector3d b = mesh.vertices.row(mesh.triangles(t, 1));
-    const Eigen::Vector3d c = mesh.vertices.row(mesh.triangles(t, 2));
-    const double A = 0.5 * (b - a).cross(c - a).norm();
-    weighted += A * (a + b + c) / 3.0;
-    area += A;
-  }
-  return weighted / area;
-}
-
 class ProceduralModelTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ProceduralModelTest, ValidCentredAndItsSymmetriesHold) {
@@ -44,7 +30,7 @@ TEST_P(ProceduralModelTest, ValidCentredAndItsSymmetriesHold) {
   EXPECT_EQ(model.name, GetParam());
   EXPECT_GE(model.mesh.NumTriangles(), 12);  // a bare box bus has 12
   // TRF origin: the surface centroid.
-  EXPECT_LT(SurfaceCentroid(model.mesh).norm(), 1e-9 * eval::BoundingBoxDiagonal(model.mesh));
+  EXPECT_LT(eval::SurfaceCentroid(model.mesh).norm(), 1e-9 * eval::BoundingBoxDiagonal(model.mesh));
   ASSERT_FALSE(model.symmetries.empty());
   EXPECT_TRUE(model.symmetries.front().Matrix().isIdentity(1e-12));
   const double spacing = Spacing(model);
