@@ -38,6 +38,9 @@ struct Keyframe {
   FrameFeatures features;  // camera frame of this keyframe
   std::vector<Eigen::Vector3d> p_cam;  // sparse target cloud with normals, for visibility
   std::vector<Eigen::Vector3d> n_cam;
+  double depth_noise = 0.0;   // metres, estimated sigma of the frame's depth (0: unknown)
+  double median_depth = 0.0;  // metres, of the target
+  double focal = 0.0;         // pixels, fx of the frame's camera
 };
 
 class MemoryPool {

@@ -68,10 +68,31 @@ std::vector<Tracker::Reference> Tracker::References(const SE3& T_pred) const {
   return refs;
 }
 
-Tracker::RefMatch Tracker::MatchReference(const Reference& ref, const FrameFeatures& current,
+double NoiseMatchThreshold(const TrackingConfig& c, double depth_noise, double z, double focal) {
+  if (!c.adaptive_thresholds || !(depth_noise > 0.0) || !(z > 0.0) || !(focal > 0.0)) return 0.0;
+  const double pixel = c.keypoint_sigma_px * z / focal;
+  return c.threshold_sigmas * std::sqrt(depth_noise * depth_noise + pixel * pixel);
+}
+
+Tracker::Thresholds Tracker::PairThresholds(const Keyframe& a, const Keyframe& b) const {
+  Thresholds t{config_.ransac, config_.filter};
+  const double threshold =
+      NoiseMatchThreshold(config_.tracking, std::max(a.depth_noise, b.depth_noise),
+                          std::max(a.median_depth, b.median_depth), std::max(a.focal, b.focal));
+  if (threshold <= 0.0) return t;
+  t.ransac.inlier_threshold = std::max(t.ransac.inlier_threshold, threshold);
+  t.ransac.inlier_threshold_per_metre = 0.0;
+  t.filter.distance_tolerance = std::max(t.filter.distance_tolerance, threshold);
+  t.filter.distance_tolerance_per_metre = 0.0;
+  return t;
+}
+
+Tracker::RefMatch Tracker::MatchReference(const Reference& ref, const Keyframe& current_frame,
                                           StageTimings& timings) const {
+  const FrameFeatures& current = current_frame.features;
   RefMatch out;
   out.ref = ref;
+  out.thresholds = PairThresholds(*ref.keyframe, current_frame);
   auto start = std::chrono::steady_clock::now();
   const std::vector<DescriptorMatch> dm =
       MatchFeatures(ref.keyframe->features, current, config_.matching);
@@ -79,11 +100,12 @@ Tracker::RefMatch Tracker::MatchReference(const Reference& ref, const FrameFeatu
   timings.matching_ms += MsSince(start);
   if (config_.tracking.use_3d_filter && out.matches.size() >= 3) {
     start = std::chrono::steady_clock::now();
-    out.matches = Select(out.matches, FilterConsistentMatches(out.matches, config_.filter).kept);
+    out.matches =
+        Select(out.matches, FilterConsistentMatches(out.matches, out.thresholds.filter).kept);
     timings.filter_ms += MsSince(start);
   }
   start = std::chrono::steady_clock::now();
-  out.ransac = EstimateRigidTransformRansac(out.matches, config_.ransac);
+  out.ransac = EstimateRigidTransformRansac(out.matches, out.thresholds.ransac);
   timings.ransac_ms += MsSince(start);
   return out;
 }
@@ -94,13 +116,15 @@ const std::vector<PointMatch>& Tracker::KeyframeMatches(const Keyframe& a, const
   if (it != keyframe_matches_.end()) return it->second;
   std::vector<PointMatch> matches = ToPointMatches(
       a.features, b.features, MatchFeatures(a.features, b.features, config_.matching));
+  const Thresholds thresholds = PairThresholds(a, b);
   if (config_.tracking.use_3d_filter && matches.size() >= 3) {
-    matches = Select(matches, FilterConsistentMatches(matches, config_.filter).kept);
+    matches = Select(matches, FilterConsistentMatches(matches, thresholds.filter).kept);
   }
   // Only matches consistent with the two keyframes' current poses: the pool's estimate is the
   // better prior than a fresh RANSAC between two possibly distant views.
   const SE3 T_b_a = b.T_cam_srf * a.T_cam_srf.Inverse();
-  std::vector<PointMatch> inliers = Select(matches, RansacInliers(matches, T_b_a, config_.ransac));
+  std::vector<PointMatch> inliers =
+      Select(matches, RansacInliers(matches, T_b_a, thresholds.ransac));
   if (static_cast<int>(inliers.size()) < config_.tracking.min_inliers) inliers.clear();
   return keyframe_matches_.emplace(key, std::move(inliers)).first->second;
 }
@@ -140,7 +164,7 @@ bool Tracker::Localise(const std::vector<RefMatch>& matched, const FrameFeatures
   for (const RefMatch& m : matched) {
     const SE3 T_cur_ref = T_coarse * m.ref.keyframe->T_cam_srf.Inverse();
     std::vector<PointMatch> inliers =
-        Select(m.matches, RansacInliers(m.matches, T_cur_ref, config_.ransac));
+        Select(m.matches, RansacInliers(m.matches, T_cur_ref, m.thresholds.ransac));
     if (static_cast<int>(inliers.size()) < config_.ransac.min_inliers) continue;
     const int v = static_cast<int>(vertices.size());
     const bool free = config_.graph.optimize_memory_poses && m.ref.in_pool &&
@@ -201,6 +225,9 @@ FrameResult Tracker::Track(const RgbdFrame& frame) {
   keyframe->frame_index = frame.index;
   keyframe->features = ExtractFeatures(frame, pre, config_.features);
   keyframe->features.index = frame.index;
+  keyframe->depth_noise = pre.stats.depth_noise;
+  keyframe->median_depth = pre.stats.median_depth;
+  keyframe->focal = frame.K(0, 0);
   result.timings.features_ms = MsSince(t);
   auto finish = [&]() {
     result.timings.total_ms = MsSince(start);
@@ -236,7 +263,7 @@ FrameResult Tracker::Track(const RgbdFrame& frame) {
   } else {
     std::vector<RefMatch> matched;
     for (const Reference& ref : References(T_pred)) {
-      matched.push_back(MatchReference(ref, keyframe->features, result.timings));
+      matched.push_back(MatchReference(ref, *keyframe, result.timings));
     }
     result.references = static_cast<int>(matched.size());
     ok = Localise(matched, keyframe->features, T_pred, velocity_.has_value() && !lost_before,
@@ -246,7 +273,7 @@ FrameResult Tracker::Track(const RgbdFrame& frame) {
       // Re-localisation against the whole pool, without the prediction.
       std::vector<RefMatch> all;
       for (const auto& kf : pool_.keyframes()) {
-        all.push_back(MatchReference({kf, true}, keyframe->features, result.timings));
+        all.push_back(MatchReference({kf, true}, *keyframe, result.timings));
       }
       const std::string why = result.note;
       ok = Localise(all, keyframe->features, T_pred, false, config_.tracking.relocalize_min_inliers,

@@ -28,6 +28,12 @@
 
 namespace ncslam {
 
+// The adaptive match threshold of tracking.adaptive_thresholds (see tracker_config.h):
+// threshold_sigmas * sqrt(depth_noise^2 + (keypoint_sigma_px * z / focal)^2), in metres; 0 when
+// off or when the noise, depth or focal length is unknown (the configured rules apply then).
+double NoiseMatchThreshold(const TrackingConfig& config, double depth_noise, double z,
+                           double focal);
+
 enum class TrackingState { kWaiting, kInitialised, kTracking, kRelocalised, kLost };
 std::string TrackingStateName(TrackingState state);
 
@@ -70,15 +76,22 @@ class Tracker {
     std::shared_ptr<Keyframe> keyframe;  // the frame's data (the previous frame: not in the pool)
     bool in_pool = false;
   };
+  struct Thresholds {
+    RansacConfig ransac;
+    ConsistencyFilterConfig filter;
+  };
   struct RefMatch {
     Reference ref;
+    Thresholds thresholds;
     std::vector<PointMatch> matches;  // p_i in the reference, p_j in the current frame
     RansacResult ransac;
   };
 
   SE3 Predict(int frame_index) const;
   std::vector<Reference> References(const SE3& T_pred) const;
-  RefMatch MatchReference(const Reference& ref, const FrameFeatures& current,
+  // The RANSAC and 3D-filter thresholds for matches between frames a and b.
+  Thresholds PairThresholds(const Keyframe& a, const Keyframe& b) const;
+  RefMatch MatchReference(const Reference& ref, const Keyframe& current,
                           StageTimings& timings) const;
   // Matches between two memory keyframes (cached): inliers of their RANSAC.
   const std::vector<PointMatch>& KeyframeMatches(const Keyframe& a, const Keyframe& b);

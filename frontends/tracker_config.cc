@@ -124,6 +124,8 @@ TrackerConfig LoadTrackerConfig(const std::filesystem::path& path) {
 void ValidateTrackerConfig(const TrackerConfig& c) {
   Check(c.tracking.memory_frames >= 1, "tracking.memory_frames", "at least 1");
   Check(c.tracking.min_inliers >= 3, "tracking.min_inliers", "at least 3");
+  Check(c.tracking.threshold_sigmas > 0, "tracking.threshold_sigmas", "positive");
+  Check(c.tracking.keypoint_sigma_px >= 0, "tracking.keypoint_sigma_px", "non-negative");
   Check(c.tracking.relocalize_min_inliers >= 3, "tracking.relocalize_min_inliers", "at least 3");
   Check(c.tracking.max_jump_rotation_deg > 0, "tracking.max_jump_rotation_deg", "positive");
   Check(c.tracking.max_jump_translation_ratio > 0, "tracking.max_jump_translation_ratio",

@@ -34,6 +34,15 @@ struct TrackingConfig {
   double max_jump_rotation_deg = 30.0;      // a refined pose farther than this from the
   double max_jump_translation_ratio = 0.3;  // prediction (or this times the range) is a jump
   int relocalize_min_inliers = 20;          // inliers needed to re-localise against the pool
+  // Match thresholds from the sensor's noise: per frame pair, RANSAC's inlier threshold and the
+  // 3D filter's distance tolerance become threshold_sigmas * sqrt(sigma_d^2 + (sigma_px z/f)^2)
+  // (sigma_d the larger estimated depth noise of the two frames, z the larger median depth,
+  // sigma_px the keypoint localisation error), never below the configured ones at zero range.
+  // A stereo frame at 9 m (sigma_d ~ 6 cm) and a lidar frame at 40 m (2 cm, but 6 cm per pixel)
+  // need different thresholds than one linear-in-z rule gives. Off: the configured rules.
+  bool adaptive_thresholds = true;
+  double threshold_sigmas = 3.0;
+  double keypoint_sigma_px = 1.0;
 };
 
 struct GraphConfig {
@@ -72,6 +81,11 @@ void VisitTrackerConfig(TrackerConfig& c, Visitor&& visit) {
         "refined minus predicted translation above this times the range: a jump");
   visit("tracking.relocalize_min_inliers", t.relocalize_min_inliers,
         "inliers needed to re-localise against the whole pool");
+  visit("tracking.adaptive_thresholds", t.adaptive_thresholds,
+        "RANSAC and 3D-filter thresholds from the estimated sensor noise");
+  visit("tracking.threshold_sigmas", t.threshold_sigmas, "adaptive thresholds: times sigma");
+  visit("tracking.keypoint_sigma_px", t.keypoint_sigma_px,
+        "adaptive thresholds: keypoint localisation error, pixels");
   auto& p = c.preprocess;
   visit("preprocess.min_depth", p.min_depth, "metres: nearer returns are invalid");
   visit("preprocess.max_depth", p.max_depth, "metres: farther returns are invalid");

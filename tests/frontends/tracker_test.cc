@@ -111,5 +111,16 @@ TEST_F(TrackerTest, UnreadableFramesAreErrorsNamingTheFile) {
   EXPECT_TRUE(fs::exists(copy / "run" / "ob_in_cam" / "000002.txt"));
 }
 
+// Stereo at 9 m (sigma 6 cm) and lidar at 40 m (2 cm, but 5.8 cm per pixel at f = 686).
+TEST(NoiseMatchThreshold, FollowsDepthNoiseAndPixelFootprint) {
+  TrackingConfig c;
+  EXPECT_NEAR(NoiseMatchThreshold(c, 0.06, 9.0, 686.0), 3.0 * std::hypot(0.06, 9.0 / 686.0), 1e-12);
+  EXPECT_NEAR(NoiseMatchThreshold(c, 0.02, 40.0, 686.0), 3.0 * std::hypot(0.02, 40.0 / 686.0),
+              1e-12);
+  EXPECT_EQ(NoiseMatchThreshold(c, 0.0, 9.0, 686.0), 0.0);  // noise unknown
+  c.adaptive_thresholds = false;
+  EXPECT_EQ(NoiseMatchThreshold(c, 0.06, 9.0, 686.0), 0.0);
+}
+
 }  // namespace
 }  // namespace ncslam
