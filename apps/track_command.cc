@@ -23,6 +23,7 @@ struct TrackArgs {
   bool no_3d_filter = false;
   bool print_config = false;
   bool no_plot = false;
+  bool draw_axes = false;
 };
 
 TrackerConfig ConfigFrom(const TrackArgs& args) {
@@ -49,13 +50,14 @@ void PrintSummary(const TrackSummary& s, const std::string& out) {
 }
 
 TrackSummary RunTracking(const std::string& data, const std::string& out,
-                         const TrackerConfig& config, int max_frames, bool plot) {
+                         const TrackerConfig& config, int max_frames, bool plot, bool draw_axes) {
   TrackOptions options;
   options.data = data;
   options.out = out;
   options.config = config;
   if (max_frames > 0) options.max_frames = max_frames;
   options.plot = plot;
+  options.draw_axes = draw_axes;
   ProgressBar bar("track");
   options.progress = [&bar](int done, int total, const FrameResult&) { bar.Update(done, total); };
   TrackSummary summary = TrackSequence(options);
@@ -85,6 +87,8 @@ void AddTrackCommand(CLI::App& app) {
   cmd->add_flag("--no-3d-filter", args->no_3d_filter,
                 "Keep RGB-only matches (the paper's 'w/o 3D feature match')");
   cmd->add_flag("--no-plot", args->no_plot, "Do not write euler_angles.png");
+  cmd->add_flag("--draw-axes", args->draw_axes,
+                "Write overlay/NNNNNN.png: the tracked axes drawn over each colour image");
   cmd->add_flag("--print-config", args->print_config,
                 "Print every parameter with its value and exit");
   cmd->callback([args] {
@@ -96,7 +100,8 @@ void AddTrackCommand(CLI::App& app) {
     if (args->data.empty() || args->out.empty()) {
       throw std::invalid_argument("--data SEQ_DIR and --out RUN_DIR are required");
     }
-    PrintSummary(RunTracking(args->data, args->out, config, args->max_frames, !args->no_plot),
+    PrintSummary(RunTracking(args->data, args->out, config, args->max_frames, !args->no_plot,
+                             args->draw_axes),
                  args->out);
   });
 }
@@ -120,7 +125,7 @@ void AddDemoCommand(CLI::App& app) {
     bar.Finish();
     std::cout << fmt::format("Generated {} frames of the demo sequence in {:.1f} s: {}\n", g.frames,
                              g.seconds, sequence);
-    PrintSummary(RunTracking(sequence, run, TrackerConfig{}, 0, true), run);
+    PrintSummary(RunTracking(sequence, run, TrackerConfig{}, 0, true, false), run);
   });
 }
 

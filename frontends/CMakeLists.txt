@@ -6,6 +6,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d cali
 
 # Add a source with one line.
 set(NCSLAM_FRONTEND_SOURCES
+  axes_overlay.cc
   consistency_filter.cc
   depth_denoise.cc
   depth_outliers.cc

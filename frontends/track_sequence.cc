@@ -11,6 +11,7 @@
 #include "eval/evaluation_report.h"
 #include "eval/pose_io.h"
 #include "eval/tum_trajectory.h"
+#include "frontends/axes_overlay.h"
 #include "frontends/pose_plot.h"
 #include "frontends/sequence_reader.h"
 
@@ -82,9 +83,13 @@ TrackSummary TrackSequence(const TrackOptions& options) {
   const SequenceReader reader(options.data);
   Tracker tracker(options.config);
   const fs::path pose_dir = options.out / eval::kPoseDir;
-  std::error_code ec;
-  fs::create_directories(pose_dir, ec);
-  if (ec) throw std::runtime_error(pose_dir.string() + ": cannot create: " + ec.message());
+  const fs::path overlay_dir = options.out / "overlay";
+  for (const fs::path& dir : {pose_dir, overlay_dir}) {
+    if (dir == overlay_dir && !options.draw_axes) continue;
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) throw std::runtime_error(dir.string() + ": cannot create: " + ec.message());
+  }
 
   int total = reader.NumFrames();
   if (options.max_frames) total = std::min(total, *options.max_frames);
@@ -103,6 +108,13 @@ TrackSummary TrackSequence(const TrackOptions& options) {
     if (result.has_pose) {
       estimates[result.frame_index] = result.T_cam_srf;
       eval::WritePoseFile(pose_dir / eval::PoseFileName(result.frame_index), result.T_cam_srf);
+    }
+    if (options.draw_axes) {
+      const std::string name = eval::PoseFileName(result.frame_index);
+      const std::string label =
+          "frame " + std::to_string(result.frame_index) + ": " + TrackingStateName(result.state);
+      WriteAxesOverlay(overlay_dir / (name.substr(0, name.find('.')) + ".png"), frame,
+                       result.has_pose ? result.T_cam_srf : SE3(), label);
     }
     ++summary.states[TrackingStateName(result.state)];
     results.push_back(result);

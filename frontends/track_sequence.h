@@ -2,7 +2,8 @@
 // (one T_cam_obj per frame, written as soon as the frame is tracked, so an interrupted run keeps
 // what it did), trajectory_tum.txt, run.yaml (the config, timings per stage, frame rate, the
 // state of every frame) and, when the sequence has ground truth, report.txt with the
-// first-frame scores and euler_angles.png (estimate against ground truth per frame).
+// first-frame scores and euler_angles.png (estimate against ground truth per frame); with
+// draw_axes, overlay/ (the estimated axes drawn over each colour image).
 //
 // The estimate's object frame is the SRF (scene-centric): poses are T_cam_srf.
 #pragma once
@@ -24,6 +25,7 @@ struct TrackOptions {
   TrackerConfig config;
   std::optional<int> max_frames;
   bool plot = true;
+  bool draw_axes = false;  // RUN/overlay/NNNNNN.png: the tracked axes over each colour image
   std::function<void(int done, int total, const FrameResult& frame)> progress;
 };
 

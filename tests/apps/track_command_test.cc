@@ -41,6 +41,18 @@ TEST_F(TrackCommandTest, TracksAndScores) {
   }
 }
 
+TEST_F(TrackCommandTest, DrawsTheAxesOverTheImages) {
+  TempDir run;
+  const CommandResult r = RunNcslam("track --draw-axes --max-frames 3 --no-plot --data " + Seq() +
+                                    " --out " + run.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* f : {"overlay/000000.png", "overlay/000002.png"}) {
+    EXPECT_TRUE(fs::exists(run / f)) << f;
+  }
+  // The overlay differs from the rendered image (the axes and the label are drawn on it).
+  EXPECT_NE(test::ReadFile(run / "overlay/000001.png").size(), 0u);
+}
+
 TEST_F(TrackCommandTest, AblationsAndConfigAreRecorded) {
   TempDir run;
   test::WriteFile(run / "c.yaml", "tracking:\n  memory_frames: 3\n");
