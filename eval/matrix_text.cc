@@ -34,9 +34,8 @@ void WriteTextFile(const std::filesystem::path& path, const std::string& text) {
   if (!out) throw std::runtime_error(fmt::format("{}: cannot be written", path.string()));
 }
 
-std::vector<double> ReadNumbers(const std::filesystem::path& path) {
-  const std::string text = ReadTextFile(path);
-  std::vector<double> values;
+std::vector<TokenLine> TokenLines(const std::string& text) {
+  std::vector<TokenLine> out;
   std::istringstream lines(text);
   std::string line;
   int line_number = 0;
@@ -44,18 +43,27 @@ std::vector<double> ReadNumbers(const std::filesystem::path& path) {
     ++line_number;
     const size_t comment = line.find('#');
     if (comment != std::string::npos) line.resize(comment);
-    std::istringstream tokens(line);
-    std::string token;
-    while (tokens >> token) {
+    std::istringstream stream(line);
+    TokenLine tokens{line_number, {}};
+    for (std::string token; stream >> token;) tokens.tokens.push_back(token);
+    if (!tokens.tokens.empty()) out.push_back(std::move(tokens));
+  }
+  return out;
+}
+
+std::vector<double> ReadNumbers(const std::filesystem::path& path) {
+  std::vector<double> values;
+  for (const TokenLine& line : TokenLines(ReadTextFile(path))) {
+    for (const std::string& token : line.tokens) {
       char* end = nullptr;
       const double value = std::strtod(token.c_str(), &end);
       if (end != token.c_str() + token.size()) {
-        throw std::runtime_error(
-            fmt::format("{}: line {}: '{}' is not a number", path.string(), line_number, token));
+        throw std::runtime_error(fmt::format("{}: line {}: '{}' is not a number", path.string(),
+                                             line.line_number, token));
       }
       if (!std::isfinite(value)) {  // also catches overflow (strtod returns inf)
         throw std::runtime_error(fmt::format("{}: line {}: non-finite value '{}' (NaN or inf)",
-                                             path.string(), line_number, token));
+                                             path.string(), line.line_number, token));
       }
       values.push_back(value);
     }

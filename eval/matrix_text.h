@@ -24,6 +24,14 @@ std::string ReadTextFile(const std::filesystem::path& path);
 // file when it cannot be written.
 void WriteTextFile(const std::filesystem::path& path, const std::string& text);
 
+// The non-empty lines of a text in the dataset's number-file style: '#' starts a comment to the
+// end of the line, tokens are whitespace-separated; lines with no token are skipped.
+struct TokenLine {
+  int line_number = 0;  // counting from 1
+  std::vector<std::string> tokens;
+};
+std::vector<TokenLine> TokenLines(const std::string& text);
+
 // All numbers of a matrix text file, in reading order. Throws std::runtime_error naming the file
 // when it is missing, holds a token that is not a number, or holds NaN or inf.
 std::vector<double> ReadNumbers(const std::filesystem::path& path);

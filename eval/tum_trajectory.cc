@@ -36,18 +36,11 @@ void WriteTumTrajectory(const std::filesystem::path& path, const PoseMap& T_cam_
 }
 
 std::vector<TumPose> ReadTumTrajectory(const std::filesystem::path& path) {
-  std::istringstream lines(ReadTextFile(path));
   std::vector<TumPose> trajectory;
-  std::string line;
-  int line_number = 0;
-  while (std::getline(lines, line)) {
-    ++line_number;
-    const size_t comment = line.find('#');
-    if (comment != std::string::npos) line.resize(comment);
-    std::istringstream tokens(line);
+  for (const TokenLine& tokens : TokenLines(ReadTextFile(path))) {
+    const int line_number = tokens.line_number;
     std::vector<double> values;
-    std::string token;
-    while (tokens >> token) {
+    for (const std::string& token : tokens.tokens) {
       char* end = nullptr;
       const double value = std::strtod(token.c_str(), &end);
       if (end != token.c_str() + token.size() || !std::isfinite(value)) {
@@ -56,7 +49,6 @@ std::vector<TumPose> ReadTumTrajectory(const std::filesystem::path& path) {
       }
       values.push_back(value);
     }
-    if (values.empty()) continue;
     if (values.size() != 8) {
       throw std::runtime_error(
           fmt::format("{}: line {}: expected 8 numbers (timestamp tx ty tz qx qy qz qw), found {}",

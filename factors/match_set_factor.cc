@@ -16,8 +16,8 @@ namespace {
 
 using Mat3 = Eigen::Matrix3d;
 
-// Same thresholds as NormalAngleFactor's AutoDiff form, so both agree to rounding.
-constexpr double kSmallChordSquared = 1e-12;
+// Below this |a - b|^2 the analytic ratio theta / d takes its Taylor series (its closed form
+// cancels digits there); the floor of |a + b|^2 is kNormalAngleSmallChordSquared.
 constexpr double kTaylorChordSquared = 1e-6;
 
 // Huber of width `delta` on a squared norm s: rho(s) and the reweighting rho'(s).
@@ -42,7 +42,8 @@ void ChordAngleRatio(double d2, double s2, double* f, double* fprime_over_d) {
     return;
   }
   const double d = std::sqrt(d2);
-  const double s = std::sqrt(s2 < kSmallChordSquared ? kSmallChordSquared : s2);
+  const double s =
+      std::sqrt(s2 < kNormalAngleSmallChordSquared ? kNormalAngleSmallChordSquared : s2);
   const double theta = 2.0 * std::atan2(d, s);
   *f = theta / d;
   *fprime_over_d = (2.0 * d / s - theta) / (d2 * d);

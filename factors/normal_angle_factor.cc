@@ -10,9 +10,6 @@
 namespace ncslam {
 namespace {
 
-// Below this |a - b|^2 the Taylor branch is used (angle ~ 1e-6 rad).
-constexpr double kSmallChordSquared = 1e-12;
-
 // (lambda / pi) * theta * (a - b) / |a - b|; see the header.
 template <typename T>
 factors::Vec3<T> AngleResidual(const factors::Vec3<T>& a, const factors::Vec3<T>& b,
@@ -22,14 +19,14 @@ factors::Vec3<T> AngleResidual(const factors::Vec3<T>& a, const factors::Vec3<T>
   const factors::Vec3<T> chord = a - b;
   const T d2 = chord.squaredNorm();
   T theta_over_d;
-  if (d2 < T(kSmallChordSquared)) {
+  if (d2 < T(kNormalAngleSmallChordSquared)) {
     theta_over_d = T(1) + d2 / T(24);  // theta = 2 asin(d / 2) = d + d^3 / 24 + ...
   } else {
     const T d = sqrt(d2);
     // |a + b| vanishes for antiparallel normals, where the angle has a cone-shaped kink; the
     // floor keeps its square root differentiable there.
     const T s2 = (a + b).squaredNorm();
-    const T s = sqrt(s2 < T(kSmallChordSquared) ? T(kSmallChordSquared) : s2);
+    const T s = sqrt(s2 < T(kNormalAngleSmallChordSquared) ? T(kNormalAngleSmallChordSquared) : s2);
     theta_over_d = T(2) * atan2(d, s) / d;
   }
   return (T(lambda / M_PI) * theta_over_d) * chord;

@@ -23,6 +23,10 @@
 
 namespace ncslam {
 
+// |a + b|^2 is floored at this (antiparallel normals) before its square root, and below it
+// |a - b|^2 takes the Taylor branch; MatchSetFactor's analytic form uses the same floor.
+inline constexpr double kNormalAngleSmallChordSquared = 1e-12;
+
 class NormalAngleFactor : public Factor {
  public:
   // n_i, n_j are normalised here; they must be non-zero.
