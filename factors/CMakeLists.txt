@@ -3,5 +3,6 @@ add_library(ncslam_factors
   normal_angle_factor.cc
   pose_prior_factor.cc
   match_set_factor.cc
+  trf_alignment_factor.cc
 )
 target_link_libraries(ncslam_factors PUBLIC ncslam_core)
