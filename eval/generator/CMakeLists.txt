@@ -19,6 +19,9 @@ set(NCSLAM_GENERATOR_SOURCES
   spacecraft_model.cc
   star_field.cc
   trajectory.cc
+  trfe_augment.cc
+  trfe_dataset.cc
+  trfe_shape.cc
 )
 
 add_library(ncslam_generator ${NCSLAM_GENERATOR_SOURCES})

@@ -8,5 +8,8 @@ ncslam_add_test_suite(ncslam_generator_tests
     renderer_test.cc
     shading_test.cc
     trajectory_test.cc
+    trfe_augment_test.cc
+    trfe_dataset_test.cc
+    trfe_shape_test.cc
   LIBS ncslam_generator opencv_core opencv_imgcodecs
 )
