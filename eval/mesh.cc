@@ -8,6 +8,13 @@ void ValidateMesh(const Mesh& mesh, const std::string& what) {
   if (!mesh.vertices.allFinite()) {
     throw std::invalid_argument(what + ": a vertex has a non-finite (NaN or inf) coordinate");
   }
+  if (mesh.normals.rows() != 0 && mesh.normals.rows() != mesh.vertices.rows()) {
+    throw std::invalid_argument(what + ": " + std::to_string(mesh.normals.rows()) +
+                                " normals for " + std::to_string(mesh.NumVertices()) + " vertices");
+  }
+  if (!mesh.normals.allFinite()) {
+    throw std::invalid_argument(what + ": a normal has a non-finite (NaN or inf) component");
+  }
   if (mesh.triangles.rows() > 0) {
     const int min_index = mesh.triangles.minCoeff();
     const int max_index = mesh.triangles.maxCoeff();
@@ -29,6 +36,7 @@ Mesh TransformMesh(const SE3& T_b_a, const Mesh& mesh_a) {
   // Row-vector form: p_b^T = p_a^T R^T + t^T.
   mesh_b.vertices =
       (mesh_a.vertices * R_b_a.transpose()).rowwise() + T_b_a.translation().transpose();
+  if (mesh_a.HasNormals()) mesh_b.normals = mesh_a.normals * R_b_a.transpose();
   return mesh_b;
 }
 

@@ -18,19 +18,25 @@ struct Mesh {
   PointMatrix vertices;      // N x 3, metres (or the file's units)
   TriangleMatrix triangles;  // M x 3 vertex indices, counter-clockwise seen from outside; may be 0
   ColorMatrix colors;        // N x 3 RGB per vertex, or 0 rows when the mesh has no colours
+  // N x 3 unit per-vertex normals, or 0 rows when the mesh has none. Kept as given (a file's
+  // normals are not renormalised, so they may be of any length, zero included).
+  PointMatrix normals;
 
   int NumVertices() const { return static_cast<int>(vertices.rows()); }
   int NumTriangles() const { return static_cast<int>(triangles.rows()); }
   bool IsPointCloud() const { return triangles.rows() == 0; }
   bool HasColors() const { return colors.rows() > 0; }
+  bool HasNormals() const { return normals.rows() > 0; }
 };
 
-// Throws std::invalid_argument when the mesh is inconsistent: non-finite vertices, triangle
-// indices out of range, or a colour count that is neither 0 nor the vertex count. `what` names
-// the mesh (e.g. its file) in the message.
+// Throws std::invalid_argument when the mesh is inconsistent: non-finite vertices or normals,
+// triangle indices out of range, or a colour or normal count that is neither 0 nor the vertex
+// count. The length of the normals is not checked. `what` names the mesh (e.g. its file) in the
+// message.
 void ValidateMesh(const Mesh& mesh, const std::string& what);
 
-// The same mesh with every vertex mapped by T_b_a (the mesh is given in frame a).
+// The same mesh with every vertex mapped by T_b_a (the mesh is given in frame a), and every
+// normal rotated by its rotation: n_b = R_b_a * n_a.
 Mesh TransformMesh(const SE3& T_b_a, const Mesh& mesh_a);
 
 // Length of the diagonal of the axis-aligned bounding box of the vertices (0 for < 2 vertices).

@@ -13,8 +13,10 @@
 namespace ncslam::eval {
 
 // All sub-meshes merged into one. Per-vertex colours are kept when the file has them (sub-meshes
-// without vertex colours then take their material's diffuse colour). Throws std::runtime_error
-// naming the file when it is missing, cannot be parsed, or holds no vertices.
+// without vertex colours then take their material's diffuse colour). Per-vertex normals are
+// read from PLY files only (nx ny nz, see ply_reader.h); meshes read through Assimp have none.
+// Throws std::runtime_error naming the file when it is missing, cannot be parsed, or holds no
+// vertices.
 Mesh ReadMesh(const std::filesystem::path& path);
 
 }  // namespace ncslam::eval

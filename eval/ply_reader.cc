@@ -47,6 +47,7 @@ class ValueReader {
     element_ = &element;
     item_ = item;
   }
+  void ClearLocation() { element_ = nullptr; }
 
   double Next(PlyType type) {
     if (format_ == PlyFormat::kAscii) {
@@ -113,27 +114,43 @@ uint8_t ColorByte(double value, PlyType type) {
   return static_cast<uint8_t>(std::min(byte, 255.0));
 }
 
-// Reads one element's items into the mesh: vertex positions and colours, face triangles (fan
-// triangulated); the values of any other element or property are read and dropped.
+// Reads one element's items into the mesh: vertex positions, normals and colours, face
+// triangles (fan triangulated); the values of any other element or property are read and dropped.
 void ReadElement(const PlyElement& element, ValueReader& reader, Mesh* mesh,
                  std::vector<Eigen::Vector3i>* triangles) {
+  reader.ClearLocation();  // errors about the header name no item of an earlier element
   // Every item takes at least one byte, so a larger count means a corrupt header (and would
   // otherwise allocate without bound).
   if (element.count > reader.RemainingBytes()) {
     reader.Fail(fmt::format("element '{}': count {} exceeds the data in the file", element.name,
                             element.count));
   }
-  int xyz[3] = {-1, -1, -1}, rgb[3] = {-1, -1, -1};
+  int xyz[3] = {-1, -1, -1}, nxyz[3] = {-1, -1, -1}, rgb[3] = {-1, -1, -1};
   int indices = -1;
   if (element.name == "vertex") {
     const char* kAxes[] = {"x", "y", "z"};
+    const char* kNormals[] = {"nx", "ny", "nz"};
     const char* kChannels[] = {"red", "green", "blue"};
+    int num_normals = 0;
+    std::string found_normals;
     for (int d = 0; d < 3; ++d) {
       xyz[d] = FindProperty(element, kAxes[d]);
+      nxyz[d] = FindProperty(element, kNormals[d]);
       rgb[d] = FindProperty(element, kChannels[d]);
       if (xyz[d] < 0) reader.Fail(std::string("vertex element: no '") + kAxes[d] + "'");
+      if (nxyz[d] >= 0) {
+        if (element.properties[nxyz[d]].is_list) {
+          reader.Fail(std::string("vertex element: '") + kNormals[d] + "' is a list");
+        }
+        found_normals += (num_normals++ > 0 ? ", '" : "'") + std::string(kNormals[d]) + "'";
+      }
+    }
+    if (num_normals != 0 && num_normals != 3) {
+      reader.Fail("vertex element: normals need all three of nx, ny, nz, found only " +
+                  found_normals);
     }
     mesh->vertices.resize(static_cast<Eigen::Index>(element.count), 3);
+    if (num_normals == 3) mesh->normals.resize(static_cast<Eigen::Index>(element.count), 3);
     if (rgb[0] >= 0 && rgb[1] >= 0 && rgb[2] >= 0) {
       mesh->colors.resize(static_cast<Eigen::Index>(element.count), 3);
     }
@@ -155,6 +172,7 @@ void ReadElement(const PlyElement& element, ValueReader& reader, Mesh* mesh,
         const double value = reader.Next(property.type);
         for (int d = 0; d < 3; ++d) {
           if (index == xyz[d]) mesh->vertices(row, d) = value;
+          if (index == nxyz[d] && mesh->HasNormals()) mesh->normals(row, d) = value;
           if (index == rgb[d] && mesh->HasColors()) {
             mesh->colors(row, d) = ColorByte(value, property.type);
           }

@@ -37,6 +37,7 @@ void WritePly(const std::filesystem::path& path, const Mesh& mesh, PlyEncoding e
   out += "comment written by ncslam\n";
   out += fmt::format("element vertex {}\n", mesh.NumVertices());
   out += "property float x\nproperty float y\nproperty float z\n";
+  if (mesh.HasNormals()) out += "property float nx\nproperty float ny\nproperty float nz\n";
   if (mesh.HasColors()) out += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   if (!mesh.IsPointCloud()) {
     out += fmt::format("element face {}\n", mesh.NumTriangles());
@@ -48,15 +49,19 @@ void WritePly(const std::filesystem::path& path, const Mesh& mesh, PlyEncoding e
     const float x = static_cast<float>(mesh.vertices(i, 0));
     const float y = static_cast<float>(mesh.vertices(i, 1));
     const float z = static_cast<float>(mesh.vertices(i, 2));
+    float n[3] = {0.0f, 0.0f, 0.0f};
+    for (int d = 0; d < 3 && mesh.HasNormals(); ++d) n[d] = static_cast<float>(mesh.normals(i, d));
     if (binary) {
       AppendLittleEndian(x, &out);
       AppendLittleEndian(y, &out);
       AppendLittleEndian(z, &out);
+      for (int d = 0; d < 3 && mesh.HasNormals(); ++d) AppendLittleEndian(n[d], &out);
       for (int c = 0; c < 3 && mesh.HasColors(); ++c) {
         out.push_back(static_cast<char>(mesh.colors(i, c)));
       }
     } else {
       out += fmt::format("{} {} {}", x, y, z);
+      if (mesh.HasNormals()) out += fmt::format(" {} {} {}", n[0], n[1], n[2]);
       if (mesh.HasColors()) {
         out += fmt::format(" {} {} {}", mesh.colors(i, 0), mesh.colors(i, 1), mesh.colors(i, 2));
       }

@@ -1,6 +1,7 @@
-// Writes meshes and point clouds as PLY: float x, y, z, uchar red, green, blue when the mesh has
-// colours, and a face element (uchar count, int indices) unless it is a point cloud. Readable by
-// MeshLab, Open3D, CloudCompare, Blender and ReadMesh().
+// Writes meshes and point clouds as PLY: float x, y, z, float nx, ny, nz when the mesh has
+// normals, uchar red, green, blue when it has colours, and a face element (uchar count, int
+// indices) unless it is a point cloud. Readable by MeshLab, Open3D, CloudCompare, Blender and
+// ReadMesh().
 #pragma once
 
 #include <filesystem>

@@ -143,22 +143,21 @@ TrfeCloud MakeTrfeCloud(const TrfeShape& shape, const TrfeCloudOptions& options,
 }
 
 void WriteTrfeCloudPly(const std::filesystem::path& path, const TrfeCloud& cloud) {
-  const int n = static_cast<int>(cloud.points_normals.rows()), per_axis = 40;
+  const int n = static_cast<int>(cloud.points_normals.rows()), per_axis = kTrfeCloudPlyAxisPoints;
   eval::Mesh mesh;
   mesh.vertices.resize(n + 3 * per_axis, 3);
+  mesh.normals.resize(n + 3 * per_axis, 3);
   mesh.colors.resize(n + 3 * per_axis, 3);
-  const Eigen::Vector3d light = Eigen::Vector3d(1.0, 2.0, 3.0).normalized();
-  for (int i = 0; i < n; ++i) {
-    mesh.vertices.row(i) = cloud.points_normals.row(i).head<3>().cast<double>();
-    const Eigen::Vector3d normal = cloud.points_normals.row(i).tail<3>().cast<double>().transpose();
-    const double grey = 40.0 + 200.0 * 0.5 * (1.0 + std::clamp(normal.dot(light), -1.0, 1.0));
-    mesh.colors.row(i).setConstant(static_cast<std::uint8_t>(grey));
-  }
+  mesh.vertices.topRows(n) = cloud.points_normals.leftCols<3>().cast<double>();
+  mesh.normals.topRows(n) = cloud.points_normals.rightCols<3>().cast<double>();
+  mesh.colors.topRows(n).setConstant(kTrfeCloudPlyGrey);
   const Eigen::Vector3d origin = -cloud.centroid / cloud.scale;  // the TRF origin
   for (int axis = 0; axis < 3; ++axis) {
+    const Eigen::Vector3d direction = cloud.R_cloud_trf.col(axis);
     for (int k = 0; k < per_axis; ++k) {
       const int row = n + axis * per_axis + k;
-      mesh.vertices.row(row) = origin + 1.2 * (k + 1.0) / per_axis * cloud.R_cloud_trf.col(axis);
+      mesh.vertices.row(row) = origin + 1.2 * (k + 1.0) / per_axis * direction;
+      mesh.normals.row(row) = direction;
       mesh.colors.row(row).setZero();
       mesh.colors(row, axis) = 255;
     }

@@ -89,10 +89,14 @@ struct TrfeCloud {
 TrfeCloud MakeTrfeCloud(const TrfeShape& shape, const TrfeCloudOptions& options,
                         std::uint64_t seed);
 
-// Writes the cloud as a PLY point cloud for a person to look at (MeshLab, CloudCompare): the
-// points in the cloud frame, grey shaded by their normals (eval's PLY writer has no normal
-// properties), and the body axes drawn from the TRF origin as rows of points, X red, Y green,
-// Z blue, 1.2 units long. Throws std::runtime_error naming the file when it cannot be written.
+// Writes the cloud as a PLY point cloud for a person to look at (MeshLab, CloudCompare): its
+// num_points rows first, in the cloud frame, with their normals (nx ny nz) and a uniform light
+// grey (kTrfeCloudPlyGrey; the viewer shades them by their normals), then the body axes drawn
+// from the TRF origin as rows of kTrfeCloudPlyAxisPoints points each, X red, Y green, Z blue,
+// 1.2 units long, whose normal is their axis direction (a column of R_cloud_trf). Throws
+// std::runtime_error naming the file when it cannot be written.
+constexpr int kTrfeCloudPlyAxisPoints = 40;
+constexpr std::uint8_t kTrfeCloudPlyGrey = 190;
 void WriteTrfeCloudPly(const std::filesystem::path& path, const TrfeCloud& cloud);
 
 }  // namespace ncslam::gen

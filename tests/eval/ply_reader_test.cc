@@ -46,7 +46,8 @@ TEST(PlyReaderTest, BigEndianDoublesFloatColoursAndSkippedElements) {
   std::string data =
       "ply\r\nformat binary_big_endian 1.0\r\n"
       "element vertex 3\r\nproperty double x\r\nproperty double y\r\nproperty double z\r\n"
-      "property float nx\r\nproperty float red\r\nproperty float green\r\nproperty float blue\r\n"
+      "property float intensity\r\nproperty float red\r\nproperty float green\r\nproperty float "
+      "blue\r\n"
       "element edge 1\r\nproperty int a\r\nproperty list uchar short b\r\n"
       "element face 1\r\nproperty uchar flags\r\nproperty list uint uint vertex_index\r\n"
       "end_header\r\n";
@@ -68,6 +69,60 @@ TEST(PlyReaderTest, BigEndianDoublesFloatColoursAndSkippedElements) {
   }
   ASSERT_EQ(mesh.NumTriangles(), 1);
   EXPECT_EQ(mesh.triangles.row(0), Eigen::RowVector3i(2, 1, 0));
+}
+
+TEST(PlyReaderTest, AsciiNormalsOfAnyTypeAreReadAsGiven) {
+  TempDir dir;
+  WriteFile(dir / "normals.ply",
+            "ply\nformat ascii 1.0\nelement vertex 3\n"
+            "property double nz\nproperty float x\nproperty float y\nproperty float z\n"
+            "property int ny\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
+            "property float nx\nend_header\n"
+            "1 0 0 0 0 10 20 30 0\n"
+            "0.6 1 2 3 0 1 2 3 0.8\n"
+            "0 -1 0 0 0 0 0 0 0\n");  // a zero normal: kept, not renormalised
+  const Mesh mesh = ReadPly(dir / "normals.ply");
+  ASSERT_EQ(mesh.NumVertices(), 3);
+  ASSERT_TRUE(mesh.HasNormals());
+  ASSERT_TRUE(mesh.HasColors());
+  EXPECT_TRUE(mesh.IsPointCloud());
+  EXPECT_EQ(mesh.normals.row(0), Eigen::RowVector3d(0, 0, 1));
+  EXPECT_EQ(mesh.normals.row(1), Eigen::RowVector3d(0.8, 0, 0.6));
+  EXPECT_EQ(mesh.normals.row(2), Eigen::RowVector3d(0, 0, 0));
+  EXPECT_EQ(mesh.vertices.row(1), Eigen::RowVector3d(1, 2, 3));
+  EXPECT_EQ(mesh.colors.row(0).cast<int>(), Eigen::RowVector3i(10, 20, 30));
+}
+
+TEST(PlyReaderTest, BinaryNormalsWithFaces) {
+  TempDir dir;
+  std::string data =
+      "ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty float x\n"
+      "property float y\nproperty float z\nproperty double nx\nproperty short ny\n"
+      "property float nz\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const float xyz[3][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  for (const auto& p : xyz) {
+    for (float c : p) data += BigEndian(c);
+    data += BigEndian(0.25) + BigEndian<int16_t>(-1) + BigEndian(0.5f);
+  }
+  data +=
+      BigEndian<uint8_t>(3) + BigEndian<int32_t>(0) + BigEndian<int32_t>(1) + BigEndian<int32_t>(2);
+  WriteFile(dir / "be_normals.ply", data);
+  const Mesh mesh = ReadPly(dir / "be_normals.ply");
+  ASSERT_EQ(mesh.NumVertices(), 3);
+  ASSERT_EQ(mesh.NumTriangles(), 1);
+  ASSERT_TRUE(mesh.HasNormals());
+  EXPECT_FALSE(mesh.HasColors());
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(mesh.vertices.row(i), Eigen::RowVector3d(xyz[i][0], xyz[i][1], xyz[i][2]));
+    EXPECT_EQ(mesh.normals.row(i), Eigen::RowVector3d(0.25, -1, 0.5));
+  }
+}
+
+TEST(PlyReaderTest, WithoutNormalPropertiesThereAreNoNormals) {
+  TempDir dir;
+  WriteFile(dir / "quad.ply",
+            std::string(kAsciiHeader) + "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
+  EXPECT_FALSE(ReadPly(dir / "quad.ply").HasNormals());
 }
 
 TEST(PlyReaderTest, CorruptFilesAreErrorsNamingTheFile) {
@@ -94,6 +149,18 @@ TEST(PlyReaderTest, CorruptFilesAreErrorsNamingTheFile) {
       {"ply\nformat binary_little_endian 1.0\nelement vertex 99999999999\nproperty float x\n"
        "end_header\n",
        "exceeds the data"},
+      {"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+       "property float z\nproperty float nx\nend_header\n0 0 0 1\n",
+       "normals need all three of nx, ny, nz, found only 'nx'"},
+      {"ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\n"
+       "property float y\nproperty float z\nproperty float nz\nproperty float ny\n"
+       "end_header\n" +
+           std::string(20, '\0'),
+       "found only 'ny', 'nz'"},
+      {"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+       "property float z\nproperty float nx\nproperty float ny\nproperty float nz\n"
+       "end_header\n0 0 0 1 nan 0\n",
+       "normal has a non-finite"},
   };
   int i = 0;
   for (const auto& [text, expected] : cases) {

@@ -23,11 +23,23 @@ Mesh ColouredSphere() {
   return mesh;
 }
 
+// The sphere with its outward unit normals, one of them zero (written and read as given).
+Mesh ColouredSphereWithNormals() {
+  Mesh mesh = ColouredSphere();
+  mesh.normals = mesh.vertices.rowwise().normalized();
+  mesh.normals.row(5).setZero();
+  return mesh;
+}
+
 void ExpectSameMesh(const Mesh& a, const Mesh& b) {
   ASSERT_EQ(a.NumVertices(), b.NumVertices());
   EXPECT_LT((a.vertices - b.vertices).cwiseAbs().maxCoeff(), 1e-7);  // stored as float
   EXPECT_EQ(a.triangles, b.triangles);
   EXPECT_EQ(a.colors, b.colors);
+  ASSERT_EQ(a.normals.rows(), b.normals.rows());
+  if (a.HasNormals()) {
+    EXPECT_LT((a.normals - b.normals).cwiseAbs().maxCoeff(), 1e-7);
+  }
 }
 
 TEST(PlyWriterTest, BinaryAndAsciiRoundTrip) {
@@ -44,6 +56,40 @@ TEST(PlyWriterTest, BinaryAndAsciiRoundTrip) {
   }
 }
 
+TEST(PlyWriterTest, NormalsRoundTripInBothEncodings) {
+  TempDir dir;
+  const Mesh mesh = ColouredSphereWithNormals();
+  Mesh cloud_only;
+  cloud_only.vertices = mesh.vertices;
+  cloud_only.normals = mesh.normals;
+  const Mesh& cloud = cloud_only;
+  for (PlyEncoding encoding : {PlyEncoding::kBinary, PlyEncoding::kAscii}) {
+    for (const Mesh* m : {&mesh, &cloud}) {
+      WritePly(dir / "normals.ply", *m, encoding);
+      const std::string text = test::ReadFile(dir / "normals.ply");
+      // After x y z, before the colours.
+      const size_t z = text.find("property float z\n"), nx = text.find("property float nx\n");
+      ASSERT_NE(nx, std::string::npos);
+      EXPECT_LT(z, nx);
+      EXPECT_TRUE(Contains(text, "property float nx\nproperty float ny\nproperty float nz\n"));
+      if (m->HasColors()) {
+        EXPECT_LT(nx, text.find("property uchar red\n"));
+      }
+      const Mesh back = ReadPly(dir / "normals.ply");
+      EXPECT_TRUE(back.HasNormals());
+      EXPECT_EQ(back.normals.row(5).norm(), 0.0);
+      ExpectSameMesh(back, *m);
+    }
+  }
+}
+
+TEST(PlyWriterTest, NoNormalPropertiesWithoutNormals) {
+  TempDir dir;
+  WritePly(dir / "model.ply", ColouredSphere(), PlyEncoding::kAscii);
+  EXPECT_FALSE(Contains(test::ReadFile(dir / "model.ply"), "property float nx"));
+  EXPECT_FALSE(ReadPly(dir / "model.ply").HasNormals());
+}
+
 TEST(PlyWriterTest, BinaryFileHasTheExpectedSize) {
   TempDir dir;
   const Mesh mesh = ColouredSphere();
@@ -52,6 +98,16 @@ TEST(PlyWriterTest, BinaryFileHasTheExpectedSize) {
   const size_t header = text.find("end_header\n") + 11;
   EXPECT_EQ(text.size() - header,
             static_cast<size_t>(mesh.NumVertices() * 15 + mesh.NumTriangles() * 13));
+}
+
+TEST(PlyWriterTest, BinaryFileWithNormalsHasTheExpectedSize) {
+  TempDir dir;
+  const Mesh mesh = ColouredSphereWithNormals();
+  WritePly(dir / "model.ply", mesh);
+  const std::string text = test::ReadFile(dir / "model.ply");
+  const size_t header = text.find("end_header\n") + 11;
+  EXPECT_EQ(text.size() - header,
+            static_cast<size_t>(mesh.NumVertices() * 27 + mesh.NumTriangles() * 13));
 }
 
 TEST(PlyWriterTest, PointCloudHasNoFaces) {
@@ -71,6 +127,10 @@ TEST(PlyWriterTest, InvalidMeshOrPathIsAnError) {
   Mesh mesh = MakeBox(Eigen::Vector3d::Ones());
   mesh.triangles(0, 0) = 100;
   EXPECT_TRUE(Contains(ErrorOf([&] { WritePly(dir / "bad.ply", mesh); }), "bad.ply"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad.ply"));
+  mesh = MakeBox(Eigen::Vector3d::Ones());
+  mesh.normals = PointMatrix::Zero(mesh.NumVertices() - 1, 3);
+  EXPECT_TRUE(Contains(ErrorOf([&] { WritePly(dir / "bad.ply", mesh); }), "normals for"));
   EXPECT_FALSE(std::filesystem::exists(dir / "bad.ply"));
   EXPECT_TRUE(Contains(ErrorOf([&] {
                          WritePly(dir / "no" / "x.ply", MakeBox({1, 1, 1}));

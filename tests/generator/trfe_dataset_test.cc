@@ -204,13 +204,29 @@ TEST(TrfeCloud, WritesAPlyWithTheAxes) {
       std::filesystem::path(::testing::TempDir()) / "trfe_cloud_test.ply";
   WriteTrfeCloudPly(path, cloud);
   const eval::Mesh mesh = eval::ReadMesh(path);
-  ASSERT_EQ(mesh.NumVertices(), 2048 + 3 * 40);
+  const int per_axis = kTrfeCloudPlyAxisPoints;
+  ASSERT_EQ(per_axis, 40);
+  ASSERT_EQ(mesh.NumVertices(), 2048 + 3 * per_axis);
   ASSERT_TRUE(mesh.HasColors());
-  // The last point of the X axis: 1.2 units from the TRF origin along column 0, pure red.
+  ASSERT_TRUE(mesh.HasNormals());
+  // The cloud's rows come first, with their own normals, all one grey.
+  const Eigen::MatrixXd pn = cloud.points_normals.cast<double>();
+  EXPECT_LT((mesh.vertices.topRows(2048) - pn.leftCols(3)).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LT((mesh.normals.topRows(2048) - pn.rightCols(3)).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_TRUE((mesh.colors.topRows(2048).array() == kTrfeCloudPlyGrey).all());
+  // The last point of the X axis: 1.2 units from the TRF origin along column 0, pure red, with
+  // the axis as its normal.
+  const int x_tip = 2048 + per_axis - 1;
   const Eigen::Vector3d tip = -cloud.centroid / cloud.scale + 1.2 * cloud.R_cloud_trf.col(0);
-  EXPECT_LT((mesh.vertices.row(2048 + 39).transpose() - tip).norm(), 1e-5);
-  EXPECT_EQ(mesh.colors(2048 + 39, 0), 255);
-  EXPECT_EQ(mesh.colors(2048 + 39, 1), 0);
+  EXPECT_LT((mesh.vertices.row(x_tip).transpose() - tip).norm(), 1e-5);
+  EXPECT_EQ(mesh.colors(x_tip, 0), 255);
+  EXPECT_EQ(mesh.colors(x_tip, 1), 0);
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int k = 0; k < per_axis; ++k) {
+      const int row = 2048 + axis * per_axis + k;
+      EXPECT_LT((mesh.normals.row(row).transpose() - cloud.R_cloud_trf.col(axis)).norm(), 1e-6);
+    }
+  }
   std::filesystem::remove(path);
 }
 
