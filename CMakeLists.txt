@@ -28,6 +28,9 @@ find_package(spdlog REQUIRED)
 find_package(assimp REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+# TRFE-Net (frontends/trfe). Found here so that its imported targets are visible to apps/ and
+# tests/ too.
+find_package(Torch REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
@@ -37,6 +40,7 @@ add_subdirectory(backends)
 add_subdirectory(eval)
 add_subdirectory(eval/generator)
 add_subdirectory(frontends)
+add_subdirectory(frontends/trfe)
 add_subdirectory(apps)
 
 if(NCSLAM_BUILD_TESTS)

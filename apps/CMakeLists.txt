@@ -4,6 +4,9 @@ add_executable(ncslam
   generate_command.cc
   progress_bar.cc
   track_command.cc
+  trfe_command.cc
+  trfe_table.cc
 )
 target_include_directories(ncslam PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(ncslam PRIVATE ncslam_eval ncslam_generator ncslam_frontends CLI11::CLI11 fmt::fmt)
+target_link_libraries(ncslam PRIVATE ncslam_eval ncslam_generator ncslam_frontends ncslam_trfe_train
+                                     CLI11::CLI11 fmt::fmt)

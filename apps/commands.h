@@ -13,5 +13,6 @@ void AddDemoCommand(CLI::App& app);
 void AddEvalCommand(CLI::App& app);
 void AddGenerateCommand(CLI::App& app);
 void AddTrackCommand(CLI::App& app);
+void AddTrfeCommand(CLI::App& app);
 
 }  // namespace ncslam::apps

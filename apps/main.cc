@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   ncslam::apps::AddEvalCommand(app);
   ncslam::apps::AddGenerateCommand(app);
   ncslam::apps::AddTrackCommand(app);
+  ncslam::apps::AddTrfeCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

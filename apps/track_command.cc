@@ -24,12 +24,15 @@ struct TrackArgs {
   bool print_config = false;
   bool no_plot = false;
   bool draw_axes = false;
+  bool no_trfe = false;
+  std::string trfe_weights;
 };
 
 TrackerConfig ConfigFrom(const TrackArgs& args) {
   TrackerConfig config = args.config.empty() ? TrackerConfig{} : LoadTrackerConfig(args.config);
   if (args.no_temporal) config.tracking.temporal = false;
   if (args.no_3d_filter) config.tracking.use_3d_filter = false;
+  if (args.no_trfe) config.trfe.enabled = false;
   return config;
 }
 
@@ -44,14 +47,27 @@ void PrintSummary(const TrackSummary& s, const std::string& out) {
       "3D filter {:.1f}, RANSAC {:.1f}, graph {:.1f}, total {:.1f}\n",
       s.frames, s.frame_rate_hz, s.reading_seconds, s.keyframes, states, m.preprocess_ms,
       m.features_ms, m.matching_ms, m.filter_ms, m.ransac_ms, m.graph_ms, m.total_ms);
+  if (s.trf) {
+    const TrfEstimate& e = *s.trf;
+    std::cout << fmt::format(
+        "TRFE: body frame estimated after frame {} ({}: view coverage {:.0f}%, {} keyframes, "
+        "{} points): {} (confidence {:.2f}), {:.0f} ms; poses are T_cam_trf from here on\n",
+        e.frame_index, e.trigger, 100 * e.coverage, e.keyframes, e.cloud_points,
+        e.prediction.category_name, e.prediction.confidence, e.prediction.milliseconds);
+  } else {
+    std::cout << "TRFE: not run (" << s.trfe_note << "); poses are T_cam_srf\n";
+  }
   if (s.evaluation) std::cout << "\n" << eval::FormatEvaluationTable(*s.evaluation) << "\n";
+  if (s.evaluation_trf) std::cout << eval::FormatEvaluationTable(*s.evaluation_trf) << "\n";
   std::cout << "Outputs in " << out << ": ob_in_cam/, trajectory_tum.txt, run.yaml"
             << (s.evaluation ? ", report.txt, euler_angles.png" : ", euler_angles.png") << "\n";
 }
 
 TrackSummary RunTracking(const std::string& data, const std::string& out,
-                         const TrackerConfig& config, int max_frames, bool plot, bool draw_axes) {
+                         const TrackerConfig& config, int max_frames, bool plot, bool draw_axes,
+                         const std::string& trfe_weights = "") {
   TrackOptions options;
+  options.trfe_weights = trfe_weights;
   options.data = data;
   options.out = out;
   options.config = config;
@@ -89,6 +105,10 @@ void AddTrackCommand(CLI::App& app) {
   cmd->add_flag("--no-plot", args->no_plot, "Do not write euler_angles.png");
   cmd->add_flag("--draw-axes", args->draw_axes,
                 "Write overlay/NNNNNN.png: the tracked axes drawn over each colour image");
+  cmd->add_flag("--no-trfe", args->no_trfe,
+                "Do not estimate the body frame (TRF): poses stay scene-centric (T_cam_srf)");
+  cmd->add_option("--trfe-weights", args->trfe_weights,
+                  "TRFE-Net weights (default models/trfe_net.pt of the source tree)");
   cmd->add_flag("--print-config", args->print_config,
                 "Print every parameter with its value and exit");
   cmd->callback([args] {
@@ -101,7 +121,7 @@ void AddTrackCommand(CLI::App& app) {
       throw std::invalid_argument("--data SEQ_DIR and --out RUN_DIR are required");
     }
     PrintSummary(RunTracking(args->data, args->out, config, args->max_frames, !args->no_plot,
-                             args->draw_axes),
+                             args->draw_axes, args->trfe_weights),
                  args->out);
   });
 }

@@ -47,13 +47,13 @@ std::string FormatEvaluationTable(const RunEvaluation& evaluation) {
     row("ignored",
         fmt::format("{} estimates of frames without ground truth", kpec.num_ignored_estimates));
   }
-  row("E_T", fmt::format("{:<12.6f}mean relative translation error (eq. 17)", kpec.e_t));
-  row("E_R", fmt::format("{:<12}mean rotation error (eq. 18)",
+  row("E_T", fmt::format("{:<13.6f}mean relative translation error (eq. 17)", kpec.e_t));
+  row("E_R", fmt::format("{:<13}mean rotation error (eq. 18)",
                          fmt::format("{:.4f} deg", kpec.e_r * kRadToDeg)));
-  row("E_P", fmt::format("{:<12.6f}KPEC score: mean of E_R [rad] + E_T (eq. 19)", kpec.e_p));
+  row("E_P", fmt::format("{:<13.6f}KPEC score: mean of E_R [rad] + E_T (eq. 19)", kpec.e_p));
   if (evaluation.chamfer) {
     const ChamferResult& c = *evaluation.chamfer;
-    row("chamfer", fmt::format("{:<12}{:.5f} of the true model's bounding-box diagonal (eq. 20)",
+    row("chamfer", fmt::format("{:<13}{:.5f} of the true model's bounding-box diagonal (eq. 20)",
                                fmt::format("{:.4f} cm", 100.0 * c.chamfer), c.relative));
   }
   return out;

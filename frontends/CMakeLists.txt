@@ -26,12 +26,13 @@ set(NCSLAM_FRONTEND_SOURCES
   track_sequence.cc
   tracker.cc
   tracker_config.cc
+  trf_estimation.cc
 )
 
 add_library(ncslam_frontends ${NCSLAM_FRONTEND_SOURCES})
 target_include_directories(ncslam_frontends PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ncslam_frontends
-  PUBLIC ncslam_backends ncslam_eval
+  PUBLIC ncslam_backends ncslam_eval ncslam_factors ncslam_trfe
          opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_calib3d
   PRIVATE fmt::fmt yaml-cpp
 )

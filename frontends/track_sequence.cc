@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -42,6 +43,31 @@ StageTimings MedianTimings(const std::vector<FrameResult>& results) {
   return m;
 }
 
+void WriteTrfeYaml(std::ostream& out, const TrackSummary& s) {
+  out << "trfe:\n";
+  if (!s.trf) {
+    out << "  state: not run  # " << s.trfe_note << "\n";
+    return;
+  }
+  const TrfEstimate& e = *s.trf;
+  const trfe::TrfePrediction& p = e.prediction;
+  out << "  state: done\n  after_frame: " << e.frame_index << "\n  trigger: " << e.trigger
+      << "\n  coverage: " << e.coverage << "\n  keyframes: " << e.keyframes
+      << "\n  cloud_points: " << e.cloud_points << "\n  category: " << p.category_name
+      << "\n  confidence: " << p.confidence << "\n  probabilities: [";
+  for (size_t c = 0; c < p.probabilities.size(); ++c) {
+    out << (c ? ", " : "") << p.probabilities[c];
+  }
+  const Eigen::Matrix3d R = e.T_srf_trf.rotation().toRotationMatrix();
+  const Eigen::Vector3d t = e.T_srf_trf.translation();
+  out << "]\n  inference_ms: " << p.milliseconds << "\n  solve_ms: " << e.solve_ms
+      << "\n  T_srf_trf:  # rows of the 4x4 transform\n";
+  for (int i = 0; i < 3; ++i) {
+    out << "    - [" << R(i, 0) << ", " << R(i, 1) << ", " << R(i, 2) << ", " << t(i) << "]\n";
+  }
+  out << "    - [0, 0, 0, 1]\n";
+}
+
 void WriteRunYaml(const fs::path& path, const TrackOptions& options, const TrackSummary& s,
                   const std::vector<FrameResult>& results) {
   std::ofstream out(path);
@@ -49,7 +75,11 @@ void WriteRunYaml(const fs::path& path, const TrackOptions& options, const Track
   out << "# ncslam track: the run's settings, timings and per-frame states\n";
   out << "sequence: " << fs::absolute(options.data).string() << "\n";
   out << "frames: " << s.frames << "\n";
-  out << "pose_frame: srf  # poses are T_cam_srf (scene-centric, SRF fixed by frame 0)\n";
+  if (s.trf) {
+    out << "pose_frame: trf  # poses are T_cam_trf = T_cam_srf * T_srf_trf (spacecraft-centric)\n";
+  } else {
+    out << "pose_frame: srf  # poses are T_cam_srf (scene-centric, SRF fixed by frame 0)\n";
+  }
   out << "frame_rate_hz: " << s.frame_rate_hz << "  # tracking only, excluding image I/O\n";
   out << "tracking_seconds: " << s.tracking_seconds << "\n";
   out << "reading_seconds: " << s.reading_seconds << "\n";
@@ -60,6 +90,7 @@ void WriteRunYaml(const fs::path& path, const TrackOptions& options, const Track
       << "\n  matching: " << m.matching_ms << "\n  filter_3d: " << m.filter_ms
       << "\n  ransac: " << m.ransac_ms << "\n  graph: " << m.graph_ms << "\n  total: " << m.total_ms
       << "\n";
+  WriteTrfeYaml(out, s);
   out << "states:\n";
   for (const auto& [name, count] : s.states) out << "  " << name << ": " << count << "\n";
   out << "per_frame:  # frame, state, inliers, references, graph vertices/edges, keyframe, ms\n";
@@ -77,11 +108,43 @@ void WriteRunYaml(const fs::path& path, const TrackOptions& options, const Track
   if (!out) throw std::runtime_error(path.string() + ": write failed");
 }
 
+// TRFE-Net when enabled and weights exist; the reason otherwise.
+std::unique_ptr<trfe::TrfePredictor> LoadPredictor(const TrackOptions& options, std::string* note) {
+  if (!options.config.trfe.enabled) {
+    *note = "disabled (trfe.enabled: false)";
+    return nullptr;
+  }
+  const fs::path weights =
+      options.trfe_weights.empty() ? trfe::DefaultTrfeWeights() : options.trfe_weights;
+  if (weights.empty()) {
+    *note = "no weights (models/trfe_net.pt missing; give --trfe-weights)";
+    return nullptr;
+  }
+  return std::make_unique<trfe::TrfePredictor>(weights);
+}
+
+// Rewrites every written pose in the TRF: T_cam_trf = T_cam_srf * T_srf_trf.
+void RewritePoses(const fs::path& pose_dir, const eval::PoseMap& estimates, const SE3& T_srf_trf) {
+  for (const auto& [frame, T_cam_srf] : estimates) {
+    eval::WritePoseFile(pose_dir / eval::PoseFileName(frame), T_cam_srf * T_srf_trf);
+  }
+}
+
 }  // namespace
 
 TrackSummary TrackSequence(const TrackOptions& options) {
   const SequenceReader reader(options.data);
   Tracker tracker(options.config);
+  TrackSummary summary;
+  const std::unique_ptr<trfe::TrfePredictor> predictor = LoadPredictor(options, &summary.trfe_note);
+  const TrfeConfig& trfe_config = options.config.trfe;
+  auto run_trfe = [&](int frame_index, const std::string& trigger) {
+    try {
+      summary.trf = EstimateTrf(tracker.pool(), *predictor, trfe_config, frame_index, trigger);
+    } catch (const std::exception& e) {
+      summary.trfe_note = std::string("failed: ") + e.what();
+    }
+  };
   const fs::path pose_dir = options.out / eval::kPoseDir;
   const fs::path overlay_dir = options.out / "overlay";
   for (const fs::path& dir : {pose_dir, overlay_dir}) {
@@ -93,7 +156,6 @@ TrackSummary TrackSequence(const TrackOptions& options) {
 
   int total = reader.NumFrames();
   if (options.max_frames) total = std::min(total, *options.max_frames);
-  TrackSummary summary;
   std::vector<FrameResult> results;
   eval::PoseMap estimates;
   for (int k = 0; k < total; ++k) {
@@ -105,20 +167,40 @@ TrackSummary TrackSequence(const TrackOptions& options) {
     const FrameResult result = tracker.Track(frame);
     summary.tracking_seconds +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (result.has_pose) estimates[result.frame_index] = result.T_cam_srf;
+    if (predictor && !summary.trf && summary.trfe_note.empty() &&
+        tracker.pool().size() >= trfe_config.min_keyframes &&
+        ViewCoverage(tracker.pool(), trfe_config.coverage_angle_deg) >= trfe_config.min_coverage) {
+      run_trfe(result.frame_index, "coverage");
+      if (summary.trf) RewritePoses(pose_dir, estimates, summary.trf->T_srf_trf);
+    }
+    const SE3 T_srf_out = summary.trf ? summary.trf->T_srf_trf : SE3();
     if (result.has_pose) {
-      estimates[result.frame_index] = result.T_cam_srf;
-      eval::WritePoseFile(pose_dir / eval::PoseFileName(result.frame_index), result.T_cam_srf);
+      eval::WritePoseFile(pose_dir / eval::PoseFileName(result.frame_index),
+                          result.T_cam_srf * T_srf_out);
     }
     if (options.draw_axes) {
       const std::string name = eval::PoseFileName(result.frame_index);
       const std::string label =
           "frame " + std::to_string(result.frame_index) + ": " + TrackingStateName(result.state);
       WriteAxesOverlay(overlay_dir / (name.substr(0, name.find('.')) + ".png"), frame,
-                       result.has_pose ? result.T_cam_srf : SE3(), label);
+                       result.has_pose ? result.T_cam_srf * T_srf_out : SE3(), label);
     }
     ++summary.states[TrackingStateName(result.state)];
     results.push_back(result);
     if (options.progress) options.progress(k + 1, total, result);
+  }
+  if (predictor && !summary.trf && summary.trfe_note.empty()) {
+    if (trfe_config.run_at_end && !tracker.pool().empty()) {
+      run_trfe(total - 1, "end of sequence");
+      if (summary.trf) RewritePoses(pose_dir, estimates, summary.trf->T_srf_trf);
+    } else {
+      summary.trfe_note = "the pool never reached the coverage (trfe.run_at_end: false)";
+    }
+  }
+  // From here on the estimates are in the output frame.
+  if (summary.trf) {
+    for (auto& [frame, T] : estimates) T = T * summary.trf->T_srf_trf;
   }
   summary.frames = total;
   summary.frame_rate_hz = summary.tracking_seconds > 0 ? total / summary.tracking_seconds : 0.0;
@@ -136,6 +218,11 @@ TrackSummary TrackSequence(const TrackOptions& options) {
     const fs::path report = options.out / eval::kReportFile;
     std::ofstream out(report);
     out << eval::FormatEvaluationTable(*summary.evaluation);
+    if (summary.trf) {
+      eval_options.alignment = eval::Alignment::kTrf;
+      summary.evaluation_trf = eval::EvaluateRun(eval_options);
+      out << "\n" << eval::FormatEvaluationTable(*summary.evaluation_trf);
+    }
     if (!out) throw std::runtime_error(report.string() + ": cannot write");
     if (options.plot) {
       // The estimate in the true object frame: T_cam_srf * T_srf_obj (first-frame alignment).

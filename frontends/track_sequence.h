@@ -5,7 +5,10 @@
 // first-frame scores and euler_angles.png (estimate against ground truth per frame); with
 // draw_axes, overlay/ (the estimated axes drawn over each colour image).
 //
-// The estimate's object frame is the SRF (scene-centric): poses are T_cam_srf.
+// The estimate's object frame is the SRF (scene-centric) until TRFE runs (trf_estimation.h):
+// from then on poses are T_cam_trf (spacecraft-centric), and the files of the frames already
+// written are rewritten in the TRF (the same constant T_srf_trf applied, nothing is lost), so a
+// run's ob_in_cam/ is in one frame throughout. report.txt then holds the `trf` scores too.
 #pragma once
 
 #include <filesystem>
@@ -26,6 +29,7 @@ struct TrackOptions {
   std::optional<int> max_frames;
   bool plot = true;
   bool draw_axes = false;  // RUN/overlay/NNNNNN.png: the tracked axes over each colour image
+  std::filesystem::path trfe_weights;  // empty: trfe::DefaultTrfeWeights()
   std::function<void(int done, int total, const FrameResult& frame)> progress;
 };
 
@@ -36,8 +40,11 @@ struct TrackSummary {
   double frame_rate_hz = 0.0;  // frames / tracking_seconds
   std::map<std::string, int> states;
   int keyframes = 0;
-  StageTimings median_ms;                         // per stage, median over frames
-  std::optional<eval::RunEvaluation> evaluation;  // when the sequence has ground truth
+  StageTimings median_ms;                             // per stage, median over frames
+  std::optional<eval::RunEvaluation> evaluation;      // when the sequence has ground truth
+  std::optional<eval::RunEvaluation> evaluation_trf;  // ... and TRFE ran: the trf scores
+  std::optional<TrfEstimate> trf;                     // when TRFE ran
+  std::string trfe_note;                              // why it did not (disabled, no weights, ...)
 };
 
 // Throws std::runtime_error naming the file for unreadable inputs or unwritable outputs.

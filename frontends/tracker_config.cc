@@ -141,6 +141,12 @@ void ValidateTrackerConfig(const TrackerConfig& c) {
   Check(c.matching.ratio > 0 && c.matching.ratio <= 1, "matching.ratio", "in (0, 1]");
   Check(c.ransac.inlier_threshold > 0, "ransac.inlier_threshold", "positive");
   Check(c.ransac.confidence > 0 && c.ransac.confidence < 1, "ransac.confidence", "in (0, 1)");
+  Check(c.trfe.min_coverage >= 0 && c.trfe.min_coverage <= 1, "trfe.min_coverage", "in [0, 1]");
+  Check(c.trfe.min_keyframes >= 1, "trfe.min_keyframes", "at least 1");
+  Check(c.trfe.coverage_angle_deg > 0 && c.trfe.coverage_angle_deg <= 180,
+        "trfe.coverage_angle_deg", "in (0, 180]");
+  Check(c.trfe.sigma_rotation_deg > 0, "trfe.sigma_rotation_deg", "positive");
+  Check(c.trfe.sigma_translation_ratio > 0, "trfe.sigma_translation_ratio", "positive");
   Check(c.preprocess.min_depth >= 0 && c.preprocess.max_depth > c.preprocess.min_depth,
         "preprocess.min_depth/max_depth", "0 <= min_depth < max_depth");
 }

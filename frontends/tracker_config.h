@@ -23,6 +23,7 @@
 #include "frontends/memory_pool.h"
 #include "frontends/preprocess.h"
 #include "frontends/ransac.h"
+#include "frontends/trf_estimation.h"
 
 namespace ncslam {
 
@@ -65,6 +66,7 @@ struct TrackerConfig {
   RansacConfig ransac;
   MemoryPoolConfig pool;
   GraphConfig graph;
+  TrfeConfig trfe;
 };
 
 // Calls visit(name, field, description) for every parameter, in a fixed order.
@@ -172,6 +174,18 @@ void VisitTrackerConfig(TrackerConfig& c, Visitor&& visit) {
   visit("graph.max_iterations", g.max_iterations, "Ceres iterations per frame");
   visit("graph.optimize_memory_poses", g.optimize_memory_poses, "free the memory keyframes");
   visit("graph.memory_edges", g.memory_edges, "edges between memory keyframes too");
+  auto& trfe = c.trfe;
+  visit("trfe.enabled", trfe.enabled,
+        "estimate the body frame (TRF) once the pool covers the target");
+  visit("trfe.min_coverage", trfe.min_coverage, "view coverage of the pool that triggers TRFE");
+  visit("trfe.min_keyframes", trfe.min_keyframes, "keyframes needed as well");
+  visit("trfe.coverage_angle_deg", trfe.coverage_angle_deg,
+        "a keyframe covers the view directions within this angle");
+  visit("trfe.run_at_end", trfe.run_at_end,
+        "not triggered by the last frame: run on the pool then");
+  visit("trfe.sigma_rotation_deg", trfe.sigma_rotation_deg, "TRF alignment prior, rotation");
+  visit("trfe.sigma_translation_ratio", trfe.sigma_translation_ratio,
+        "TRF alignment prior, translation / cloud radius");
 }
 
 // Reads a YAML file over the defaults. Throws std::runtime_error naming the file and the key

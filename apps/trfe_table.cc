@@ -1,0 +1,86 @@
+#include "apps/trfe_table.h"
+
+#include <fmt/core.h>
+
+#include <stdexcept>
+
+#include "eval/generator/trfe_shape.h"
+#include "eval/mesh_io.h"
+#include "frontends/trfe/trfe_categories.h"
+#include "frontends/trfe/trfe_evaluation.h"
+
+namespace ncslam::apps {
+
+void PrintTrfeTable(std::ostream& out, const std::vector<TrfeTableRow>& rows) {
+  out << "\nRotation error E_R in degrees, minimised over the accepted answers of the true "
+         "category (mean / median)\n";
+  out << fmt::format("{:<28} {:>15} {:>15} {:>15} {:>15} {:>9} {:>8} {:>9}\n", "method", "nosym",
+                     "twofold", "axial", "all", "<10 deg", "class", "ms/cloud");
+  auto cell = [](const trfe::TrfeScore& s) {
+    return fmt::format("{:.2f} / {:.2f}", s.mean_error_deg, s.median_error_deg);
+  };
+  for (const TrfeTableRow& row : rows) {
+    const trfe::TrfeScores& s = row.scores;
+    std::string method =
+        row.method.size() > 28 ? "..." + row.method.substr(row.method.size() - 25) : row.method;
+    out << fmt::format("{:<28} {:>15} {:>15} {:>15} {:>15} {:>8.1f}% {:>7.1f}% {:>9.2f}\n", method,
+                       cell(s.per_category[0]), cell(s.per_category[1]), cell(s.per_category[2]),
+                       cell(s.all), 100 * s.all.within_10deg, 100 * s.all.accuracy,
+                       s.milliseconds_per_cloud);
+  }
+  out << "\n";
+  for (const TrfeTableRow& row : rows) out << "  " << row.method << ": " << row.description << "\n";
+  out << "  (" << rows.front().scores.all.count << " test clouds; class = classifier accuracy)\n";
+}
+
+void PrintTrfePrediction(std::ostream& out, const std::string& source,
+                         const trfe::TrfePrediction& p) {
+  const Eigen::Matrix3d& R = p.R_cloud_trf;
+  out << fmt::format("cloud       {}\n", source);
+  out << fmt::format("category    {} (confidence {:.3f}; ", p.category_name, p.confidence);
+  for (size_t c = 0; c < p.probabilities.size(); ++c) {
+    out << fmt::format("{}{} {:.3f}", c ? ", " : "", trfe::CategoryName(int(c)),
+                       p.probabilities[c]);
+  }
+  out << ")\n";
+  out << fmt::format("X (payload) {: .5f} {: .5f} {: .5f}\n", R(0, 0), R(1, 0), R(2, 0));
+  out << fmt::format("Y (wings)   {: .5f} {: .5f} {: .5f}\n", R(0, 1), R(1, 1), R(2, 1));
+  out << "R_cloud_trf (columns X, Y, Z = X x Y, in the cloud's frame)\n";
+  for (int i = 0; i < 3; ++i) {
+    out << fmt::format("  {: .6f} {: .6f} {: .6f}\n", R(i, 0), R(i, 1), R(i, 2));
+  }
+  if (trfe::IsAxial(p.category)) out << "(axial: any rotation about X is equally valid)\n";
+  if (p.category == trfe::kTwoFold) out << "(two-fold: X or -X, Y or -Y are equally valid)\n";
+  out << fmt::format("inference   {:.1f} ms\n", p.milliseconds);
+}
+
+trfe::CloudMatrix6f ReadCloudWithNormals(const std::filesystem::path& path) {
+  const eval::Mesh mesh = eval::ReadMesh(path);
+  if (!mesh.IsPointCloud()) {
+    // A mesh: sample its outward, visible surface as the training clouds are sampled.
+    gen::SpacecraftModel model;
+    model.name = path.filename().string();
+    model.mesh = mesh;
+    model.mesh.colors.resize(0, 3);
+    model.materials = {gen::Material::Of(gen::SurfaceKind::kPlain)};
+    model.triangle_material.assign(mesh.NumTriangles(), 0);
+    model.symmetries = {SE3()};
+    const gen::TrfeShape shape =
+        gen::MakeTrfeShape(model, gen::ShapeCategory::kNoSymmetry, gen::TrfeShapeOptions{});
+    trfe::CloudMatrix6f cloud(shape.samples.size(), 6);
+    cloud.leftCols<3>() = shape.samples.points.cast<float>();
+    cloud.rightCols<3>() = shape.samples.normals.cast<float>();
+    return cloud;
+  }
+  if (!mesh.HasNormals()) {
+    throw std::runtime_error(path.string() +
+                             ": a point cloud without normals; TRFE-Net needs vertex properties "
+                             "nx ny nz (or give a mesh with faces)");
+  }
+  trfe::CloudMatrix6f cloud(mesh.NumVertices(), 6);
+  cloud.leftCols<3>() = mesh.vertices.cast<float>();
+  cloud.rightCols<3>() = mesh.normals.cast<float>();
+  return cloud;
+}
+
+}  // namespace ncslam::apps

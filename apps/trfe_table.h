@@ -1,0 +1,33 @@
+// Printing for `ncslam trfe`: the Table II-style score table, one prediction, and reading a
+// cloud with normals from a PLY (point cloud with nx ny nz) or any mesh file (sampled).
+#pragma once
+
+#include <filesystem>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "frontends/trfe/pca_frame.h"
+#include "frontends/trfe/trfe_predictor.h"
+
+namespace ncslam::trfe {
+struct TrfeScores;
+}
+
+namespace ncslam::apps {
+
+struct TrfeTableRow {
+  std::string method;
+  std::string description;
+  const trfe::TrfeScores& scores;
+};
+
+void PrintTrfeTable(std::ostream& out, const std::vector<TrfeTableRow>& rows);
+void PrintTrfePrediction(std::ostream& out, const std::string& source,
+                         const trfe::TrfePrediction& prediction);
+
+// Throws std::runtime_error naming the file: missing, unreadable, or a point cloud without
+// normals.
+trfe::CloudMatrix6f ReadCloudWithNormals(const std::filesystem::path& path);
+
+}  // namespace ncslam::apps

@@ -1,0 +1,47 @@
+#include "frontends/trfe/pca_frame.h"
+
+#include <Eigen/Eigenvalues>
+#include <stdexcept>
+#include <string>
+
+namespace ncslam::trfe {
+
+Eigen::Matrix3d PrincipalAxes(const CloudMatrix6f& cloud) {
+  if (cloud.rows() < 3) {
+    throw std::invalid_argument("PrincipalAxes: need at least 3 points, got " +
+                                std::to_string(cloud.rows()));
+  }
+  if (!cloud.allFinite()) throw std::invalid_argument("PrincipalAxes: non-finite point");
+  const Eigen::MatrixXd p = cloud.leftCols<3>().cast<double>();
+  const Eigen::RowVector3d centroid = p.colwise().mean();
+  const Eigen::MatrixXd centred = p.rowwise() - centroid;
+  const Eigen::Matrix3d covariance = centred.transpose() * centred / double(p.rows());
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
+  Eigen::Matrix3d axes;
+  for (int i = 0; i < 2; ++i) {  // eigenvalues ascend: the largest spread is the last column
+    Eigen::Vector3d v = solver.eigenvectors().col(2 - i);
+    const double third_moment = (centred * v).array().cube().sum();
+    axes.col(i) = third_moment < 0 ? -v : v;
+  }
+  axes.col(2) = axes.col(0).cross(axes.col(1));
+  return axes;
+}
+
+Eigen::Matrix3d PcaBaselineRotation(const CloudMatrix6f& cloud) {
+  const Eigen::Matrix3d axes = PrincipalAxes(cloud);
+  Eigen::Matrix3d R;
+  R.col(0) = axes.col(1);
+  R.col(1) = axes.col(0);
+  R.col(2) = R.col(0).cross(R.col(1));
+  return R;
+}
+
+CloudMatrix6f RotateCloud(const CloudMatrix6f& cloud, const Eigen::Matrix3d& R_cloud_new) {
+  const Eigen::Matrix3f R = R_cloud_new.cast<float>();
+  CloudMatrix6f out(cloud.rows(), 6);
+  out.leftCols<3>() = cloud.leftCols<3>() * R;  // row p^T R = (R^T p)^T
+  out.rightCols<3>() = cloud.rightCols<3>() * R;
+  return out;
+}
+
+}  // namespace ncslam::trfe

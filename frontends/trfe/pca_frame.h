@@ -1,0 +1,26 @@
+// Principal axes of a point cloud, with the usual sign heuristic, for two uses:
+//  - TRFE-Net's input frame: the cloud is rotated into its principal axes before the network,
+//    so the network sees near-canonical orientations instead of all of SO(3);
+//  - the non-learned baseline of the TRFE table: Y = the axis of largest spread (the wing
+//    axis of a winged spacecraft), X = the second, Z = X x Y.
+// Sign heuristic: each axis points to the side with the positive third moment (skewness) of
+// the points along it; the third axis completes a right-handed frame.
+#pragma once
+
+#include <Eigen/Core>
+
+namespace ncslam::trfe {
+
+using CloudMatrix6f = Eigen::Matrix<float, Eigen::Dynamic, 6, Eigen::RowMajor>;  // x y z n
+
+// R_cloud_pca: columns are the principal axes, largest spread first, det = +1. Throws
+// std::invalid_argument for fewer than 3 points or non-finite values.
+Eigen::Matrix3d PrincipalAxes(const CloudMatrix6f& cloud);
+
+// The PCA baseline's estimate of R_cloud_trf (columns X, Y, Z).
+Eigen::Matrix3d PcaBaselineRotation(const CloudMatrix6f& cloud);
+
+// The cloud (points and normals) expressed in the frame R_cloud_new: rows p -> R^T p.
+CloudMatrix6f RotateCloud(const CloudMatrix6f& cloud, const Eigen::Matrix3d& R_cloud_new);
+
+}  // namespace ncslam::trfe

@@ -1,0 +1,31 @@
+// The shape categories TRFE-Net tells apart (paper Fig. 6) and the answers each accepts. The
+// indices match gen::ShapeCategory; every expert regressor serves one category.
+//
+//   0 nosym    unique X and Y                          accepted: R
+//   1 twofold  X or -X, Y or -Y                        accepted: R * {I, Rx(pi), Ry(pi), Rz(pi)}
+//   2 axial    X defined, Y anywhere in the plane _|_ X accepted: R * Rx(theta), any theta
+#pragma once
+
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+namespace ncslam::trfe {
+
+inline constexpr int kNumCategories = 3;
+inline constexpr int kNoSymmetry = 0, kTwoFold = 1, kAxial = 2;
+
+// "nosym", "twofold", "axial"; throws std::out_of_range for another index.
+std::string CategoryName(int category);
+
+// The discrete accepted rotations R_trf_trfsym of a category, identity first ({I} for axial,
+// whose continuous freedom about X is flagged by IsAxial).
+std::vector<Eigen::Quaterniond> CategorySymmetries(int category);
+inline bool IsAxial(int category) { return category == kAxial; }
+
+// The rotation error (radians) of R_pred against R_true, minimised over the category's
+// accepted answers; for the axial category it is the angle between the predicted and true X.
+double CategoryRotationError(const Eigen::Matrix3d& R_pred, const Eigen::Matrix3d& R_true,
+                             int category);
+
+}  // namespace ncslam::trfe

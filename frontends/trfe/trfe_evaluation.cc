@@ -1,0 +1,105 @@
+#include "frontends/trfe/trfe_evaluation.h"
+
+#include <ATen/Parallel.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "frontends/trfe/pca_frame.h"
+#include "frontends/trfe/trfe_categories.h"
+#include "frontends/trfe/trfe_inference.h"
+
+namespace ncslam::trfe {
+
+std::vector<gen::TrfeCloud> MakeTrfeClouds(gen::TrfeSplit split, int shapes_per_category,
+                                           int clouds_per_shape,
+                                           const gen::TrfeCloudOptions& options,
+                                           std::uint64_t seed) {
+  const std::vector<unsigned> seeds = gen::TrfeSplitSeeds(split, shapes_per_category);
+  const int per_category = shapes_per_category * clouds_per_shape;
+  std::vector<gen::TrfeCloud> clouds(kNumCategories * per_category);
+  at::parallel_for(0, kNumCategories * shapes_per_category, 1, [&](int64_t begin, int64_t end) {
+    for (int64_t i = begin; i < end; ++i) {
+      const int category = static_cast<int>(i / shapes_per_category);
+      const int shape = static_cast<int>(i % shapes_per_category);
+      const gen::TrfeShape trfe_shape =
+          gen::MakeTrfeShape(static_cast<gen::ShapeCategory>(category), seeds[shape], {});
+      for (int c = 0; c < clouds_per_shape; ++c) {
+        const int index = category * per_category + shape * clouds_per_shape + c;
+        clouds[index] = gen::MakeTrfeCloud(trfe_shape, options, seed * 1000003u + index);
+      }
+    }
+  });
+  return clouds;
+}
+
+TrfeScores Summarise(const std::vector<gen::TrfeCloud>& clouds, const std::vector<double>& errors,
+                     const std::vector<bool>& correct, double milliseconds_per_cloud) {
+  auto score = [&](int category) {
+    std::vector<double> e;
+    int right = 0;
+    for (size_t i = 0; i < clouds.size(); ++i) {
+      if (category >= 0 && static_cast<int>(clouds[i].category) != category) continue;
+      e.push_back(errors[i] * 180.0 / M_PI);
+      right += correct[i] ? 1 : 0;
+    }
+    TrfeScore s;
+    s.count = static_cast<int>(e.size());
+    if (e.empty()) return s;
+    for (double v : e)
+      s.mean_error_deg += v / e.size(), s.within_10deg += (v < 10.0) / double(e.size());
+    // The middle value, or the mean of the two middle values for an even count.
+    const size_t middle = e.size() / 2;
+    std::nth_element(e.begin(), e.begin() + middle, e.end());
+    s.median_error_deg = e[middle];
+    if (e.size() % 2 == 0) {
+      s.median_error_deg =
+          0.5 * (s.median_error_deg + *std::max_element(e.begin(), e.begin() + middle));
+    }
+    s.accuracy = right / double(e.size());
+    return s;
+  };
+  TrfeScores scores;
+  for (int c = 0; c < kNumCategories; ++c) scores.per_category[c] = score(c);
+  scores.all = score(-1);
+  scores.milliseconds_per_cloud = milliseconds_per_cloud;
+  return scores;
+}
+
+TrfeScores EvaluateTrfeNet(TrfeNetImpl& net, const std::vector<gen::TrfeCloud>& clouds,
+                           int batch_size, const std::function<void(int, int)>& progress) {
+  std::vector<double> errors(clouds.size());
+  std::vector<bool> correct(clouds.size());
+  double milliseconds = 0.0;
+  for (size_t begin = 0; begin < clouds.size(); begin += batch_size) {
+    const size_t end = std::min(clouds.size(), begin + batch_size);
+    std::vector<CloudMatrix6f> batch;
+    for (size_t i = begin; i < end; ++i) batch.push_back(clouds[i].points_normals);
+    const std::vector<TrfePrediction> predictions = PredictBatch(net, batch);
+    for (size_t i = begin; i < end; ++i) {
+      const TrfePrediction& p = predictions[i - begin];
+      const int truth = static_cast<int>(clouds[i].category);
+      errors[i] = CategoryRotationError(p.R_cloud_trf, clouds[i].R_cloud_trf, truth);
+      correct[i] = p.category == truth;
+      milliseconds += p.milliseconds;
+    }
+    if (progress) progress(static_cast<int>(end), static_cast<int>(clouds.size()));
+  }
+  return Summarise(clouds, errors, correct, milliseconds / std::max<size_t>(1, clouds.size()));
+}
+
+TrfeScores EvaluatePcaBaseline(const std::vector<gen::TrfeCloud>& clouds) {
+  std::vector<double> errors(clouds.size());
+  std::vector<bool> correct(clouds.size(), true);
+  const auto start = std::chrono::steady_clock::now();
+  for (size_t i = 0; i < clouds.size(); ++i) {
+    errors[i] = CategoryRotationError(PcaBaselineRotation(clouds[i].points_normals),
+                                      clouds[i].R_cloud_trf, static_cast<int>(clouds[i].category));
+  }
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return Summarise(clouds, errors, correct, ms / std::max<size_t>(1, clouds.size()));
+}
+
+}  // namespace ncslam::trfe

@@ -1,0 +1,46 @@
+// Scoring of TRFE-Net and of the PCA baseline on held-out procedural shapes (the paper's
+// Table II): per category the mean and median rotation error, minimised over the accepted
+// answers of the true shape category, and the classifier's accuracy.
+// Heavy header (Torch): frontends/trfe and apps only.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "eval/generator/trfe_dataset.h"
+#include "frontends/trfe/trfe_net.h"
+
+namespace ncslam::trfe {
+
+// clouds_per_shape clouds of each of shapes_per_category shapes per category of a split.
+std::vector<gen::TrfeCloud> MakeTrfeClouds(gen::TrfeSplit split, int shapes_per_category,
+                                           int clouds_per_shape,
+                                           const gen::TrfeCloudOptions& options,
+                                           std::uint64_t seed);
+
+struct TrfeScore {
+  int count = 0;
+  double mean_error_deg = 0.0;
+  double median_error_deg = 0.0;
+  double within_10deg = 0.0;  // fraction of clouds with an error under 10 degrees
+  double accuracy = 0.0;      // classifier (1 for the baseline, which does not classify)
+};
+
+struct TrfeScores {
+  std::array<TrfeScore, 3> per_category;
+  TrfeScore all;
+  double milliseconds_per_cloud = 0.0;
+};
+
+// Scores from per-cloud errors (radians) and whether the category was right.
+TrfeScores Summarise(const std::vector<gen::TrfeCloud>& clouds, const std::vector<double>& errors,
+                     const std::vector<bool>& correct, double milliseconds_per_cloud);
+
+TrfeScores EvaluateTrfeNet(TrfeNetImpl& net, const std::vector<gen::TrfeCloud>& clouds,
+                           int batch_size = 32,
+                           const std::function<void(int done, int total)>& progress = {});
+TrfeScores EvaluatePcaBaseline(const std::vector<gen::TrfeCloud>& clouds);
+
+}  // namespace ncslam::trfe

@@ -1,0 +1,212 @@
+#include "frontends/trfe/trfe_net.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "frontends/trfe/point_grouping.h"
+
+namespace ncslam::trfe {
+namespace nn = torch::nn;
+
+namespace {
+
+// Two 1x1 conv + BN + ReLU layers on (B, C, N): in -> out -> out. (Sequentials cannot nest in
+// libtorch, hence one builder for both layers.)
+nn::Sequential PointMlp(int64_t in, int64_t out) {
+  nn::Sequential mlp;
+  for (int64_t width : {in, out}) {
+    mlp->push_back(nn::Conv1d(nn::Conv1dOptions(width, out, 1).bias(false)));
+    mlp->push_back(nn::BatchNorm1d(out));
+    mlp->push_back(nn::ReLU());
+  }
+  return mlp;
+}
+
+// Offset self-attention over (B, C, S) without positional embedding.
+class OffsetAttentionImpl : public nn::Module {
+ public:
+  explicit OffsetAttentionImpl(int64_t channels)
+      : qk_(register_module("qk",
+                            nn::Conv1d(nn::Conv1dOptions(channels, channels / 4, 1).bias(false)))),
+        v_(register_module("v", nn::Conv1d(nn::Conv1dOptions(channels, channels, 1)))),
+        trans_(register_module("trans", nn::Conv1d(nn::Conv1dOptions(channels, channels, 1)))),
+        bn_(register_module("bn", nn::BatchNorm1d(channels))) {}
+
+  torch::Tensor forward(const torch::Tensor& x) {
+    auto q = qk_->forward(x);  // (B, C/4, S); shared q/k weights as in PCT
+    auto energy = torch::bmm(q.transpose(1, 2), q) / std::sqrt(double(q.size(1)));
+    auto attention = torch::softmax(energy, -1);  // (B, S, S)
+    attention = attention / (1e-9 + attention.sum(1, /*keepdim=*/true));
+    auto x_r = torch::bmm(v_->forward(x), attention);  // (B, C, S)
+    return x + torch::relu(bn_->forward(trans_->forward(x - x_r)));
+  }
+
+ private:
+  nn::Conv1d qk_, v_, trans_;
+  nn::BatchNorm1d bn_;
+};
+TORCH_MODULE(OffsetAttention);
+
+// Sample-and-group: centres by FPS, neighbours by kNN on xyz, shared MLP, max over neighbours.
+// features: (B, N, C). Returns new (xyz (B, M, 3), features (B, M, C')).
+std::pair<torch::Tensor, torch::Tensor> SampleAndGroup(const torch::Tensor& xyz,
+                                                       const torch::Tensor& features,
+                                                       int64_t centres, int64_t k,
+                                                       nn::Sequential& mlp) {
+  auto centre_index = FarthestPointSample(xyz, centres);
+  auto centre_xyz = GatherPoints(xyz, centre_index);
+  auto neighbour_index = KnnIndices(centre_xyz, xyz, k);
+  auto centre_features = GatherPoints(features, centre_index);  // (B, M, C)
+  auto neighbours = GatherPoints(features, neighbour_index);    // (B, M, k, C)
+  auto expanded = centre_features.unsqueeze(2).expand_as(neighbours);
+  auto grouped = torch::cat({neighbours - expanded, expanded}, -1);  // (B, M, k, 2C)
+  const int64_t b = grouped.size(0), m = grouped.size(1);
+  // The MLP as 1x1 convs over all B x M x k neighbours at once, then max over k.
+  auto flat = grouped.reshape({b, m * k, -1}).transpose(1, 2);  // (B, 2C, M*k)
+  auto out = mlp->forward(flat);                                // (B, C', M*k)
+  out = std::get<0>(out.reshape({b, out.size(1), m, k}).max(-1)).transpose(1, 2);
+  return {centre_xyz, out.contiguous()};
+}
+
+}  // namespace
+
+TrfeNetImpl::TrfeNetImpl(const TrfeNetOptions& o) : options_(o) {
+  if (o.num_categories < 1 || o.embed_dim < 1 || o.group2_dim % 4 != 0 ||
+      o.group2_centres > o.group1_centres || o.attention_layers < 1) {
+    throw std::invalid_argument("TrfeNet: invalid options: " + DescribeOptions(o));
+  }
+  embedding_ = register_module("embedding", PointMlp(6, o.embed_dim));
+  group1_mlp_ = register_module("group1", PointMlp(2 * o.embed_dim, o.group1_dim));
+  group2_mlp_ = register_module("group2", PointMlp(2 * o.group1_dim, o.group2_dim));
+  attention_ = register_module("attention", nn::ModuleList());
+  for (int64_t i = 0; i < o.attention_layers; ++i) {
+    attention_->push_back(OffsetAttention(o.group2_dim));
+  }
+  fuse_ = register_module(
+      "fuse",
+      nn::Sequential(
+          nn::Conv1d(
+              nn::Conv1dOptions(o.attention_layers * o.group2_dim, o.fused_dim, 1).bias(false)),
+          nn::BatchNorm1d(o.fused_dim), nn::LeakyReLU(nn::LeakyReLUOptions().negative_slope(0.2))));
+  auto head = [&](int64_t out) {
+    return nn::Sequential(nn::Linear(nn::LinearOptions(2 * o.fused_dim, o.head_hidden).bias(false)),
+                          nn::BatchNorm1d(o.head_hidden), nn::ReLU(), nn::Dropout(o.dropout),
+                          nn::Linear(o.head_hidden, out));
+  };
+  classifier_ = register_module("classifier", head(o.num_categories));
+  experts_ = register_module("experts", nn::ModuleList());
+  const int64_t out = o.rotation_output == RotationOutput::kAxes ? 6 : 4;
+  for (int64_t i = 0; i < NumExperts(); ++i) experts_->push_back(head(out));
+}
+
+torch::Tensor TrfeNetImpl::Encode(const torch::Tensor& cloud) {
+  if (cloud.dim() != 3 || cloud.size(2) != 6 || cloud.size(1) < options_.group1_centres) {
+    throw std::invalid_argument(fmt::format("TrfeNet: expected a (batch, >= {}, 6) cloud, got {}",
+                                            options_.group1_centres,
+                                            fmt::join(cloud.sizes().vec(), " x ")));
+  }
+  auto xyz = cloud.slice(2, 0, 3).contiguous();
+  auto features = embedding_->forward(cloud.transpose(1, 2)).transpose(1, 2);  // (B, N, E)
+  auto [xyz1, f1] =
+      SampleAndGroup(xyz, features, options_.group1_centres, options_.neighbours, group1_mlp_);
+  auto [xyz2, f2] =
+      SampleAndGroup(xyz1, f1, options_.group2_centres, options_.neighbours, group2_mlp_);
+  auto x = f2.transpose(1, 2);  // (B, C, S)
+  std::vector<torch::Tensor> layers;
+  for (const auto& module : *attention_) {
+    x = module->as<OffsetAttention>()->forward(x);
+    layers.push_back(x);
+  }
+  auto fused = fuse_->forward(torch::cat(layers, 1));  // (B, F, S)
+  return torch::cat({std::get<0>(fused.max(-1)), fused.mean(-1)}, 1);
+}
+
+TrfeNetOutput TrfeNetImpl::forward(const torch::Tensor& cloud) {
+  auto global = Encode(cloud);
+  TrfeNetOutput out;
+  out.logits = classifier_->forward(global);
+  std::vector<torch::Tensor> raw;
+  for (const auto& module : *experts_) {
+    raw.push_back(module->as<nn::Sequential>()->forward(global));
+  }
+  out.raw = torch::stack(raw, 1);
+  return out;
+}
+
+torch::Tensor GramSchmidt(const torch::Tensor& raw) {
+  auto x = torch::nn::functional::normalize(
+      raw.slice(1, 0, 3), torch::nn::functional::NormalizeFuncOptions().dim(1).eps(1e-8));
+  auto y_raw = raw.slice(1, 3, 6);
+  auto y = torch::nn::functional::normalize(
+      y_raw - (x * y_raw).sum(1, true) * x,
+      torch::nn::functional::NormalizeFuncOptions().dim(1).eps(1e-8));
+  auto z = torch::cross(x, y, 1);
+  return torch::stack({x, y, z}, 2);
+}
+
+torch::Tensor QuaternionToMatrix(const torch::Tensor& raw) {
+  auto q = torch::nn::functional::normalize(
+      raw, torch::nn::functional::NormalizeFuncOptions().dim(1).eps(1e-8));
+  auto x = q.select(1, 0), y = q.select(1, 1), z = q.select(1, 2), w = q.select(1, 3);
+  auto row0 = torch::stack({1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)}, 1);
+  auto row1 = torch::stack({2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)}, 1);
+  auto row2 = torch::stack({2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)}, 1);
+  return torch::stack({row0, row1, row2}, 1);
+}
+
+torch::Tensor ExpertRotations(const TrfeNetImpl& net, const torch::Tensor& raw,
+                              const torch::Tensor& expert) {
+  const int64_t b = raw.size(0);
+  auto chosen = net.NumExperts() == 1 ? raw.select(1, 0)
+                                      : raw.index({torch::arange(b, torch::kLong), expert});
+  return net.options().rotation_output == RotationOutput::kAxes ? GramSchmidt(chosen)
+                                                                : QuaternionToMatrix(chosen);
+}
+
+torch::Tensor EncodeOptions(const TrfeNetOptions& o) {
+  return torch::tensor(std::vector<int64_t>{
+      1, o.num_categories, o.embed_dim, o.group1_dim, o.group2_dim, o.group1_centres,
+      o.group2_centres, o.neighbours, o.attention_layers, o.fused_dim, o.head_hidden,
+      static_cast<int64_t>(std::lround(o.dropout * 1000)), o.two_stage ? 1 : 0,
+      o.rotation_output == RotationOutput::kAxes ? 0 : 1, o.pca_input_frame ? 1 : 0});
+}
+
+TrfeNetOptions DecodeOptions(const torch::Tensor& encoded) {
+  auto v = encoded.to(torch::kLong).contiguous();
+  if (v.dim() != 1 || v.size(0) != 15 || v[0].item<int64_t>() != 1) {
+    throw std::runtime_error("TRFE weights: unknown options record (version or size)");
+  }
+  auto at = [&](int i) { return v[i].item<int64_t>(); };
+  TrfeNetOptions o;
+  o.num_categories = at(1);
+  o.embed_dim = at(2);
+  o.group1_dim = at(3);
+  o.group2_dim = at(4);
+  o.group1_centres = at(5);
+  o.group2_centres = at(6);
+  o.neighbours = at(7);
+  o.attention_layers = at(8);
+  o.fused_dim = at(9);
+  o.head_hidden = at(10);
+  o.dropout = at(11) / 1000.0;
+  o.two_stage = at(12) != 0;
+  o.rotation_output = at(13) == 0 ? RotationOutput::kAxes : RotationOutput::kQuaternion;
+  o.pca_input_frame = at(14) != 0;
+  return o;
+}
+
+std::string DescribeOptions(const TrfeNetOptions& o) {
+  return fmt::format(
+      "categories {}, embed {}, group {}x{} -> {}x{}, k {}, attention {}x{}, fused {}, head {}, "
+      "{}, {} output, {} input frame",
+      o.num_categories, o.embed_dim, o.group1_centres, o.group1_dim, o.group2_centres, o.group2_dim,
+      o.neighbours, o.attention_layers, o.group2_dim, o.fused_dim, o.head_hidden,
+      o.two_stage ? "one expert per category" : "one shared regressor",
+      o.rotation_output == RotationOutput::kAxes ? "X/Y" : "quaternion",
+      o.pca_input_frame ? "principal-axes" : "raw");
+}
+
+}  // namespace ncslam::trfe

@@ -1,0 +1,89 @@
+// TRFE-Net (paper section III-C, DESIGN.md 1.3): from a cloud of points with normals (B, N, 6),
+// in any orientation, predict the shape category and the target's body axes X and Y.
+//
+//   embedding   1x1 conv + BN + ReLU (x2), per point
+//   grouping    two sample-and-group layers: FPS centres (512, then 256), kNN neighbours,
+//               [f_nbr - f_ctr, f_ctr] -> shared MLP -> max over the neighbours
+//   attention   4 stacked self-attention layers on the 256 centres, no positional embedding
+//               (offset attention: x + act(BN(W (x - attention(x))))), outputs concatenated
+//               and fused by a 1x1 conv (eq. 10-13); global feature = [max ; mean] pooling
+//   heads       a classifier over the categories, and one expert regressor per category
+//               (or one shared regressor, the "no two-stage" ablation) that outputs X and Y
+//               (6 numbers, made orthonormal by Gram-Schmidt) or a quaternion (ablation)
+//
+// Heavy header (Torch): include it only from frontends/trfe sources.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <string>
+
+namespace ncslam::trfe {
+
+enum class RotationOutput { kAxes, kQuaternion };
+
+// The widths are sized so that training fits in about an hour on a 2-core CPU (measured: one
+// step of 16 clouds 0.4-0.7 s; the paper's widths, 64/128/256 with k = 16, take 4.3 s).
+struct TrfeNetOptions {
+  int64_t num_categories = 3;
+  int64_t embed_dim = 32;   // per-point embedding width
+  int64_t group1_dim = 32;  // width after the first grouping layer
+  int64_t group2_dim = 64;  // width after the second grouping layer = attention width
+  int64_t group1_centres = 512;
+  int64_t group2_centres = 256;
+  int64_t neighbours = 8;  // k of the kNN grouping
+  int64_t attention_layers = 4;
+  int64_t fused_dim = 128;  // the global feature is twice this (max and mean pooling)
+  int64_t head_hidden = 128;
+  double dropout = 0.3;
+  bool two_stage = true;  // one expert per category (false: one shared regressor)
+  RotationOutput rotation_output = RotationOutput::kAxes;
+  // The input is rotated into its principal-axes frame (pca_frame.h) before the network and
+  // the prediction rotated back, so the network sees nearly canonical orientations.
+  bool pca_input_frame = true;
+};
+
+// Writes/reads the options as one int64 tensor (stored in the weights file).
+torch::Tensor EncodeOptions(const TrfeNetOptions& options);
+TrfeNetOptions DecodeOptions(const torch::Tensor& encoded);
+std::string DescribeOptions(const TrfeNetOptions& options);
+
+struct TrfeNetOutput {
+  torch::Tensor logits;  // (B, categories)
+  torch::Tensor raw;     // (B, experts, 6 or 4): unnormalised X,Y or quaternion (x y z w)
+};
+
+class TrfeNetImpl : public torch::nn::Module {
+ public:
+  explicit TrfeNetImpl(const TrfeNetOptions& options);
+
+  // cloud: (B, N, 6) float, x y z nx ny nz. N >= group1_centres.
+  TrfeNetOutput forward(const torch::Tensor& cloud);
+  // The encoder's global feature (B, 2 * fused_dim).
+  torch::Tensor Encode(const torch::Tensor& cloud);
+
+  const TrfeNetOptions& options() const { return options_; }
+  int64_t NumExperts() const { return options_.two_stage ? options_.num_categories : 1; }
+
+ private:
+  TrfeNetOptions options_;
+  torch::nn::Sequential embedding_{nullptr};
+  torch::nn::Sequential group1_mlp_{nullptr}, group2_mlp_{nullptr};
+  torch::nn::ModuleList attention_{nullptr};
+  torch::nn::Sequential fuse_{nullptr};
+  torch::nn::Sequential classifier_{nullptr};
+  torch::nn::ModuleList experts_{nullptr};
+};
+TORCH_MODULE(TrfeNet);
+
+// The rotation (B, 3, 3), columns X, Y, Z = X x Y, from each sample's expert output:
+// expert[b] picks the expert (the category, or 0 for a shared regressor).
+torch::Tensor ExpertRotations(const TrfeNetImpl& net, const torch::Tensor& raw,
+                              const torch::Tensor& expert);
+
+// Gram-Schmidt of raw (B, 6) = [x ; y] into (B, 3, 3) with columns X, Y, X x Y.
+torch::Tensor GramSchmidt(const torch::Tensor& raw);
+// Unit quaternion (B, 4), x y z w (normalised inside) to (B, 3, 3).
+torch::Tensor QuaternionToMatrix(const torch::Tensor& raw);
+
+}  // namespace ncslam::trfe

@@ -1,0 +1,54 @@
+// TRFE-Net inference behind a Torch-free header (the tracker and the CLI include this one): a
+// cloud of points with normals in any frame and scale in, the body frame of the target out.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "frontends/trfe/pca_frame.h"
+
+namespace ncslam::trfe {
+
+inline constexpr int kTrfeCloudPoints = 2048;  // the cloud size of training and inference
+
+struct TrfePrediction {
+  int category = 0;  // trfe_categories.h
+  std::string category_name;
+  std::vector<double> probabilities;  // per category, softmax of the classifier
+  double confidence = 0.0;            // probability of the chosen category
+  Eigen::Matrix3d R_cloud_trf = Eigen::Matrix3d::Identity();  // columns: body X, Y, Z
+  double milliseconds = 0.0;  // inference time, preprocessing included
+};
+
+// Centres a cloud on its centroid, scales it to unit maximum radius and resamples it to
+// num_points (a fixed-seed random subset, or repetition when it has fewer). Returns the
+// centroid and scale used (p_normalised = (p - centroid) / scale). Throws
+// std::invalid_argument for fewer than 16 points, non-finite values or zero extent.
+CloudMatrix6f NormaliseCloud(const CloudMatrix6f& cloud, int num_points, std::uint64_t seed,
+                             Eigen::Vector3d* centroid = nullptr, double* scale = nullptr);
+
+class TrfePredictor {
+ public:
+  // Throws std::runtime_error naming the file (see trfe_weights.h).
+  explicit TrfePredictor(const std::filesystem::path& weights);
+  ~TrfePredictor();
+  TrfePredictor(TrfePredictor&&) noexcept;
+  TrfePredictor& operator=(TrfePredictor&&) noexcept;
+
+  TrfePrediction Predict(const CloudMatrix6f& cloud) const;
+  std::string Describe() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The default weights shipped with the source tree (models/trfe_net.pt), or empty when absent.
+std::filesystem::path DefaultTrfeWeights();
+
+}  // namespace ncslam::trfe
