@@ -141,6 +141,10 @@ void AddTrfeCommand(CLI::App& app) {
       ->add_option("--shapes", o.train_shapes_per_category,
                    "Training shapes per category (one fresh cloud each per epoch)")
       ->capture_default_str();
+  train
+      ->add_option("--validation-shapes", o.validation_shapes_per_category,
+                   "Validation shapes per category (another split than the training shapes)")
+      ->capture_default_str();
   train->add_option("--batch", o.batch_size, "Clouds per step")->capture_default_str();
   train->add_option("--lr", o.learning_rate, "Adam learning rate")->capture_default_str();
   train->add_option("--seed", o.seed, "Random seed (same seed, same weights)")

@@ -1,0 +1,139 @@
+// `ncslam trfe train | eval | predict` and TRFE inside `ncslam track`, end to end: the binary
+// on weights from a tiny training run and on small generated sequences and clouds.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "eval/mesh.h"
+#include "eval/ply_writer.h"
+#include "eval/primitive_meshes.h"
+#include "tests/apps/run_ncslam.h"
+#include "tests/eval/eval_test_util.h"
+
+namespace ncslam {
+namespace {
+
+namespace fs = std::filesystem;
+using test::Contains;
+using test::TempDir;
+
+class TrfeCommandTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir();
+    // A few steps of training: the weights are untrained but real, enough for the plumbing.
+    train_ = new CommandResult(RunNcslam(
+        "trfe train --shapes 2 --validation-shapes 1 --pretrain-epochs 1 --epochs 1 --batch 2 "
+        "--max-steps 2 --out " +
+        Weights()));
+  }
+  static void TearDownTestSuite() {
+    delete train_;
+    delete dir_;
+  }
+  static std::string Weights() { return (dir_->path() / "w.pt").string(); }
+  static TempDir* dir_;
+  static CommandResult* train_;
+};
+TempDir* TrfeCommandTest::dir_ = nullptr;
+CommandResult* TrfeCommandTest::train_ = nullptr;
+
+// A box as a point cloud with outward normals: three points inside each triangle.
+eval::Mesh BoxCloud() {
+  eval::Mesh box = eval::MakeBox(Eigen::Vector3d(2.0, 1.0, 0.5));
+  eval::Mesh cloud;
+  cloud.vertices.resize(3 * box.NumTriangles(), 3);
+  cloud.normals.resize(3 * box.NumTriangles(), 3);
+  for (int t = 0; t < box.NumTriangles(); ++t) {
+    const Eigen::Vector3d a = box.vertices.row(box.triangles(t, 0)),
+                          b = box.vertices.row(box.triangles(t, 1)),
+                          c = box.vertices.row(box.triangles(t, 2));
+    const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
+    const Eigen::Vector3d corners[3] = {a, b, c};
+    for (int k = 0; k < 3; ++k) {  // inside the triangle, near each corner
+      cloud.vertices.row(3 * t + k) =
+          (0.6 * corners[k] + 0.2 * corners[(k + 1) % 3] + 0.2 * corners[(k + 2) % 3]).transpose();
+      cloud.normals.row(3 * t + k) = n.transpose();
+    }
+  }
+  return cloud;
+}
+
+TEST_F(TrfeCommandTest, TrainsWithProgressAndWritesWeights) {
+  ASSERT_EQ(train_->exit_code, 0) << train_->output;
+  EXPECT_TRUE(Contains(train_->stdout_only, "epoch   1/2 [pretrain]")) << train_->stdout_only;
+  EXPECT_TRUE(Contains(train_->stdout_only, "epoch   2/2")) << train_->stdout_only;
+  EXPECT_TRUE(Contains(train_->stdout_only, "validation: accuracy")) << train_->stdout_only;
+  EXPECT_TRUE(fs::exists(Weights()));
+}
+
+TEST_F(TrfeCommandTest, EvalPrintsTheTableWithThePcaBaseline) {
+  ASSERT_EQ(train_->exit_code, 0) << train_->output;
+  const CommandResult r = RunNcslam("trfe eval --shapes 2 --clouds 1 --weights " + Weights());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* text : {"nosym", "twofold", "axial", "PCA baseline", "w.pt", "6 test clouds"}) {
+    EXPECT_TRUE(Contains(r.stdout_only, text)) << text << "\n" << r.stdout_only;
+  }
+}
+
+TEST_F(TrfeCommandTest, PredictsOnACloudWithNormalsAndOnAMesh) {
+  ASSERT_EQ(train_->exit_code, 0) << train_->output;
+  TempDir tmp;
+  eval::WritePly(tmp / "cloud.ply", BoxCloud());
+  eval::WritePly(tmp / "mesh.ply", eval::MakeBox(Eigen::Vector3d(2.0, 1.0, 0.5)));
+  for (const char* file : {"cloud.ply", "mesh.ply"}) {
+    const CommandResult r =
+        RunNcslam("trfe predict --weights " + Weights() + " --cloud " + (tmp / file).string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    for (const char* text : {"category", "confidence", "X (payload)", "R_cloud_trf", "ms"}) {
+      EXPECT_TRUE(Contains(r.stdout_only, text)) << text << "\n" << r.stdout_only;
+    }
+  }
+}
+
+TEST_F(TrfeCommandTest, BadInputsAreClearErrors) {
+  ASSERT_EQ(train_->exit_code, 0) << train_->output;
+  TempDir tmp;
+  CommandResult r = RunNcslam("trfe predict --weights " + Weights() + " --cloud /nonexistent.ply");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(Contains(r.output, "/nonexistent.ply")) << r.output;
+  eval::Mesh no_normals = BoxCloud();
+  no_normals.normals.resize(0, 3);
+  eval::WritePly(tmp / "bare.ply", no_normals);
+  r = RunNcslam("trfe predict --weights " + Weights() + " --cloud " + (tmp / "bare.ply").string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(Contains(r.output, "normals")) << r.output;
+  test::WriteFile(tmp / "junk.pt", "not a weights file");
+  r = RunNcslam("trfe eval --shapes 1 --clouds 1 --weights " + (tmp / "junk.pt").string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(Contains(r.output, "junk.pt")) << r.output;
+  r = RunNcslam("trfe train --epochs 1");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(Contains(r.output, "--out")) << r.output;
+}
+
+TEST_F(TrfeCommandTest, TrackingReportsTheBodyFrame) {
+  ASSERT_EQ(train_->exit_code, 0) << train_->output;
+  TempDir tmp;
+  CommandResult r = RunNcslam("generate --preset demo --frames 12 --out " + (tmp / "seq").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = RunNcslam("track --no-plot --trfe-weights " + Weights() + " --data " +
+                (tmp / "seq").string() + " --out " + (tmp / "run").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(Contains(r.stdout_only, "TRFE: body frame estimated")) << r.stdout_only;
+  std::string yaml = test::ReadFile(tmp / "run" / "run.yaml");
+  EXPECT_TRUE(Contains(yaml, "pose_frame: trf")) << yaml;
+  EXPECT_TRUE(Contains(yaml, "trfe:\n  state: done")) << yaml;
+  EXPECT_TRUE(Contains(yaml, "T_srf_trf:")) << yaml;
+  EXPECT_TRUE(Contains(test::ReadFile(tmp / "run" / "report.txt"), "trf (estimate scored"));
+
+  r = RunNcslam("track --no-plot --no-trfe --data " + (tmp / "seq").string() + " --out " +
+                (tmp / "run2").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  yaml = test::ReadFile(tmp / "run2" / "run.yaml");
+  EXPECT_TRUE(Contains(yaml, "pose_frame: srf")) << yaml;
+  EXPECT_TRUE(Contains(yaml, "state: not run")) << yaml;
+}
+
+}  // namespace
+}  // namespace ncslam

@@ -1,0 +1,125 @@
+#include "frontends/trfe/pca_frame.h"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <stdexcept>
+
+#include "tests/trfe/trfe_test_util.h"
+
+namespace ncslam::trfe {
+namespace {
+
+// Spreads 3 : 1 : 0.3 along local x, y, z: well separated eigenvalues, so 4000 points recover
+// the axes to a fraction of a degree.
+const Eigen::Vector3d kSigma(3.0, 1.0, 0.3);
+constexpr double kAxisTolerance = 0.03;  // radians
+
+double ThirdMoment(const CloudMatrix6f& cloud, const Eigen::Vector3d& axis) {
+  const Eigen::MatrixXd p = cloud.leftCols<3>().cast<double>();
+  const Eigen::MatrixXd centred = p.rowwise() - p.colwise().mean();
+  return (centred * axis).array().cube().sum();
+}
+
+TEST(PrincipalAxes, RecoversTheAxesOfARotatedAnisotropicCloud) {
+  std::mt19937 rng(1);
+  for (int trial = 0; trial < 5; ++trial) {
+    const Eigen::Matrix3d R = test::RandomRotation(rng);
+    const CloudMatrix6f cloud = test::SkewedCloud(4000, kSigma, R, rng);
+    const Eigen::Matrix3d axes = PrincipalAxes(cloud);
+    test::ExpectProperRotation(axes, 1e-9);
+    // Largest spread first, each of the first two towards its positive skewness, which the
+    // cloud has along R's x and y: the axes are R itself.
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_LT(test::Angle(axes.col(i), R.col(i)), kAxisTolerance) << "axis " << i;
+    }
+    EXPECT_GT(ThirdMoment(cloud, axes.col(0)), 0.0);
+    EXPECT_GT(ThirdMoment(cloud, axes.col(1)), 0.0);
+  }
+}
+
+TEST(PrincipalAxes, TheSignFollowsTheSkewness) {
+  std::mt19937 rng(2);
+  const Eigen::Matrix3d R = test::RandomRotation(rng);
+  // The same cloud turned half a turn about its own z: the skewness along R's x and y is now
+  // negative, so both axes flip and z (their cross product) stays.
+  const Eigen::Matrix3d R_flipped = R * test::AngleAxis(M_PI, Eigen::Vector3d::UnitZ());
+  const CloudMatrix6f cloud = test::SkewedCloud(4000, kSigma, R_flipped, rng);
+  const Eigen::Matrix3d axes = PrincipalAxes(cloud);
+  EXPECT_LT(test::Angle(axes.col(0), -R.col(0)), kAxisTolerance);
+  EXPECT_LT(test::Angle(axes.col(1), -R.col(1)), kAxisTolerance);
+  EXPECT_LT(test::Angle(axes.col(2), R.col(2)), kAxisTolerance);
+  // Mirroring the points through the centroid reverses the first two axes exactly.
+  CloudMatrix6f mirrored = cloud;
+  mirrored.leftCols<3>() *= -1.0f;
+  const Eigen::Matrix3d mirrored_axes = PrincipalAxes(mirrored);
+  EXPECT_TRUE(mirrored_axes.col(0).isApprox(-axes.col(0), 1e-6));
+  EXPECT_TRUE(mirrored_axes.col(1).isApprox(-axes.col(1), 1e-6));
+  EXPECT_TRUE(mirrored_axes.col(2).isApprox(axes.col(2), 1e-6));
+}
+
+TEST(PrincipalAxes, IsEquivariantAndIgnoresTranslation) {
+  std::mt19937 rng(3);
+  const CloudMatrix6f cloud = test::SkewedCloud(2000, kSigma, test::RandomRotation(rng), rng);
+  const Eigen::Matrix3d axes = PrincipalAxes(cloud);
+  for (int trial = 0; trial < 5; ++trial) {
+    const Eigen::Matrix3d R = test::RandomRotation(rng);
+    // RotateCloud(cloud, R^T) maps p to R p.
+    CloudMatrix6f moved = RotateCloud(cloud, R.transpose());
+    moved.leftCols<3>().rowwise() += Eigen::RowVector3f(5.0f, -2.0f, 1.0f);
+    EXPECT_TRUE(PrincipalAxes(moved).isApprox(R * axes, 1e-4)) << trial;
+  }
+  // In its own principal frame a cloud's axes are the identity (the network's input frame).
+  EXPECT_TRUE(PrincipalAxes(RotateCloud(cloud, axes)).isIdentity(1e-4));
+}
+
+TEST(PrincipalAxes, RejectsTooFewPointsAndNonFiniteValues) {
+  CloudMatrix6f two = CloudMatrix6f::Random(2, 6);
+  EXPECT_THROW(PrincipalAxes(two), std::invalid_argument);
+  CloudMatrix6f cloud = CloudMatrix6f::Random(10, 6);
+  EXPECT_NO_THROW(PrincipalAxes(cloud));
+  cloud(4, 1) = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW(PrincipalAxes(cloud), std::invalid_argument);
+  cloud(4, 1) = std::numeric_limits<float>::infinity();
+  EXPECT_THROW(PrincipalAxes(cloud), std::invalid_argument);
+}
+
+TEST(PcaBaselineRotation, PutsYOnTheLargestSpreadAndXOnTheSecond) {
+  std::mt19937 rng(4);
+  for (int trial = 0; trial < 5; ++trial) {
+    const Eigen::Matrix3d R_cloud_trf = test::RandomRotation(rng);
+    // The body frame has its largest spread along Y and the second along X: local frame
+    // L = (Y, X, -Z) of the body, a proper rotation.
+    Eigen::Matrix3d R_trf_L;
+    R_trf_L << 0, 1, 0, 1, 0, 0, 0, 0, -1;
+    const CloudMatrix6f cloud = test::SkewedCloud(4000, kSigma, R_cloud_trf * R_trf_L, rng);
+    const Eigen::Matrix3d R = PcaBaselineRotation(cloud);
+    test::ExpectProperRotation(R, 1e-9);
+    const Eigen::Matrix3d axes = PrincipalAxes(cloud);
+    EXPECT_TRUE(R.col(1).isApprox(axes.col(0), 1e-12));
+    EXPECT_TRUE(R.col(0).isApprox(axes.col(1), 1e-12));
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_LT(test::Angle(R.col(i), R_cloud_trf.col(i)), kAxisTolerance) << "axis " << i;
+    }
+  }
+}
+
+TEST(RotateCloud, ExpressesPointsAndNormalsInTheNewFrame) {
+  std::mt19937 rng(5);
+  const CloudMatrix6f cloud = CloudMatrix6f::Random(20, 6);
+  const Eigen::Matrix3d R = test::RandomRotation(rng);
+  const CloudMatrix6f rotated = RotateCloud(cloud, R);
+  ASSERT_EQ(rotated.rows(), 20);
+  for (int i = 0; i < 20; ++i) {
+    const Eigen::Vector3d p = cloud.block<1, 3>(i, 0).transpose().cast<double>();
+    const Eigen::Vector3d n = cloud.block<1, 3>(i, 3).transpose().cast<double>();
+    const Eigen::Vector3d p_new = rotated.block<1, 3>(i, 0).transpose().cast<double>();
+    const Eigen::Vector3d n_new = rotated.block<1, 3>(i, 3).transpose().cast<double>();
+    EXPECT_TRUE(p_new.isApprox(R.transpose() * p, 1e-5)) << i;
+    EXPECT_TRUE(n_new.isApprox(R.transpose() * n, 1e-5)) << i;
+  }
+  EXPECT_TRUE(RotateCloud(rotated, R.transpose()).isApprox(cloud, 1e-5));
+}
+
+}  // namespace
+}  // namespace ncslam::trfe

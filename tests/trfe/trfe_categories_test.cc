@@ -1,0 +1,108 @@
+#include "frontends/trfe/trfe_categories.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "core/se3.h"
+#include "eval/generator/procedural_spacecraft.h"
+#include "tests/trfe/trfe_test_util.h"
+
+namespace ncslam::trfe {
+namespace {
+
+const Eigen::Vector3d kX = Eigen::Vector3d::UnitX(), kY = Eigen::Vector3d::UnitY(),
+                      kZ = Eigen::Vector3d::UnitZ();
+
+double Geodesic(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  return std::acos(std::clamp(((a.transpose() * b).trace() - 1.0) / 2.0, -1.0, 1.0));
+}
+
+TEST(TrfeCategories, NamesAndIndicesMatchTheGenerator) {
+  for (auto c : {gen::ShapeCategory::kNoSymmetry, gen::ShapeCategory::kTwoFold,
+                 gen::ShapeCategory::kAxial}) {
+    EXPECT_EQ(CategoryName(static_cast<int>(c)), gen::ShapeCategoryName(c));
+  }
+  EXPECT_EQ(CategoryName(kNoSymmetry), "nosym");
+  EXPECT_EQ(CategoryName(kTwoFold), "twofold");
+  EXPECT_EQ(CategoryName(kAxial), "axial");
+  EXPECT_THROW(CategoryName(3), std::out_of_range);
+  EXPECT_THROW(CategoryName(-1), std::out_of_range);
+  EXPECT_THROW(CategorySymmetries(kNumCategories), std::out_of_range);
+  EXPECT_TRUE(IsAxial(kAxial));
+  EXPECT_FALSE(IsAxial(kTwoFold));
+}
+
+TEST(CategorySymmetries, AreIdentityFirstThenTheHalfTurnsOfTwofold) {
+  EXPECT_EQ(CategorySymmetries(kNoSymmetry).size(), 1u);
+  EXPECT_EQ(CategorySymmetries(kAxial).size(), 1u);
+  const auto twofold = CategorySymmetries(kTwoFold);
+  ASSERT_EQ(twofold.size(), 4u);
+  EXPECT_TRUE(twofold[0].toRotationMatrix().isIdentity(1e-15));
+  for (size_t i = 1; i < 4; ++i) {
+    const Eigen::Matrix3d S = twofold[i].toRotationMatrix();
+    // A half turn about axis i - 1: diagonal, +1 on that axis, -1 on the two others.
+    Eigen::Vector3d diagonal = -Eigen::Vector3d::Ones();
+    diagonal[i - 1] = 1.0;
+    EXPECT_TRUE(S.isApprox(Eigen::Matrix3d(diagonal.asDiagonal()), 1e-12)) << S;
+  }
+}
+
+TEST(CategoryRotationError, IsZeroAtEveryAcceptedAnswer) {
+  std::mt19937 rng(1);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Eigen::Matrix3d R = test::RandomRotation(rng);
+    EXPECT_NEAR(CategoryRotationError(R, R, kNoSymmetry), 0.0, 1e-7);
+    for (const Eigen::Quaterniond& s : CategorySymmetries(kTwoFold)) {
+      EXPECT_NEAR(CategoryRotationError(R * s.toRotationMatrix(), R, kTwoFold), 0.0, 1e-7);
+    }
+    for (double theta : {0.0, 0.4, 2.0, M_PI, -1.3}) {
+      EXPECT_NEAR(CategoryRotationError(R * test::AngleAxis(theta, kX), R, kAxial), 0.0, 1e-7);
+    }
+  }
+}
+
+TEST(CategoryRotationError, EqualsTheGeodesicAngleToTheNearestAnswer) {
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> angle(0.05, 1.4);  // < pi/2: the nearest stays S
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Matrix3d R = test::RandomRotation(rng);
+    const double alpha = angle(rng);
+    const Eigen::Matrix3d D = test::AngleAxis(alpha, test::RandomRotation(rng).col(0));
+    EXPECT_NEAR(CategoryRotationError(R * D, R, kNoSymmetry), alpha, 1e-7);
+    for (const Eigen::Quaterniond& s : CategorySymmetries(kTwoFold)) {
+      EXPECT_NEAR(CategoryRotationError(R * s.toRotationMatrix() * D, R, kTwoFold), alpha, 1e-7);
+    }
+    // Away from every answer: the smallest of the four geodesic angles.
+    const Eigen::Matrix3d R_pred = test::RandomRotation(rng);
+    double best = M_PI;
+    for (const Eigen::Quaterniond& s : CategorySymmetries(kTwoFold)) {
+      best = std::min(best, Geodesic(R_pred, R * s.toRotationMatrix()));
+    }
+    EXPECT_NEAR(CategoryRotationError(R_pred, R, kTwoFold), best, 1e-6);
+    EXPECT_NEAR(CategoryRotationError(R_pred, R, kNoSymmetry), Geodesic(R_pred, R), 1e-6);
+  }
+  // A flip is an error of pi for nosym.
+  EXPECT_NEAR(
+      CategoryRotationError(test::AngleAxis(M_PI, kZ), Eigen::Matrix3d::Identity(), kNoSymmetry),
+      M_PI, 1e-9);
+}
+
+TEST(CategoryRotationError, AxialIsTheAngleBetweenTheXAxes) {
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Matrix3d R = test::RandomRotation(rng), R_pred = test::RandomRotation(rng);
+    EXPECT_NEAR(CategoryRotationError(R_pred, R, kAxial), test::Angle(R_pred.col(0), R.col(0)),
+                1e-12);
+  }
+  // A tilt of phi with any twist: phi; X reversed: pi (not an accepted answer).
+  const Eigen::Matrix3d R = test::AngleAxis(0.9, Eigen::Vector3d(1, 2, 3));
+  EXPECT_NEAR(
+      CategoryRotationError(R * test::AngleAxis(1.1, kX) * test::AngleAxis(0.3, kY), R, kAxial),
+      0.3, 1e-9);
+  EXPECT_NEAR(CategoryRotationError(R * test::AngleAxis(M_PI, kZ), R, kAxial), M_PI, 1e-9);
+}
+
+}  // namespace
+}  // namespace ncslam::trfe

@@ -1,0 +1,195 @@
+#include "frontends/trfe/trfe_net.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <stdexcept>
+#include <vector>
+
+#include "tests/trfe/trfe_test_util.h"
+
+namespace ncslam::trfe {
+namespace {
+
+using Shape = std::vector<int64_t>;
+
+Eigen::Matrix3d ToEigen(const torch::Tensor& R) {
+  auto r = R.to(torch::kDouble).contiguous();
+  Eigen::Matrix3d out;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) out(i, j) = r[i][j].item<double>();
+  }
+  return out;
+}
+
+Eigen::Vector3d ToVector(const torch::Tensor& v) {
+  auto d = v.to(torch::kDouble).contiguous();
+  return Eigen::Vector3d(d[0].item<double>(), d[1].item<double>(), d[2].item<double>());
+}
+
+struct ShapeCase {
+  bool two_stage;
+  RotationOutput output;
+  int64_t experts;
+  int64_t width;
+};
+
+class TrfeNetShapes : public ::testing::TestWithParam<ShapeCase> {};
+
+TEST_P(TrfeNetShapes, OutputsLogitsPerCategoryAndOneRawRowPerExpert) {
+  torch::manual_seed(1);
+  TrfeNetOptions options = test::SmallNetOptions();
+  options.two_stage = GetParam().two_stage;
+  options.rotation_output = GetParam().output;
+  TrfeNet net(options);
+  EXPECT_EQ(net->NumExperts(), GetParam().experts);
+  auto cloud = torch::randn({2, 100, 6});
+  TrfeNetOutput out = net->forward(cloud);
+  EXPECT_EQ(out.logits.sizes(), (Shape{2, 3}));
+  EXPECT_EQ(out.raw.sizes(), (Shape{2, GetParam().experts, GetParam().width}));
+  EXPECT_TRUE(torch::isfinite(out.raw).all().item<bool>());
+  EXPECT_EQ(net->Encode(cloud).sizes(), (Shape{2, 2 * options.fused_dim}));
+
+  auto R = ExpertRotations(*net, out.raw, torch::tensor({2L, 0L}));
+  ASSERT_EQ(R.sizes(), (Shape{2, 3, 3}));
+  for (int64_t b = 0; b < 2; ++b) test::ExpectProperRotation(ToEigen(R[b]));
+
+  // Gradients reach the first layer through the grouping gathers and the attention.
+  (out.logits.sum() + out.raw.sum()).backward();
+  for (const auto& p : net->parameters()) {
+    ASSERT_TRUE(p.grad().defined());
+    ASSERT_TRUE(torch::isfinite(p.grad()).all().item<bool>());
+  }
+  EXPECT_GT(net->named_parameters()["embedding.0.weight"].grad().abs().sum().item<double>(), 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Ablations, TrfeNetShapes,
+                         ::testing::Values(ShapeCase{true, RotationOutput::kAxes, 3, 6},
+                                           ShapeCase{false, RotationOutput::kAxes, 1, 6},
+                                           ShapeCase{true, RotationOutput::kQuaternion, 3, 4},
+                                           ShapeCase{false, RotationOutput::kQuaternion, 1, 4}));
+
+TEST(TrfeNet, ExpertRotationsPicksEachSamplesExpert) {
+  TrfeNet net(test::SmallNetOptions());
+  // Expert e of sample b outputs X = e_e, Y = e_{(e+1)%3}.
+  auto raw = torch::zeros({2, 3, 6});
+  for (int64_t b = 0; b < 2; ++b) {
+    for (int64_t e = 0; e < 3; ++e) {
+      raw[b][e][e] = 1.0;
+      raw[b][e][3 + (e + 1) % 3] = 1.0;
+    }
+  }
+  auto R = ExpertRotations(*net, raw, torch::tensor({1L, 2L}));
+  EXPECT_TRUE(ToEigen(R[0]).col(0).isApprox(Eigen::Vector3d::UnitY(), 1e-6));
+  EXPECT_TRUE(ToEigen(R[0]).col(1).isApprox(Eigen::Vector3d::UnitZ(), 1e-6));
+  EXPECT_TRUE(ToEigen(R[1]).col(0).isApprox(Eigen::Vector3d::UnitZ(), 1e-6));
+  EXPECT_TRUE(ToEigen(R[1]).col(1).isApprox(Eigen::Vector3d::UnitX(), 1e-6));
+}
+
+TEST(GramSchmidt, GivesProperRotationsKeepingXsDirectionAndYsHalfPlane) {
+  torch::manual_seed(2);
+  auto raw = torch::randn({50, 6}, torch::kDouble) * 3.0;
+  auto R = GramSchmidt(raw);
+  ASSERT_EQ(R.sizes(), (Shape{50, 3, 3}));
+  for (int64_t b = 0; b < 50; ++b) {
+    const Eigen::Matrix3d Rb = ToEigen(R[b]);
+    test::ExpectProperRotation(Rb, 1e-12);
+    const Eigen::Vector3d x = ToVector(raw[b].slice(0, 0, 3)), y = ToVector(raw[b].slice(0, 3, 6));
+    EXPECT_TRUE(Rb.col(0).isApprox(x.normalized(), 1e-12));
+    // Y^ is y made orthogonal to X: in the plane of x and y, on y's side of X.
+    EXPECT_NEAR(Rb.col(1).dot(x.cross(y)), 0.0, 1e-12);
+    EXPECT_GT(Rb.col(1).dot(y), 0.0);
+  }
+  // Already orthonormal axes come back unchanged.
+  auto axes = torch::tensor({0.0, 0.0, 1.0, 1.0, 0.0, 0.0}, torch::kDouble).reshape({1, 6});
+  Eigen::Matrix3d expected;
+  expected << 0, 1, 0, 0, 0, 1, 1, 0, 0;
+  EXPECT_TRUE(ToEigen(GramSchmidt(axes)[0]).isApprox(expected, 1e-15));
+}
+
+TEST(QuaternionToMatrix, EqualsEigenForUnnormalisedQuaternions) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n(0.0, 2.0);
+  for (int i = 0; i < 20; ++i) {
+    const double x = n(rng), y = n(rng), z = n(rng), w = n(rng);
+    auto raw = torch::tensor({x, y, z, w}, torch::kDouble).reshape({1, 4});
+    const Eigen::Matrix3d expected = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
+    EXPECT_TRUE(ToEigen(QuaternionToMatrix(raw)[0]).isApprox(expected, 1e-12)) << i;
+  }
+}
+
+TEST(TrfeNetOptions, EncodeDecodeRoundTripsEveryField) {
+  TrfeNetOptions o;
+  o.num_categories = 5;
+  o.embed_dim = 7;
+  o.group1_dim = 11;
+  o.group2_dim = 12;
+  o.group1_centres = 130;
+  o.group2_centres = 65;
+  o.neighbours = 9;
+  o.attention_layers = 3;
+  o.fused_dim = 33;
+  o.head_hidden = 21;
+  o.dropout = 0.125;
+  o.two_stage = false;
+  o.rotation_output = RotationOutput::kQuaternion;
+  o.pca_input_frame = false;
+  const TrfeNetOptions d = DecodeOptions(EncodeOptions(o));
+  EXPECT_EQ(d.num_categories, 5);
+  EXPECT_EQ(d.embed_dim, 7);
+  EXPECT_EQ(d.group1_dim, 11);
+  EXPECT_EQ(d.group2_dim, 12);
+  EXPECT_EQ(d.group1_centres, 130);
+  EXPECT_EQ(d.group2_centres, 65);
+  EXPECT_EQ(d.neighbours, 9);
+  EXPECT_EQ(d.attention_layers, 3);
+  EXPECT_EQ(d.fused_dim, 33);
+  EXPECT_EQ(d.head_hidden, 21);
+  EXPECT_DOUBLE_EQ(d.dropout, 0.125);
+  EXPECT_FALSE(d.two_stage);
+  EXPECT_EQ(d.rotation_output, RotationOutput::kQuaternion);
+  EXPECT_FALSE(d.pca_input_frame);
+  EXPECT_EQ(DescribeOptions(d), DescribeOptions(o));
+
+  const TrfeNetOptions defaults = DecodeOptions(EncodeOptions(TrfeNetOptions()));
+  EXPECT_TRUE(defaults.two_stage);
+  EXPECT_EQ(defaults.rotation_output, RotationOutput::kAxes);
+  EXPECT_TRUE(defaults.pca_input_frame);
+}
+
+TEST(TrfeNetOptions, DecodeRejectsAnUnknownRecord) {
+  auto record = EncodeOptions(TrfeNetOptions());
+  auto wrong_version = record.clone();
+  wrong_version[0] = 2;
+  EXPECT_THROW(DecodeOptions(wrong_version), std::runtime_error);
+  EXPECT_THROW(DecodeOptions(record.slice(0, 0, 14)), std::runtime_error);
+  EXPECT_THROW(DecodeOptions(record.reshape({3, 5})), std::runtime_error);
+}
+
+TEST(TrfeNet, RejectsBadInputShapes) {
+  TrfeNet net(test::SmallNetOptions());
+  EXPECT_THROW(net->forward(torch::randn({2, 100, 3})), std::invalid_argument);
+  EXPECT_THROW(net->forward(torch::randn({100, 6})), std::invalid_argument);
+  EXPECT_THROW(net->forward(torch::randn({2, 63, 6})), std::invalid_argument);  // < 64 centres
+  try {
+    net->forward(torch::randn({2, 100, 5}));
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("2 x 100 x 5"), std::string::npos) << e.what();
+  }
+}
+
+TEST(TrfeNet, RejectsInvalidOptions) {
+  TrfeNetOptions o = test::SmallNetOptions();
+  o.group2_dim = 18;  // attention needs a multiple of 4
+  EXPECT_THROW(TrfeNet{o}, std::invalid_argument);
+  o = test::SmallNetOptions();
+  o.group2_centres = o.group1_centres + 1;
+  EXPECT_THROW(TrfeNet{o}, std::invalid_argument);
+  o = test::SmallNetOptions();
+  o.num_categories = 0;
+  EXPECT_THROW(TrfeNet{o}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ncslam::trfe

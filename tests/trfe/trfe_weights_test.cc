@@ -1,0 +1,122 @@
+#include "frontends/trfe/trfe_weights.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include "tests/trfe/trfe_test_util.h"
+
+namespace ncslam::trfe {
+namespace {
+
+namespace fs = std::filesystem;
+
+class TrfeWeights : public ::testing::Test {
+ protected:
+  // Throws a std::runtime_error whose message names the file and the reason, or fails.
+  void ExpectLoadErrorNaming(const fs::path& path, const std::string& reason) {
+    try {
+      LoadTrfeWeights(path);
+      ADD_FAILURE() << "no exception for " << path;
+    } catch (const std::runtime_error& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(path.string()), std::string::npos) << what;
+      EXPECT_NE(what.find(reason), std::string::npos) << what;
+    }
+  }
+
+  test::ScopedTempDir temp_;
+  const fs::path dir_ = temp_.path();
+};
+
+// The parameters are random and the batch-norm statistics moved away from their defaults by a
+// few training-mode passes, so that both must be saved for the outputs to match.
+TrfeNet TrainedLookingNet(const TrfeNetOptions& options) {
+  torch::manual_seed(11);
+  TrfeNet net(options);
+  {
+    torch::NoGradGuard no_grad;
+    for (auto& p : net->parameters()) p.uniform_(-0.5, 0.5);
+    net->train();
+    for (int i = 0; i < 3; ++i) net->forward(torch::randn({4, 80, 6}) * 2.0 + 0.5);
+  }
+  return net;
+}
+
+TEST_F(TrfeWeights, SaveThenLoadGivesIdenticalOutputsInEvalMode) {
+  TrfeNetOptions options = test::SmallNetOptions();
+  options.rotation_output = RotationOutput::kQuaternion;
+  options.pca_input_frame = false;
+  TrfeNet net = TrainedLookingNet(options);
+  const fs::path path = dir_ / "sub" / "net.pt";  // the folder is created
+  SaveTrfeWeights(net, path);
+  ASSERT_TRUE(fs::is_regular_file(path));
+
+  TrfeNet loaded = LoadTrfeWeights(path);
+  EXPECT_FALSE(loaded->is_training());
+  EXPECT_EQ(DescribeOptions(loaded->options()), DescribeOptions(options));
+  net->eval();
+  torch::NoGradGuard no_grad;
+  auto cloud = torch::randn({3, 90, 6});
+  const TrfeNetOutput a = net->forward(cloud), b = loaded->forward(cloud);
+  EXPECT_TRUE(torch::equal(a.logits, b.logits));
+  EXPECT_TRUE(torch::equal(a.raw, b.raw));
+  // A fresh network of the same options does not give these outputs: the test can fail.
+  TrfeNet fresh(options);
+  fresh->eval();
+  EXPECT_FALSE(torch::allclose(fresh->forward(cloud).raw, a.raw));
+}
+
+TEST_F(TrfeWeights, AMissingFileNamesTheFile) {
+  ExpectLoadErrorNaming(dir_ / "absent.pt", "no such file");
+  ExpectLoadErrorNaming(dir_, "no such file");  // a folder is not a weights file
+}
+
+TEST_F(TrfeWeights, AGarbageFileNamesTheFile) {
+  const fs::path path = dir_ / "garbage.pt";
+  std::ofstream(path) << "this is not a torch archive\n";
+  ExpectLoadErrorNaming(path, "not a readable torch archive");
+  const fs::path empty = dir_ / "empty.pt";
+  std::ofstream{empty};
+  ExpectLoadErrorNaming(empty, "not a readable torch archive");
+}
+
+TEST_F(TrfeWeights, ATorchArchiveWithoutTheOptionsRecordNamesTheFile) {
+  const fs::path path = dir_ / "other.pt";
+  torch::serialize::OutputArchive archive;
+  archive.write("something_else", torch::ones({3}));
+  archive.save_to(path.string());
+  ExpectLoadErrorNaming(path, "ncslam_trfe_options");
+}
+
+TEST_F(TrfeWeights, ParametersOfAnotherArchitectureAreRejectedAtLoad) {
+  // The options record says one architecture, the parameters are of a wider one.
+  TrfeNetOptions wide = test::SmallNetOptions();
+  wide.embed_dim = 12;
+  TrfeNet net(wide);
+  const fs::path path = dir_ / "mismatch.pt";
+  torch::serialize::OutputArchive archive;
+  archive.write("ncslam_trfe_options", EncodeOptions(test::SmallNetOptions()));
+  net->save(archive);
+  archive.save_to(path.string());
+  ExpectLoadErrorNaming(path, "embedding.0.weight");
+}
+
+TEST_F(TrfeWeights, AnUnwritablePathNamesTheFile) {
+  TrfeNet net(test::SmallNetOptions());
+  const fs::path blocker = dir_ / "file";
+  std::ofstream(blocker) << "x";
+  const fs::path path = blocker / "net.pt";  // a parent that is a file
+  try {
+    SaveTrfeWeights(net, path);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace ncslam::trfe
