@@ -14,5 +14,6 @@ ncslam_add_test_suite(ncslam_trfe_tests
     trfe_predictor_test.cc
     trfe_trainer_test.cc
     trfe_weights_test.cc
-  LIBS ncslam_trfe_train ${TORCH_LIBRARIES}
+    trf_estimation_test.cc
+  LIBS ncslam_trfe_train ncslam_frontends ${TORCH_LIBRARIES}
 )
