@@ -1,0 +1,43 @@
+// TRFE-Net inference time (target: <= 100 ms per cloud on the 2-core machine): one merged
+// cloud of 2048 points with normals through TrfePredictor::Predict (normalisation, principal
+// axes, the network, the expert's rotation), with the committed weights (models/trfe_net.pt)
+// or, when they are missing, a freshly initialised network of the same architecture. The
+// argument is the number of Torch threads.
+#include <benchmark/benchmark.h>
+#include <torch/torch.h>
+
+#include <filesystem>
+
+#include "eval/generator/trfe_dataset.h"
+#include "frontends/trfe/trfe_predictor.h"
+#include "frontends/trfe/trfe_weights.h"
+
+namespace {
+
+std::filesystem::path Weights() {
+  std::filesystem::path path = ncslam::trfe::DefaultTrfeWeights();
+  if (path.empty()) {
+    path = std::filesystem::temp_directory_path() / "ncslam_bench_trfe.pt";
+    ncslam::trfe::TrfeNet net(ncslam::trfe::TrfeNetOptions{});
+    ncslam::trfe::SaveTrfeWeights(net, path);
+  }
+  return path;
+}
+
+void BM_TrfePredict(benchmark::State& state) {
+  torch::set_num_threads(static_cast<int>(state.range(0)));
+  const ncslam::trfe::TrfePredictor predictor(Weights());
+  const auto shape = ncslam::gen::MakeTrfeShape(ncslam::gen::ShapeCategory::kNoSymmetry, 900001,
+                                                ncslam::gen::TrfeShapeOptions{});
+  ncslam::gen::TrfeCloudOptions options;
+  options.augment = false;
+  const auto cloud = ncslam::gen::MakeTrfeCloud(shape, options, 1);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(predictor.Predict(cloud.points_normals));
+  }
+}
+BENCHMARK(BM_TrfePredict)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
