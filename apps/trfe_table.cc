@@ -7,7 +7,6 @@
 #include "eval/generator/trfe_shape.h"
 #include "eval/mesh_io.h"
 #include "frontends/trfe/trfe_categories.h"
-#include "frontends/trfe/trfe_evaluation.h"
 
 namespace ncslam::apps {
 

@@ -9,17 +9,14 @@
 
 #include "frontends/trfe/pca_frame.h"
 #include "frontends/trfe/trfe_predictor.h"
-
-namespace ncslam::trfe {
-struct TrfeScores;
-}
+#include "frontends/trfe/trfe_scores.h"
 
 namespace ncslam::apps {
 
 struct TrfeTableRow {
   std::string method;
   std::string description;
-  const trfe::TrfeScores& scores;
+  trfe::TrfeScores scores;
 };
 
 void PrintTrfeTable(std::ostream& out, const std::vector<TrfeTableRow>& rows);

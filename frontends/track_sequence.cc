@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -11,6 +12,7 @@
 #include "eval/dataset_layout.h"
 #include "eval/evaluation_report.h"
 #include "eval/pose_io.h"
+#include "eval/symmetry_io.h"
 #include "eval/tum_trajectory.h"
 #include "frontends/axes_overlay.h"
 #include "frontends/pose_plot.h"
@@ -123,6 +125,26 @@ std::unique_ptr<trfe::TrfePredictor> LoadPredictor(const TrackOptions& options, 
   return std::make_unique<trfe::TrfePredictor>(weights);
 }
 
+// The TRF estimate moved by the one symmetry candidate of the true model that brings it closest
+// to the truth over the run (a symmetric target's TRF is only defined up to them), for the plot.
+std::map<int, SE3> InTrueSymmetry(const eval::PoseMap& T_cam_trf, const eval::PoseMap& truth,
+                                  const std::vector<SE3>& symmetries) {
+  double best_error = std::numeric_limits<double>::max();
+  SE3 best;
+  for (const SE3& S : symmetries) {
+    double error = 0.0;
+    for (const auto& [frame, T] : T_cam_trf) {
+      const auto it = truth.find(frame);
+      if (it == truth.end()) continue;
+      error += RotationGeodesicDistance((T * S.Inverse()).rotation(), it->second.rotation());
+    }
+    if (error < best_error) best_error = error, best = S;
+  }
+  std::map<int, SE3> out;
+  for (const auto& [frame, T] : T_cam_trf) out[frame] = T * best.Inverse();
+  return out;
+}
+
 // Rewrites every written pose in the TRF: T_cam_trf = T_cam_srf * T_srf_trf.
 void RewritePoses(const fs::path& pose_dir, const eval::PoseMap& estimates, const SE3& T_srf_trf) {
   for (const auto& [frame, T_cam_srf] : estimates) {
@@ -232,6 +254,11 @@ TrackSummary TrackSequence(const TrackOptions& options) {
       WriteEulerPlot(
           options.out / "euler_angles.png", aligned, truth,
           "ncslam track: " + options.data.filename().string() + " (first-frame aligned)");
+      if (summary.trf) {
+        WriteEulerPlot(options.out / "euler_angles_trf.png",
+                       InTrueSymmetry(estimates, truth, eval::ReadSequenceSymmetries(options.data)),
+                       truth, "ncslam track: " + options.data.filename().string() + " (TRF)");
+      }
     }
   } else if (options.plot && !estimates.empty()) {
     WriteEulerPlot(options.out / "euler_angles.png", estimates, {},

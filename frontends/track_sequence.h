@@ -8,7 +8,8 @@
 // The estimate's object frame is the SRF (scene-centric) until TRFE runs (trf_estimation.h):
 // from then on poses are T_cam_trf (spacecraft-centric), and the files of the frames already
 // written are rewritten in the TRF (the same constant T_srf_trf applied, nothing is lost), so a
-// run's ob_in_cam/ is in one frame throughout. report.txt then holds the `trf` scores too.
+// run's ob_in_cam/ is in one frame throughout. report.txt then holds the `trf` scores too, and
+// euler_angles_trf.png the body-frame estimate against the truth.
 #pragma once
 
 #include <filesystem>

@@ -11,6 +11,7 @@
 
 #include "eval/generator/trfe_dataset.h"
 #include "frontends/trfe/trfe_net.h"
+#include "frontends/trfe/trfe_scores.h"
 
 namespace ncslam::trfe {
 
@@ -19,20 +20,6 @@ std::vector<gen::TrfeCloud> MakeTrfeClouds(gen::TrfeSplit split, int shapes_per_
                                            int clouds_per_shape,
                                            const gen::TrfeCloudOptions& options,
                                            std::uint64_t seed);
-
-struct TrfeScore {
-  int count = 0;
-  double mean_error_deg = 0.0;
-  double median_error_deg = 0.0;
-  double within_10deg = 0.0;  // fraction of clouds with an error under 10 degrees
-  double accuracy = 0.0;      // classifier (1 for the baseline, which does not classify)
-};
-
-struct TrfeScores {
-  std::array<TrfeScore, 3> per_category;
-  TrfeScore all;
-  double milliseconds_per_cloud = 0.0;
-};
 
 // Scores from per-cloud errors (radians) and whether the category was right.
 TrfeScores Summarise(const std::vector<gen::TrfeCloud>& clouds, const std::vector<double>& errors,

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <sstream>
 
 #include "eval/mesh.h"
 #include "eval/ply_writer.h"
@@ -74,6 +75,17 @@ TEST_F(TrfeCommandTest, EvalPrintsTheTableWithThePcaBaseline) {
   for (const char* text : {"nosym", "twofold", "axial", "PCA baseline", "w.pt", "6 test clouds"}) {
     EXPECT_TRUE(Contains(r.stdout_only, text)) << text << "\n" << r.stdout_only;
   }
+  // Each row has its own scores: the network's row is not the baseline's.
+  std::string net_row, pca_row;
+  std::istringstream lines(r.stdout_only);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.size() < 40 || !Contains(line, " / ")) continue;  // the table's rows only
+    if (Contains(line, "w.pt")) net_row = line.substr(29);
+    if (line.rfind("PCA baseline", 0) == 0) pca_row = line.substr(29);
+  }
+  ASSERT_FALSE(net_row.empty()) << r.stdout_only;
+  ASSERT_FALSE(pca_row.empty()) << r.stdout_only;
+  EXPECT_NE(net_row, pca_row) << r.stdout_only;
 }
 
 TEST_F(TrfeCommandTest, PredictsOnACloudWithNormalsAndOnAMesh) {

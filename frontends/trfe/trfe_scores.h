@@ -1,0 +1,22 @@
+// The scores of the TRFE table (Torch-free, for printing): per category and over all clouds.
+#pragma once
+
+#include <array>
+
+namespace ncslam::trfe {
+
+struct TrfeScore {
+  int count = 0;
+  double mean_error_deg = 0.0;
+  double median_error_deg = 0.0;
+  double within_10deg = 0.0;  // fraction of clouds with an error under 10 degrees
+  double accuracy = 0.0;      // classifier (1 for the baseline, which does not classify)
+};
+
+struct TrfeScores {
+  std::array<TrfeScore, 3> per_category;
+  TrfeScore all;
+  double milliseconds_per_cloud = 0.0;
+};
+
+}  // namespace ncslam::trfe
