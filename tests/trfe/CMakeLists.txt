@@ -15,5 +15,6 @@ ncslam_add_test_suite(ncslam_trfe_tests
     trfe_trainer_test.cc
     trfe_weights_test.cc
     trf_estimation_test.cc
+    committed_weights_test.cc
   LIBS ncslam_trfe_train ncslam_frontends ${TORCH_LIBRARIES}
 )

@@ -1,0 +1,34 @@
+// The committed weights (models/trfe_net.pt, made by the command in models/README.md): they
+// load, and on held-out procedural shapes they classify and orient the clouds better than the
+// PCA baseline, within bounds measured on them with margin (docs/TRFE.md has the full table).
+#include <gtest/gtest.h>
+
+#include "frontends/trfe/trfe_evaluation.h"
+#include "frontends/trfe/trfe_predictor.h"
+#include "frontends/trfe/trfe_weights.h"
+
+namespace ncslam::trfe {
+namespace {
+
+// Measured on these 36 clouds with the committed weights: accuracy 0.86, median 6.3 deg,
+// mean 35.0 deg (PCA baseline: mean 54.2 deg).
+constexpr double kMinAccuracy = 0.7;
+constexpr double kMaxMedianErrorDeg = 15.0;
+
+TEST(CommittedWeights, BeatThePcaBaselineOnHeldOutShapes) {
+  const std::filesystem::path weights = DefaultTrfeWeights();
+  ASSERT_FALSE(weights.empty()) << "models/trfe_net.pt is part of the source tree";
+  torch::set_num_threads(1);
+  TrfeNet net = LoadTrfeWeights(weights);
+  gen::TrfeCloudOptions options;
+  options.augment = false;
+  const auto clouds = MakeTrfeClouds(gen::TrfeSplit::kTest, 12, 1, options, /*seed=*/5);
+  const TrfeScores network = EvaluateTrfeNet(*net, clouds);
+  const TrfeScores pca = EvaluatePcaBaseline(clouds);
+  EXPECT_GT(network.all.accuracy, kMinAccuracy);
+  EXPECT_LT(network.all.median_error_deg, kMaxMedianErrorDeg);
+  EXPECT_LT(network.all.mean_error_deg, pca.all.mean_error_deg);
+}
+
+}  // namespace
+}  // namespace ncslam::trfe
