@@ -36,15 +36,12 @@ void RunTrain(TrainArgs args) {
       "{})\n  network: {}\n  weights: {} (written after every epoch)\n",
       o.train_shapes_per_category, o.pretrain_epochs, o.epochs, o.batch_size, o.seed,
       trfe::DescribeOptions(o.net), args.out);
-  std::unique_ptr<ProgressBar> bar;
+  // One bar per epoch, started when the previous epoch ends (so its rate counts whole steps).
+  auto bar = std::make_unique<ProgressBar>("epoch 1");
   trfe::TrfeTrainCallbacks callbacks;
-  int epoch = 1;
-  callbacks.on_step = [&](int step, int steps) {
-    if (step == 1) bar = std::make_unique<ProgressBar>(fmt::format("epoch {}", epoch));
-    bar->Update(step, steps);
-  };
+  callbacks.on_step = [&](int step, int steps) { bar->Update(step, steps); };
   callbacks.on_epoch = [&](const trfe::TrfeEpochReport& r) {
-    if (bar) bar->Finish();
+    bar->Finish();
     std::cout << fmt::format(
                      "epoch {:>3}/{} {:<9} loss {:.3f} (regression {:.3f}, classification "
                      "{:.3f})  validation: accuracy {:.1f}%, mean E_R {:.2f} deg  lr {:.2e}  "
@@ -53,7 +50,7 @@ void RunTrain(TrainArgs args) {
                      r.train_regression, r.train_classification, 100 * r.validation_accuracy,
                      r.validation_error_deg, r.learning_rate, r.seconds)
               << std::endl;
-    epoch = r.epoch + 1;
+    bar = std::make_unique<ProgressBar>(fmt::format("epoch {}", r.epoch + 1));
   };
   trfe::TrainTrfeNet(o, callbacks);
   std::cout << "Weights written to " << args.out << "\n";

@@ -45,7 +45,10 @@ TEST(EvaluationReportTest, TableIsLabelled) {
   evaluation.kpec.alignment = Alignment::kTrf;
   table = FormatEvaluationTable(evaluation);
   EXPECT_TRUE(Contains(table, "alignment       trf"));
-  EXPECT_TRUE(Contains(table, "chamfer         0.6030 cm   0.00120 of the true model"));
+  EXPECT_TRUE(Contains(table, "chamfer         0.6030 cm    0.00120 of the true model"));
+  // A three-digit angle keeps a space before its description.
+  evaluation.kpec.e_r = 178.6267 * M_PI / 180.0;
+  EXPECT_TRUE(Contains(FormatEvaluationTable(evaluation), "178.6267 deg mean rotation error"));
 }
 
 TEST(EvaluationReportTest, LongMissingListsAreShortened) {
