@@ -187,6 +187,7 @@ bool Tracker::Localise(const std::vector<RefMatch>& matched, const FrameFeatures
     for (size_t a = 0; a < used.size(); ++a) {
       for (size_t b = a + 1; b < used.size(); ++b) {
         if (!used[a]->ref.in_pool || !used[b]->ref.in_pool) continue;
+        if (vertices[a + 1].fixed && vertices[b + 1].fixed) continue;  // constrains nothing
         const auto& matches = KeyframeMatches(*used[a]->ref.keyframe, *used[b]->ref.keyframe);
         if (!matches.empty()) {
           edges.push_back({static_cast<int>(a) + 1, static_cast<int>(b) + 1, matches});

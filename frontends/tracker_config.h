@@ -47,14 +47,20 @@ struct TrackingConfig {
 };
 
 struct GraphConfig {
-  double huber_width = 0.01;          // metres, both terms of eq. 2-3
-  bool use_normals = true;            // the normal-angle term (eq. 3)
-  double normal_weight = 0.05;        // its weight (factors/match_set_factor.h): the lambda-scaled
-                                      // angle of noisy normals outweighs the points at w = 1
-  int max_iterations = 10;            // Ceres iterations per frame
-  bool optimize_memory_poses = true;  // free the memory keyframes (else only the current frame)
-  bool memory_edges = true;           // edges between memory keyframes too (all pairs), not only to
-                                      // the current frame
+  double huber_width = 0.01;    // metres, both terms of eq. 2-3
+  bool use_normals = true;      // the normal-angle term (eq. 3)
+  double normal_weight = 0.05;  // its weight (factors/match_set_factor.h): the lambda-scaled
+                                // angle of noisy normals outweighs the points at w = 1
+  int max_iterations = 10;      // Ceres iterations per frame
+  // Free the memory keyframes in the graph (else only the current frame moves, against fixed
+  // references). Off by default: re-optimising the keyframes with every new frame let each
+  // frame's matching errors leak into the pool, and the pool drifted with them; holding them
+  // fixed lowered the mean E_R over the five presets from 2.43/3.72/7.57 deg to 2.07/1.89/5.77
+  // deg on seeds 1/2/3 (12 of 15 sequences better). Keyframes refined by the reconstruction
+  // (xi_nerf) are held fixed either way.
+  bool optimize_memory_poses = false;
+  bool memory_edges = true;  // edges between memory keyframes too (all pairs), not only to
+                             // the current frame
 };
 
 struct TrackerConfig {
