@@ -60,7 +60,8 @@ void PrintSummary(const TrackSummary& s, const std::string& out) {
   if (s.evaluation) std::cout << "\n" << eval::FormatEvaluationTable(*s.evaluation) << "\n";
   if (s.evaluation_trf) std::cout << eval::FormatEvaluationTable(*s.evaluation_trf) << "\n";
   std::cout << "Outputs in " << out << ": ob_in_cam/, trajectory_tum.txt, run.yaml"
-            << (s.evaluation ? ", report.txt, euler_angles.png" : ", euler_angles.png") << "\n";
+            << (s.evaluation ? ", report.txt, euler_angles.png" : ", euler_angles.png")
+            << (s.evaluation && s.trf ? ", euler_angles_trf.png" : "") << "\n";
 }
 
 TrackSummary RunTracking(const std::string& data, const std::string& out,
