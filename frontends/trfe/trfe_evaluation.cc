@@ -12,23 +12,28 @@
 
 namespace ncslam::trfe {
 
+std::vector<gen::TrfeShape> MakeTrfeShapes(gen::TrfeSplit split, int shapes_per_category) {
+  const std::vector<unsigned> seeds = gen::TrfeSplitSeeds(split, shapes_per_category);
+  std::vector<gen::TrfeShape> shapes(kNumCategories * seeds.size());
+  at::parallel_for(0, shapes.size(), 1, [&](int64_t begin, int64_t end) {
+    for (int64_t i = begin; i < end; ++i) {
+      shapes[i] = gen::MakeTrfeShape(static_cast<gen::ShapeCategory>(i / seeds.size()),
+                                     seeds[i % seeds.size()], {});
+    }
+  });
+  return shapes;
+}
+
 std::vector<gen::TrfeCloud> MakeTrfeClouds(gen::TrfeSplit split, int shapes_per_category,
                                            int clouds_per_shape,
                                            const gen::TrfeCloudOptions& options,
                                            std::uint64_t seed) {
-  const std::vector<unsigned> seeds = gen::TrfeSplitSeeds(split, shapes_per_category);
-  const int per_category = shapes_per_category * clouds_per_shape;
-  std::vector<gen::TrfeCloud> clouds(kNumCategories * per_category);
-  at::parallel_for(0, kNumCategories * shapes_per_category, 1, [&](int64_t begin, int64_t end) {
-    for (int64_t i = begin; i < end; ++i) {
-      const int category = static_cast<int>(i / shapes_per_category);
-      const int shape = static_cast<int>(i % shapes_per_category);
-      const gen::TrfeShape trfe_shape =
-          gen::MakeTrfeShape(static_cast<gen::ShapeCategory>(category), seeds[shape], {});
-      for (int c = 0; c < clouds_per_shape; ++c) {
-        const int index = category * per_category + shape * clouds_per_shape + c;
-        clouds[index] = gen::MakeTrfeCloud(trfe_shape, options, seed * 1000003u + index);
-      }
+  const std::vector<gen::TrfeShape> shapes = MakeTrfeShapes(split, shapes_per_category);
+  std::vector<gen::TrfeCloud> clouds(shapes.size() * clouds_per_shape);
+  at::parallel_for(0, clouds.size(), 1, [&](int64_t begin, int64_t end) {
+    for (int64_t index = begin; index < end; ++index) {
+      clouds[index] =
+          gen::MakeTrfeCloud(shapes[index / clouds_per_shape], options, seed * 1000003u + index);
     }
   });
   return clouds;

@@ -15,6 +15,9 @@
 
 namespace ncslam::trfe {
 
+// The first shapes_per_category shapes of each category of a split, category by category.
+std::vector<gen::TrfeShape> MakeTrfeShapes(gen::TrfeSplit split, int shapes_per_category);
+
 // clouds_per_shape clouds of each of shapes_per_category shapes per category of a split.
 std::vector<gen::TrfeCloud> MakeTrfeClouds(gen::TrfeSplit split, int shapes_per_category,
                                            int clouds_per_shape,

@@ -61,16 +61,8 @@ TrfeNet TrainTrfeNet(const TrfeTrainOptions& o, const TrfeTrainCallbacks& callba
   TrfeNet net(net_options);
 
   // Shapes are built once (a few ms each); clouds are drawn from them every epoch.
-  std::vector<gen::TrfeShape> shapes;
-  const std::vector<unsigned> seeds =
-      gen::TrfeSplitSeeds(gen::TrfeSplit::kTrain, o.train_shapes_per_category);
-  shapes.resize(kNumCategories * seeds.size());
-  at::parallel_for(0, shapes.size(), 1, [&](int64_t begin, int64_t end) {
-    for (int64_t i = begin; i < end; ++i) {
-      shapes[i] = gen::MakeTrfeShape(static_cast<gen::ShapeCategory>(i / seeds.size()),
-                                     seeds[i % seeds.size()], {});
-    }
-  });
+  const std::vector<gen::TrfeShape> shapes =
+      MakeTrfeShapes(gen::TrfeSplit::kTrain, o.train_shapes_per_category);
   gen::TrfeCloudOptions validation_cloud = o.cloud;
   validation_cloud.augment = false;
   const std::vector<gen::TrfeCloud> validation =
