@@ -82,11 +82,8 @@ TrfEstimate EstimateTrf(const MemoryPool& pool, const trfe::TrfePredictor& predi
   estimate.prediction = predictor.Predict(cloud);
 
   const auto start = std::chrono::steady_clock::now();
-  const Eigen::Vector3d centroid = cloud.leftCols<3>().cast<double>().colwise().mean();
-  const double radius = (cloud.leftCols<3>().cast<double>().rowwise() - centroid.transpose())
-                            .rowwise()
-                            .norm()
-                            .maxCoeff();
+  const Eigen::Vector3d& centroid = estimate.prediction.centroid;
+  const double radius = estimate.prediction.scale;
   const Eigen::Quaterniond q_srf_trf(estimate.prediction.R_cloud_trf);
   TrfAlignmentOptions options;
   options.symmetries = trfe::CategorySymmetries(estimate.prediction.category);

@@ -62,8 +62,13 @@ TrfePredictor& TrfePredictor::operator=(TrfePredictor&&) noexcept = default;
 
 TrfePrediction TrfePredictor::Predict(const CloudMatrix6f& cloud) const {
   const auto start = std::chrono::steady_clock::now();
-  const CloudMatrix6f input = NormaliseCloud(cloud, kTrfeCloudPoints, /*seed=*/0);
+  Eigen::Vector3d centroid;
+  double scale = 0.0;
+  const CloudMatrix6f input =
+      NormaliseCloud(cloud, kTrfeCloudPoints, /*seed=*/0, &centroid, &scale);
   TrfePrediction prediction = PredictBatch(*impl_->net, {input}).front();
+  prediction.centroid = centroid;
+  prediction.scale = scale;
   prediction.milliseconds =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return prediction;

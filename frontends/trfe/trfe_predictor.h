@@ -23,6 +23,10 @@ struct TrfePrediction {
   double confidence = 0.0;            // probability of the chosen category
   Eigen::Matrix3d R_cloud_trf = Eigen::Matrix3d::Identity();  // columns: body X, Y, Z
   double milliseconds = 0.0;  // inference time, preprocessing included
+  // The input cloud's centroid and largest radius (its frame and units), as NormaliseCloud
+  // used them; zero for batch predictions of already normalised clouds.
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  double scale = 0.0;
 };
 
 // Centres a cloud on its centroid, scales it to unit maximum radius and resamples it to
