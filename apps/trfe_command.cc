@@ -56,6 +56,16 @@ void RunTrain(TrainArgs args) {
   std::cout << "Weights written to " << args.out << "\n";
 }
 
+// The given weights file, else the default one; an error when neither exists.
+std::string WeightsOrDefault(const std::string& given) {
+  if (!given.empty()) return given;
+  const std::filesystem::path fallback = trfe::DefaultTrfeWeights();
+  if (fallback.empty()) {
+    throw std::runtime_error("no --weights given and no default weights (models/trfe_net.pt)");
+  }
+  return fallback.string();
+}
+
 struct EvalArgs {
   std::vector<std::string> weights;
   int shapes = 40;
@@ -68,13 +78,7 @@ struct EvalArgs {
 void RunEval(const EvalArgs& args) {
   torch::set_num_threads(args.threads);
   std::vector<std::string> weights = args.weights;
-  if (weights.empty()) {
-    const auto fallback = trfe::DefaultTrfeWeights();
-    if (fallback.empty()) {
-      throw std::runtime_error("no --weights given and no default weights (models/trfe_net.pt)");
-    }
-    weights.push_back(fallback.string());
-  }
+  if (weights.empty()) weights.push_back(WeightsOrDefault(""));
   gen::TrfeCloudOptions cloud;
   cloud.augment = args.augment;
   std::cout << fmt::format(
@@ -102,9 +106,7 @@ struct PredictArgs {
 };
 
 void RunPredict(const PredictArgs& args) {
-  const std::string weights =
-      args.weights.empty() ? trfe::DefaultTrfeWeights().string() : args.weights;
-  if (weights.empty()) throw std::runtime_error("no --weights given and no default weights");
+  const std::string weights = WeightsOrDefault(args.weights);
   const trfe::CloudMatrix6f cloud = ReadCloudWithNormals(args.cloud);
   const trfe::TrfePredictor predictor(weights);
   const trfe::TrfePrediction p = predictor.Predict(cloud);

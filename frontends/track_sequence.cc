@@ -160,14 +160,18 @@ TrackSummary TrackSequence(const TrackOptions& options) {
   TrackSummary summary;
   const std::unique_ptr<trfe::TrfePredictor> predictor = LoadPredictor(options, &summary.trfe_note);
   const TrfeConfig& trfe_config = options.config.trfe;
+  const fs::path pose_dir = options.out / eval::kPoseDir;
+  eval::PoseMap estimates;  // T_cam_srf of every frame with a pose
+  // Runs TRFE once; on success the poses written so far are rewritten in the TRF.
   auto run_trfe = [&](int frame_index, const std::string& trigger) {
     try {
       summary.trf = EstimateTrf(tracker.pool(), *predictor, trfe_config, frame_index, trigger);
     } catch (const std::exception& e) {
       summary.trfe_note = std::string("failed: ") + e.what();
+      return;
     }
+    RewritePoses(pose_dir, estimates, summary.trf->T_srf_trf);
   };
-  const fs::path pose_dir = options.out / eval::kPoseDir;
   const fs::path overlay_dir = options.out / "overlay";
   for (const fs::path& dir : {pose_dir, overlay_dir}) {
     if (dir == overlay_dir && !options.draw_axes) continue;
@@ -179,7 +183,6 @@ TrackSummary TrackSequence(const TrackOptions& options) {
   int total = reader.NumFrames();
   if (options.max_frames) total = std::min(total, *options.max_frames);
   std::vector<FrameResult> results;
-  eval::PoseMap estimates;
   for (int k = 0; k < total; ++k) {
     auto start = std::chrono::steady_clock::now();
     const RgbdFrame frame = reader.Read(k);
@@ -194,7 +197,6 @@ TrackSummary TrackSequence(const TrackOptions& options) {
         tracker.pool().size() >= trfe_config.min_keyframes &&
         ViewCoverage(tracker.pool(), trfe_config.coverage_angle_deg) >= trfe_config.min_coverage) {
       run_trfe(result.frame_index, "coverage");
-      if (summary.trf) RewritePoses(pose_dir, estimates, summary.trf->T_srf_trf);
     }
     const SE3 T_srf_out = summary.trf ? summary.trf->T_srf_trf : SE3();
     if (result.has_pose) {
@@ -215,7 +217,6 @@ TrackSummary TrackSequence(const TrackOptions& options) {
   if (predictor && !summary.trf && summary.trfe_note.empty()) {
     if (trfe_config.run_at_end && !tracker.pool().empty()) {
       run_trfe(total - 1, "end of sequence");
-      if (summary.trf) RewritePoses(pose_dir, estimates, summary.trf->T_srf_trf);
     } else {
       summary.trfe_note = "the pool never reached the coverage (trfe.run_at_end: false)";
     }
