@@ -1,5 +1,6 @@
 add_library(ncslam_factors
   point_to_point_factor.cc
+  point_to_plane_factor.cc
   normal_angle_factor.cc
   pose_prior_factor.cc
   match_set_factor.cc

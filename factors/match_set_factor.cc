@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "factors/normal_angle_factor.h"
+#include "factors/point_to_plane_factor.h"
 #include "factors/point_to_point_factor.h"
 
 namespace ncslam {
@@ -64,6 +65,13 @@ struct PairSystem {
     Huber(delta, r.squaredNorm(), &rho, &rho_prime);
     H.noalias() += rho_prime * J.transpose() * J;
     g.noalias() += rho_prime * J.transpose() * r;
+    cost2 += rho;
+  }
+  void Add(double delta, double r, const Eigen::Matrix<double, 1, 6>& J) {
+    double rho, rho_prime;
+    Huber(delta, r * r, &rho, &rho_prime);
+    H.noalias() += rho_prime * J.transpose() * J;
+    g.noalias() += (rho_prime * r) * J.transpose();
     cost2 += rho;
   }
 };
@@ -143,7 +151,7 @@ class MatchSetCost : public ceres::CostFunction {
     MatchTerms t;
     t.q = R_ji * m.p_i + t_ji;
     t.r_point = t.q - m.p_j;
-    if (!options_.use_normals) return t;
+    if (!options_.use_normals || options_.point_to_plane) return t;
     t.a = R_ji * m.n_i;
     t.c = t.a - m.n_j;
     ChordAngleRatio(t.c.squaredNorm(), (t.a + m.n_j).squaredNorm(), &t.f, &t.fprime_over_d);
@@ -156,6 +164,12 @@ class MatchSetCost : public ceres::CostFunction {
     double cost2 = 0.0, rho, rho_prime;
     for (const PointMatch& m : *matches_) {
       const MatchTerms t = Terms(m, R_ji, t_ji);
+      if (options_.point_to_plane) {
+        const double r = m.n_j.dot(t.r_point);
+        Huber(options_.huber_width, r * r, &rho, &rho_prime);
+        cost2 += rho;
+        continue;
+      }
       Huber(options_.huber_width, t.r_point.squaredNorm(), &rho, &rho_prime);
       cost2 += rho;
       if (!options_.use_normals) continue;
@@ -172,6 +186,10 @@ class MatchSetCost : public ceres::CostFunction {
       const MatchTerms t = Terms(m, R_ji, t_ji);
       // Point term (eq. 2): d q / d [v; w] = [I, -Hat(q)].
       J << Mat3::Identity(), -Hat(t.q);
+      if (options_.point_to_plane) {
+        system.Add(options_.huber_width, m.n_j.dot(t.r_point), m.n_j.transpose() * J);
+        continue;
+      }
       system.Add(options_.huber_width, t.r_point, J);
       if (!options_.use_normals) continue;
       // Normal term (eq. 3), the chord form of NormalAngleFactor: d a / d w = -Hat(a).
@@ -222,13 +240,18 @@ void Validate(const std::vector<PointMatch>& matches, const MatchSetOptions& opt
   }
   for (size_t m = 0; m < matches.size(); ++m) {
     const PointMatch& x = matches[m];
+    const bool plane = options.point_to_plane;
     const bool finite = x.p_i.allFinite() && x.p_j.allFinite() &&
-                        (!options.use_normals || (x.n_i.allFinite() && x.n_j.allFinite()));
+                        (plane ? x.n_j.allFinite()
+                               : !options.use_normals || (x.n_i.allFinite() && x.n_j.allFinite()));
     if (!finite) {
       throw std::invalid_argument("MatchSetFactor: match " + std::to_string(m) +
                                   " has non-finite coordinates");
     }
-    if (options.use_normals && (x.n_i.norm() < 1e-9 || x.n_j.norm() < 1e-9)) {
+    const bool zero_normal =
+        plane ? x.n_j.norm() < 1e-9
+              : options.use_normals && (x.n_i.norm() < 1e-9 || x.n_j.norm() < 1e-9);
+    if (zero_normal) {
       throw std::invalid_argument("MatchSetFactor: match " + std::to_string(m) +
                                   " has a zero normal");
     }
@@ -241,7 +264,9 @@ MatchSetFactor::MatchSetFactor(Key pose_i, Key pose_j, std::vector<PointMatch> m
                                const MatchSetOptions& options)
     : Factor({pose_i, pose_j}, RobustKernel::None()), options_(options) {
   Validate(matches, options_);
-  if (options_.use_normals) {
+  if (options_.point_to_plane) {
+    for (PointMatch& m : matches) m.n_j.normalize();
+  } else if (options_.use_normals) {
     for (PointMatch& m : matches) {
       m.n_i.normalize();
       m.n_j.normalize();
@@ -256,6 +281,11 @@ double MatchSetFactor::Cost(const SE3& T_i, const SE3& T_j) const {
   const RobustKernel huber = RobustKernel::Huber(options_.huber_width);
   double cost = 0.0;
   for (const PointMatch& m : *matches_) {
+    if (options_.point_to_plane) {
+      const double r = PointToPlaneFactor::Residual(T_i, T_j, m.p_i, m.p_j, m.n_j);
+      cost += huber.Evaluate(r * r);
+      continue;
+    }
     cost += huber.Evaluate(PointToPointFactor::Residual(T_i, T_j, m.p_i, m.p_j).squaredNorm());
     if (options_.use_normals) {
       cost += huber.Evaluate((options_.normal_weight *

@@ -4,10 +4,12 @@
 //   E = sum_m  rho(|T_j T_i^-1 p_i - p_j|^2) + rho(|r_angle(R_j R_i^-1 n_i, n_j)|^2)
 //
 // is the same as with one PointToPointFactor and one NormalAngleFactor per match (see those
-// headers for the residuals, frames and units), but as one small Ceres residual block per pair
-// of frames. Why: a window of 11 frames with 150 matches per pair is 16,500 per-match residual
-// blocks, and Ceres' per-block overhead and its sparse J^T J on thousands of rows exceed the
-// 10 ms budget of a 30 Hz tracker (bench/backend_bench.cc measures both forms).
+// headers for the residuals, frames and units) -- or, with MatchSetOptions::point_to_plane, as
+// with one PointToPlaneFactor per match, E = sum_m rho((n_j . (T_j T_i^-1 p_i - p_j))^2) --, but as
+// one small Ceres residual block per pair of frames. Why: a window of 11 frames with 150 matches
+// per pair is 16,500 per-match residual blocks, and Ceres' per-block overhead and its sparse J^T J
+// on thousands of rows exceed the 10 ms budget of a 30 Hz tracker (bench/backend_bench.cc measures
+// both forms).
 //
 // How: each evaluation accumulates the pair's reweighted normal equations over all matches, with
 // analytic Jacobians in the 6-dimensional tangent space of the relative pose T_j T_i^-1 (the
@@ -46,6 +48,10 @@ struct MatchSetOptions {
   // degrees at 10 m weighs metres against the centimetres of the point term; w < 1 keeps it a
   // regulariser (docs/CONFIG.md, graph.normal_weight).
   double normal_weight = 1.0;
+  // The dense geometric form instead: one point-to-plane residual n_j . (T_ji p_i - p_j) per
+  // match (PointToPlaneFactor), no point-to-point and no normal-angle term; n_i is unused.
+  // For ICP associations (frontends/dense_association.h), which are not point identities.
+  bool point_to_plane = false;
 };
 
 class MatchSetFactor : public Factor {
