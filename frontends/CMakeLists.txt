@@ -10,6 +10,7 @@ set(NCSLAM_FRONTEND_SOURCES
   consistency_filter.cc
   depth_denoise.cc
   depth_outliers.cc
+  dense_association.cc
   descriptor_matching.cc
   feature_extraction.cc
   flying_pixels.cc

@@ -18,14 +18,21 @@ PoseGraphResult OptimizePoseGraph(const std::vector<GraphVertex>& vertices,
   options.huber_width = config.huber_width;
   options.use_normals = config.use_normals;
   options.normal_weight = config.normal_weight;
+  MatchSetOptions plane_options = options;
+  plane_options.point_to_plane = true;
   for (const GraphEdge& e : edges) {
     if (e.a < 0 || e.b < 0 || e.a >= static_cast<int>(vertices.size()) ||
         e.b >= static_cast<int>(vertices.size()) || e.a == e.b) {
       throw std::invalid_argument("pose graph: edge between missing vertices");
     }
-    if (e.matches.empty()) continue;
-    graph.AddFactor(
-        std::make_unique<MatchSetFactor>(PoseKey(e.a), PoseKey(e.b), e.matches, options));
+    if (!e.matches.empty()) {
+      graph.AddFactor(
+          std::make_unique<MatchSetFactor>(PoseKey(e.a), PoseKey(e.b), e.matches, options));
+    }
+    if (!e.plane_matches.empty()) {
+      graph.AddFactor(std::make_unique<MatchSetFactor>(PoseKey(e.a), PoseKey(e.b), e.plane_matches,
+                                                       plane_options));
+    }
   }
   CeresBackendOptions solver;
   solver.max_iterations = config.max_iterations;

@@ -1,7 +1,8 @@
 // The sliding-window pose graph of one frame (paper eq. 2-4, DESIGN.md 1.1 "Refinement"):
 // vertices are the current frame and its reference frames (T_cam_srf each), edges the inlier 3D
 // matches between pairs of vertices, one MatchSetFactor (point-to-point + normal-angle under
-// Huber) per edge, solved by CeresBackend. Fixed vertices (the gauge, keyframes refined by the
+// Huber) per edge and one more in its point-to-plane form for the edge's dense associations,
+// solved by CeresBackend. Fixed vertices (the gauge, keyframes refined by the
 // reconstruction) stay where they are.
 #pragma once
 
@@ -24,6 +25,8 @@ struct GraphEdge {
   int a = -1;  // vertex indices; matches hold p_i in frame a, p_j in frame b
   int b = -1;
   std::vector<PointMatch> matches;
+  // Dense associations (point-to-plane, frontends/dense_association.h), same frames.
+  std::vector<PointMatch> plane_matches;
 };
 
 struct PoseGraphResult {

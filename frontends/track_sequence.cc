@@ -95,12 +95,14 @@ void WriteRunYaml(const fs::path& path, const TrackOptions& options, const Track
   WriteTrfeYaml(out, s);
   out << "states:\n";
   for (const auto& [name, count] : s.states) out << "  " << name << ": " << count << "\n";
-  out << "per_frame:  # frame, state, inliers, references, graph vertices/edges, keyframe, ms\n";
+  out << "per_frame:  # frame, state, inliers, references, graph vertices/edges, "
+         "dense (point-to-plane) associations, keyframe, ms\n";
   for (const FrameResult& r : results) {
     out << "  - {frame: " << r.frame_index << ", state: " << TrackingStateName(r.state)
         << ", inliers: " << r.inliers << ", references: " << r.references
         << ", vertices: " << r.graph_vertices << ", edges: " << r.graph_edges
-        << ", keyframe: " << (r.keyframe ? "true" : "false") << ", ms: " << r.timings.total_ms;
+        << ", dense: " << r.dense_matches << ", keyframe: " << (r.keyframe ? "true" : "false")
+        << ", ms: " << r.timings.total_ms;
     if (!r.note.empty()) out << ", note: \"" << r.note << "\"";
     out << "}\n";
   }

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "frontends/memory_pool.h"
+#include "frontends/pose_graph.h"
 #include "frontends/rgbd_frame.h"
 #include "frontends/tracker_config.h"
 
@@ -56,6 +57,7 @@ struct FrameResult {
   int inliers = 0;     // RANSAC inliers against the best reference
   int graph_vertices = 0;
   int graph_edges = 0;
+  int dense_matches = 0;  // point-to-plane associations in the last graph solve
   bool keyframe = false;
   std::string note;  // why a frame was lost, etc.
   StageTimings timings;
@@ -98,7 +100,13 @@ class Tracker {
   // Coarse pose from the best reference, then the pose graph. Returns false when too few
   // inliers or the result jumps from the prediction.
   bool Localise(const std::vector<RefMatch>& matched, const FrameFeatures& current,
-                const SE3& T_pred, bool check_jump, int min_inliers, FrameResult& result);
+                const PreprocessedFrame& pre, const Eigen::Matrix3d& K, const SE3& T_pred,
+                bool check_jump, int min_inliers, FrameResult& result);
+  // The point-to-plane associations of each memory reference's edge (edges[a] belongs to
+  // used[a]) under the solved poses; returns their total.
+  int AssociateDense(const std::vector<const RefMatch*>& used, const std::vector<SE3>& T_cam_srf,
+                     const PreprocessedFrame& pre, const Eigen::Matrix3d& K,
+                     std::vector<GraphEdge>& edges) const;
   bool IsJump(const SE3& T, const SE3& T_pred) const;
 
   TrackerConfig config_;

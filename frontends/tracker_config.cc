@@ -133,6 +133,13 @@ void ValidateTrackerConfig(const TrackerConfig& c) {
   Check(c.graph.huber_width > 0, "graph.huber_width", "positive");
   Check(c.graph.normal_weight >= 0, "graph.normal_weight", "non-negative");
   Check(c.graph.max_iterations >= 0, "graph.max_iterations", "non-negative");
+  Check(c.dense.iterations >= 0, "dense.iterations", "non-negative");
+  Check(c.dense.distance_gate_factor > 0, "dense.distance_gate_factor", "positive");
+  Check(c.dense.plane_gate_factor > 0, "dense.plane_gate_factor", "positive");
+  Check(c.dense.max_normal_angle_deg > 0 && c.dense.max_normal_angle_deg <= 90,
+        "dense.max_normal_angle_deg", "in (0, 90]");
+  Check(c.dense.search_radius >= 0, "dense.search_radius", "non-negative");
+  Check(c.dense.min_matches >= 6, "dense.min_matches", "at least 6");
   Check(c.pool.max_keyframes >= 2, "pool.max_keyframes", "at least 2");
   Check(c.pool.cloud_stride >= 1, "pool.cloud_stride", "at least 1");
   Check(c.pool.keyframe_rotation_deg > 0, "pool.keyframe_rotation_deg", "positive");

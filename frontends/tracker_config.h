@@ -18,6 +18,7 @@
 #include "backends/ceres_backend.h"
 #include "factors/match_set_factor.h"
 #include "frontends/consistency_filter.h"
+#include "frontends/dense_association.h"
 #include "frontends/descriptor_matching.h"
 #include "frontends/feature_extraction.h"
 #include "frontends/memory_pool.h"
@@ -72,6 +73,7 @@ struct TrackerConfig {
   RansacConfig ransac;
   MemoryPoolConfig pool;
   GraphConfig graph;
+  DenseConfig dense;
   TrfeConfig trfe;
 };
 
@@ -180,6 +182,16 @@ void VisitTrackerConfig(TrackerConfig& c, Visitor&& visit) {
   visit("graph.max_iterations", g.max_iterations, "Ceres iterations per frame");
   visit("graph.optimize_memory_poses", g.optimize_memory_poses, "free the memory keyframes");
   visit("graph.memory_edges", g.memory_edges, "edges between memory keyframes too");
+  auto& d = c.dense;
+  visit("dense.enabled", d.enabled, "point-to-plane (ICP) term against the memory keyframes");
+  visit("dense.iterations", d.iterations, "association + solve rounds per frame");
+  visit("dense.distance_gate_factor", d.distance_gate_factor,
+        "associations farther than this times the RANSAC threshold are dropped");
+  visit("dense.plane_gate_factor", d.plane_gate_factor,
+        "or farther from the surface than this times the RANSAC threshold");
+  visit("dense.max_normal_angle_deg", d.max_normal_angle_deg, "or with normals differing more");
+  visit("dense.search_radius", d.search_radius, "pixels searched around the projection");
+  visit("dense.min_matches", d.min_matches, "fewer associations: no dense edge to that keyframe");
   auto& trfe = c.trfe;
   visit("trfe.enabled", trfe.enabled,
         "estimate the body frame (TRF) once the pool covers the target");

@@ -1,6 +1,7 @@
 ncslam_add_test_suite(ncslam_frontend_tests
   SOURCES
     consistency_filter_test.cc
+    dense_association_test.cc
     depth_denoise_test.cc
     depth_outliers_test.cc
     descriptor_matching_test.cc
