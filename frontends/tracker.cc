@@ -187,17 +187,28 @@ bool Tracker::Localise(const std::vector<RefMatch>& matched, const FrameFeatures
     const SE3 T_cur_ref = T_coarse * m.ref.keyframe->T_cam_srf.Inverse();
     std::vector<PointMatch> inliers =
         Select(m.matches, RansacInliers(m.matches, T_cur_ref, m.thresholds.ransac));
-    if (static_cast<int>(inliers.size()) < config_.ransac.min_inliers) continue;
-    const int v = static_cast<int>(vertices.size());
     const bool free = config_.graph.optimize_memory_poses && m.ref.in_pool &&
                       !m.ref.keyframe->fixed && m.ref.keyframe.get() != &pool_.anchor();
+    if (static_cast<int>(inliers.size()) < config_.ransac.min_inliers) {
+      // A fixed keyframe with its cloud can still hold the frame by the dense term: at 10 deg
+      // of baseline and 40 m, feature matches thin out long before the surfaces stop
+      // overlapping, and without such edges the frame is held by the previous frame alone.
+      const bool dense_only = config_.dense.enabled && config_.dense.iterations > 0 &&
+                              m.ref.in_pool && !free && !m.ref.keyframe->p_cam.empty();
+      if (!dense_only) continue;
+      inliers.clear();
+    }
+    const int v = static_cast<int>(vertices.size());
     vertices.push_back({m.ref.keyframe->frame_index, m.ref.keyframe->T_cam_srf, !free});
     edges.push_back({v, 0, std::move(inliers)});
     used.push_back(&m);
   }
-  // The gauge: the anchor when it is a vertex, else the reference with the most inliers.
+  // The gauge: a fixed reference with feature matches (the anchor, the keyframes), else the
+  // reference with the most inliers; dense-only references count only when dense edges exist.
   bool gauge = false;
-  for (size_t v = 1; v < vertices.size(); ++v) gauge |= vertices[v].fixed;
+  for (size_t v = 1; v < vertices.size(); ++v) {
+    gauge |= vertices[v].fixed && !edges[v - 1].matches.empty();
+  }
   if (!gauge) {
     size_t best_v = 1;
     for (size_t v = 1; v < vertices.size(); ++v) {
