@@ -1,5 +1,7 @@
 #include "frontends/tracker.h"
 
+#include <opencv2/core.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -108,6 +110,25 @@ Tracker::RefMatch Tracker::MatchReference(const Reference& ref, const Keyframe& 
   out.ransac = EstimateRigidTransformRansac(out.matches, out.thresholds.ransac);
   timings.ransac_ms += MsSince(start);
   return out;
+}
+
+std::vector<Tracker::RefMatch> Tracker::MatchReferences(const std::vector<Reference>& refs,
+                                                        const Keyframe& current,
+                                                        StageTimings& timings) const {
+  std::vector<RefMatch> matched(refs.size());
+  std::vector<StageTimings> ref_timings(refs.size());
+  // Each reference is independent (MatchReference is const and seeds its own RANSAC).
+  cv::parallel_for_(cv::Range(0, static_cast<int>(refs.size())), [&](const cv::Range& range) {
+    for (int i = range.start; i < range.end; ++i) {
+      matched[i] = MatchReference(refs[i], current, ref_timings[i]);
+    }
+  });
+  for (const StageTimings& t : ref_timings) {
+    timings.matching_ms += t.matching_ms;
+    timings.filter_ms += t.filter_ms;
+    timings.ransac_ms += t.ransac_ms;
+  }
+  return matched;
 }
 
 const std::vector<PointMatch>& Tracker::KeyframeMatches(const Keyframe& a, const Keyframe& b) {
@@ -322,20 +343,17 @@ FrameResult Tracker::Track(const RgbdFrame& frame) {
   if (pre.num_points == 0 || keyframe->features.size() < 3) {
     result.note = pre.num_points == 0 ? "no target depth" : "too few features";
   } else {
-    std::vector<RefMatch> matched;
-    for (const Reference& ref : References(T_pred)) {
-      matched.push_back(MatchReference(ref, *keyframe, result.timings));
-    }
+    const std::vector<RefMatch> matched =
+        MatchReferences(References(T_pred), *keyframe, result.timings);
     result.references = static_cast<int>(matched.size());
     ok = Localise(matched, keyframe->features, pre, frame.K, T_pred,
                   velocity_.has_value() && !lost_before, config_.tracking.min_inliers, result);
     result.state = lost_before ? TrackingState::kRelocalised : TrackingState::kTracking;
     if (!ok) {
       // Re-localisation against the whole pool, without the prediction.
-      std::vector<RefMatch> all;
-      for (const auto& kf : pool_.keyframes()) {
-        all.push_back(MatchReference({kf, true}, *keyframe, result.timings));
-      }
+      std::vector<Reference> everything;
+      for (const auto& kf : pool_.keyframes()) everything.push_back({kf, true});
+      const std::vector<RefMatch> all = MatchReferences(everything, *keyframe, result.timings);
       const std::string why = result.note;
       ok = Localise(all, keyframe->features, pre, frame.K, T_pred, false,
                     config_.tracking.relocalize_min_inliers, result);

@@ -41,10 +41,12 @@ std::string TrackingStateName(TrackingState state);
 struct StageTimings {
   double preprocess_ms = 0.0;
   double features_ms = 0.0;
+  // The next three are summed over the references, which are matched in parallel on the
+  // cores (cv::parallel_for_): with two cores they may add up to more than their wall time.
   double matching_ms = 0.0;  // descriptor matching and lifting, all references
   double filter_ms = 0.0;    // 3D consistency filter
   double ransac_ms = 0.0;
-  double graph_ms = 0.0;  // building and solving the pose graph
+  double graph_ms = 0.0;  // building and solving the pose graph, dense association included
   double total_ms = 0.0;
 };
 
@@ -95,6 +97,9 @@ class Tracker {
   Thresholds PairThresholds(const Keyframe& a, const Keyframe& b) const;
   RefMatch MatchReference(const Reference& ref, const Keyframe& current,
                           StageTimings& timings) const;
+  // MatchReference for every reference, in parallel; the stage times are summed into timings.
+  std::vector<RefMatch> MatchReferences(const std::vector<Reference>& refs, const Keyframe& current,
+                                        StageTimings& timings) const;
   // Matches between two memory keyframes (cached): inliers of their RANSAC.
   const std::vector<PointMatch>& KeyframeMatches(const Keyframe& a, const Keyframe& b);
   // Coarse pose from the best reference, then the pose graph. Returns false when too few
