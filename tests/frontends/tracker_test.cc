@@ -55,6 +55,27 @@ TEST_F(TrackerTest, TracksTheDemoSequence) {
   EXPECT_NE(test::ReadFile(run / "run.yaml").find("state: tracking"), std::string::npos);
 }
 
+// Hubble's tube rolling about its own axis at 40 m: keypoints on its shading and silhouette
+// stay put and the feature-only graph under-rotates (dense.enabled false: 5.1 deg mean over
+// these 60 frames); the dense point-to-plane rounds hold it (measured 0.07 deg).
+TEST(TrackerDense, HoldsTheRollOfASurfaceOfRevolution) {
+  test::TempDir dir;
+  gen::GenerateOptions generate;
+  generate.preset = "hubble_large_motion";
+  generate.seed = 3;
+  generate.frames = 60;
+  generate.out = dir.path() / "seq";
+  gen::GenerateSequence(generate);
+  TrackOptions options;
+  options.data = generate.out;
+  options.out = dir.path() / "run";
+  options.config.trfe.enabled = false;
+  const TrackSummary s = TrackSequence(options);
+  ASSERT_TRUE(s.evaluation.has_value());
+  EXPECT_EQ(s.states.count("lost"), 0u);
+  EXPECT_LT(s.evaluation->kpec.e_r * 180 / M_PI, 1.0);
+}
+
 TEST_F(TrackerTest, FrameZeroDefinesTheSrf) {
   const SequenceReader reader(Sequence());
   Tracker tracker{TrackerConfig{}};
