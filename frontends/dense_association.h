@@ -35,6 +35,9 @@ struct DenseConfig {
   double max_normal_angle_deg = 35.0;
   int search_radius = 1;  // pixels around the projection
   int min_matches = 30;   // fewer associations with a keyframe: no dense edge to it
+  // When the features fail (too few inliers, even against the whole pool), a frame is still
+  // tracked from the prediction by the dense term alone if it gets this many associations.
+  int min_tracking_matches = 150;
 };
 
 struct DenseGates {

@@ -179,6 +179,73 @@ int Tracker::AssociateDense(const std::vector<const RefMatch*>& used,
   return total;
 }
 
+PoseGraphResult Tracker::DenseRounds(const std::vector<const RefMatch*>& used,
+                                     std::vector<GraphVertex>& vertices,
+                                     const std::vector<GraphEdge>& edges_in,
+                                     const PreprocessedFrame& pre, const Eigen::Matrix3d& K,
+                                     FrameResult& result) const {
+  std::vector<GraphEdge> edges = edges_in;
+  // Dense refinement (ICP rounds): associate each memory keyframe's cloud with this frame under
+  // the current estimate, and solve with the current frame held by those point-to-plane edges
+  // alone; the feature matches located the frame and chose the associations, the geometry
+  // refines it (feature matches on shading, highlights and silhouettes bias rotations that keep
+  // the silhouette, see dense_association.h; with them in the solve the mean E_R on
+  // hubble_large_motion seeds 1-3 was 2.20/0.19/13.7 deg, without 0.10/0.06/5.09). Directions
+  // the geometry leaves free keep the feature estimate (the solve starts there and has no
+  // gradient along them). Without any dense edge: the feature graph.
+  PoseGraphResult solved;
+  solved.report.usable = false;
+  result.dense_matches = 0;
+  const int rounds = config_.dense.enabled ? config_.dense.iterations : 0;
+  std::vector<SE3> poses;
+  for (const GraphVertex& v : vertices) poses.push_back(v.T_cam_srf);
+  for (int round = 0; round < rounds; ++round) {
+    const int dense = AssociateDense(used, poses, pre, K, edges);
+    if (dense == 0) break;
+    std::vector<GraphEdge> round_edges = edges;
+    for (size_t a = 0; a < used.size(); ++a) round_edges[a].matches.clear();
+    for (size_t v = 0; v < vertices.size(); ++v) vertices[v].T_cam_srf = poses[v];
+    solved = OptimizePoseGraph(vertices, round_edges, config_.graph);
+    if (!solved.report.usable) break;
+    poses = solved.T_cam_srf;
+    result.dense_matches = dense;
+  }
+  return solved;
+}
+
+bool Tracker::LocaliseDense(const Keyframe& current_frame, const PreprocessedFrame& pre,
+                            const Eigen::Matrix3d& K, const SE3& T_pred, FrameResult& result) {
+  const auto graph_start = std::chrono::steady_clock::now();
+  std::vector<RefMatch> refs;
+  for (const auto& kf : pool_.Select(T_pred, config_.tracking.memory_frames)) {
+    const bool free =
+        config_.graph.optimize_memory_poses && !kf->fixed && kf.get() != &pool_.anchor();
+    if (free || kf->p_cam.empty()) continue;
+    RefMatch m;
+    m.ref = {kf, true};
+    m.thresholds = PairThresholds(*kf, current_frame);
+    refs.push_back(std::move(m));
+  }
+  std::vector<GraphVertex> vertices{{current_frame.frame_index, T_pred, false}};
+  std::vector<GraphEdge> edges;
+  std::vector<const RefMatch*> used;
+  for (const RefMatch& m : refs) {
+    edges.push_back({static_cast<int>(vertices.size()), 0, {}, {}});
+    vertices.push_back({m.ref.keyframe->frame_index, m.ref.keyframe->T_cam_srf, true});
+    used.push_back(&m);
+  }
+  const PoseGraphResult solved = DenseRounds(used, vertices, edges, pre, K, result);
+  result.timings.graph_ms += MsSince(graph_start);
+  result.graph_vertices = static_cast<int>(vertices.size());
+  result.graph_edges = static_cast<int>(edges.size());
+  if (result.dense_matches < config_.dense.min_tracking_matches || !solved.report.usable ||
+      IsJump(solved.T_cam_srf[0], T_pred)) {
+    return false;
+  }
+  result.T_cam_srf = solved.T_cam_srf[0];
+  return true;
+}
+
 bool Tracker::Localise(const std::vector<RefMatch>& matched, const FrameFeatures& current,
                        const PreprocessedFrame& pre, const Eigen::Matrix3d& K, const SE3& T_pred,
                        bool check_jump, int min_inliers, FrameResult& result) {
@@ -249,30 +316,7 @@ bool Tracker::Localise(const std::vector<RefMatch>& matched, const FrameFeatures
       }
     }
   }
-  // Dense refinement (ICP rounds): associate each memory keyframe's cloud with this frame under
-  // the current estimate, and solve with the current frame held by those point-to-plane edges
-  // alone; the feature matches located the frame and chose the associations, the geometry
-  // refines it (feature matches on shading, highlights and silhouettes bias rotations that keep
-  // the silhouette, see dense_association.h; with them in the solve the mean E_R on
-  // hubble_large_motion seeds 1-3 was 2.20/0.19/13.7 deg, without 0.10/0.06/5.09). Directions
-  // the geometry leaves free keep the feature estimate (the solve starts there and has no
-  // gradient along them). Without any dense edge: the feature graph.
-  PoseGraphResult solved;
-  solved.report.usable = false;
-  const int rounds = config_.dense.enabled ? config_.dense.iterations : 0;
-  std::vector<SE3> poses;
-  for (const GraphVertex& v : vertices) poses.push_back(v.T_cam_srf);
-  for (int round = 0; round < rounds; ++round) {
-    const int dense = AssociateDense(used, poses, pre, K, edges);
-    if (dense == 0) break;
-    std::vector<GraphEdge> round_edges = edges;
-    for (size_t a = 0; a < used.size(); ++a) round_edges[a].matches.clear();
-    for (size_t v = 0; v < vertices.size(); ++v) vertices[v].T_cam_srf = poses[v];
-    solved = OptimizePoseGraph(vertices, round_edges, config_.graph);
-    if (!solved.report.usable) break;
-    poses = solved.T_cam_srf;
-    result.dense_matches = dense;
-  }
+  PoseGraphResult solved = DenseRounds(used, vertices, edges, pre, K, result);
   if (result.dense_matches == 0) {
     for (GraphEdge& e : edges) e.plane_matches.clear();
     solved = OptimizePoseGraph(vertices, edges, config_.graph);
@@ -361,6 +405,15 @@ FrameResult Tracker::Track(const RgbdFrame& frame) {
       if (ok) result.note = "relocalised after: " + why;
       if (!ok) result.note = why;
     }
+  }
+  // Features failed (too few of them, or too few inliers even against the whole pool): the
+  // dense term alone from the prediction, while the track is fresh (ICP through a feature-poor
+  // view, e.g. a CubeSat face seen head-on, or a blinded camera).
+  if (!ok && pre.num_points > 0 && velocity_.has_value() && !lost_before &&
+      LocaliseDense(*keyframe, pre, frame.K, T_pred, result)) {
+    ok = true;
+    result.state = TrackingState::kTracking;
+    result.note = "dense only (features: " + result.note + ")";
   }
   if (!ok) {
     result.state = TrackingState::kLost;

@@ -113,6 +113,17 @@ class Tracker {
                      const PreprocessedFrame& pre, const Eigen::Matrix3d& K,
                      std::vector<GraphEdge>& edges) const;
   bool IsJump(const SE3& T, const SE3& T_pred) const;
+  // ICP rounds (dense_association.h): associate under the vertices' poses, solve with the
+  // current frame held by its dense edges alone; result.dense_matches is 0 (and the result
+  // unusable) when no round found associations.
+  PoseGraphResult DenseRounds(const std::vector<const RefMatch*>& used,
+                              std::vector<GraphVertex>& vertices,
+                              const std::vector<GraphEdge>& edges, const PreprocessedFrame& pre,
+                              const Eigen::Matrix3d& K, FrameResult& result) const;
+  // The frame from the prediction and the dense term alone, against the selected fixed
+  // keyframes; false when fewer than dense.min_tracking_matches associations or a jump.
+  bool LocaliseDense(const Keyframe& current, const PreprocessedFrame& pre,
+                     const Eigen::Matrix3d& K, const SE3& T_pred, FrameResult& result);
 
   TrackerConfig config_;
   MemoryPool pool_;

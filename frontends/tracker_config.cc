@@ -140,6 +140,7 @@ void ValidateTrackerConfig(const TrackerConfig& c) {
         "dense.max_normal_angle_deg", "in (0, 90]");
   Check(c.dense.search_radius >= 0, "dense.search_radius", "non-negative");
   Check(c.dense.min_matches >= 6, "dense.min_matches", "at least 6");
+  Check(c.dense.min_tracking_matches >= 6, "dense.min_tracking_matches", "at least 6");
   Check(c.pool.max_keyframes >= 2, "pool.max_keyframes", "at least 2");
   Check(c.pool.cloud_stride >= 1, "pool.cloud_stride", "at least 1");
   Check(c.pool.keyframe_rotation_deg > 0, "pool.keyframe_rotation_deg", "positive");

@@ -56,9 +56,9 @@ struct GraphConfig {
   // Free the memory keyframes in the graph (else only the current frame moves, against fixed
   // references). Off by default: re-optimising the keyframes with every new frame let each
   // frame's matching errors leak into the pool, and the pool drifted with them; holding them
-  // fixed lowered the mean E_R over the five presets from 2.43/3.72/7.57 deg to 2.07/1.89/5.77
-  // deg on seeds 1/2/3 (12 of 15 sequences better). Keyframes refined by the reconstruction
-  // (xi_nerf) are held fixed either way.
+  // fixed lowered the mean E_R over the five presets (before the dense term) from 2.43/3.72/7.57
+  // deg to 2.07/1.89/5.77 deg on seeds 1/2/3 (12 of 15 sequences better). Keyframes refined by the
+  // reconstruction (xi_nerf) are held fixed either way.
   bool optimize_memory_poses = false;
   bool memory_edges = true;  // edges between memory keyframes too (all pairs), not only to
                              // the current frame
@@ -192,6 +192,8 @@ void VisitTrackerConfig(TrackerConfig& c, Visitor&& visit) {
   visit("dense.max_normal_angle_deg", d.max_normal_angle_deg, "or with normals differing more");
   visit("dense.search_radius", d.search_radius, "pixels searched around the projection");
   visit("dense.min_matches", d.min_matches, "fewer associations: no dense edge to that keyframe");
+  visit("dense.min_tracking_matches", d.min_tracking_matches,
+        "features failed: track by the dense term alone with this many associations");
   auto& trfe = c.trfe;
   visit("trfe.enabled", trfe.enabled,
         "estimate the body frame (TRF) once the pool covers the target");

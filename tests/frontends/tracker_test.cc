@@ -107,6 +107,38 @@ TEST_F(TrackerTest, EmptyDepthIsLostThenRecovered) {
   for (int k = 12; k < 16; ++k) EXPECT_EQ(results[k].state, TrackingState::kTracking) << k;
 }
 
+// Frames whose image has no texture (no keypoints: a face seen head-on, a blinded camera) but
+// whose depth is fine are tracked by the dense term alone from the prediction, within a degree
+// of the truth; without the dense term they are lost.
+TEST_F(TrackerTest, FeaturelessFramesAreTrackedByTheDenseTerm) {
+  const SequenceReader reader(Sequence());
+  const eval::PoseMap gt = eval::ReadPoseDirectory(Sequence() / "ob_in_cam");
+  for (const bool dense : {true, false}) {
+    TrackerConfig config;
+    config.dense.enabled = dense;
+    Tracker tracker{config};
+    std::vector<FrameResult> results;
+    for (int k = 0; k < 14; ++k) {
+      RgbdFrame frame = reader.Read(k);
+      if (k >= 8 && k < 11) frame.rgb.setTo(cv::Scalar::all(90));
+      results.push_back(tracker.Track(frame));
+    }
+    for (int k = 8; k < 11; ++k) {
+      if (!dense) {
+        EXPECT_EQ(results[k].state, TrackingState::kLost) << k;
+        continue;
+      }
+      EXPECT_EQ(results[k].state, TrackingState::kTracking) << k;
+      EXPECT_NE(results[k].note.find("dense only"), std::string::npos) << results[k].note;
+      // T_cam_srf against the truth, both relative to frame 0 (the SRF is frame 0's camera).
+      const SE3 est = results[k].T_cam_srf * results[0].T_cam_srf.Inverse();
+      const SE3 truth = gt.at(k) * gt.at(0).Inverse();
+      EXPECT_LT(RotationGeodesicDistance(est.rotation(), truth.rotation()) * 180 / M_PI, 1.0);
+    }
+    EXPECT_EQ(results[13].state, TrackingState::kTracking);
+  }
+}
+
 // Before the target is seen there is nothing to track: no pose, no SRF.
 TEST_F(TrackerTest, WaitsForTheTarget) {
   const SequenceReader reader(Sequence());
