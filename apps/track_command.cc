@@ -93,7 +93,9 @@ void AddTrackCommand(CLI::App& app) {
       "report.txt and euler_angles.png.");
   cmd->add_option("--data", args->data, "Sequence directory (rgb/, depth/, cam_K.txt, ...)")
       ->check(CLI::ExistingDirectory);
-  cmd->add_option("--out", args->out, "Run directory to write (created if missing)");
+  cmd->add_option("--out", args->out,
+                  "Run directory to write (created if missing; the pose files of an earlier run "
+                  "there are replaced)");
   cmd->add_option("--config", args->config,
                   "YAML file overriding parameters (see --print-config and docs/CONFIG.md)")
       ->check(CLI::ExistingFile);

@@ -22,6 +22,22 @@ namespace ncslam {
 namespace fs = std::filesystem;
 namespace {
 
+// Removes the pose files (NNNNNN.txt, eval::PoseFileName) in `dir`; nothing else.
+void RemoveEarlierPoseFiles(const fs::path& dir) {
+  std::error_code ec;
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir, ec)) {
+    if (!entry.is_regular_file() || entry.path().extension() != ".txt") continue;
+    const std::string stem = entry.path().stem().string();
+    if (stem.empty() || stem.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::error_code remove_ec;
+    fs::remove(entry.path(), remove_ec);
+    if (remove_ec) {
+      throw std::runtime_error(entry.path().string() + ": cannot remove: " + remove_ec.message());
+    }
+  }
+  if (ec) throw std::runtime_error(dir.string() + ": cannot list: " + ec.message());
+}
+
 double Median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
@@ -181,6 +197,9 @@ TrackSummary TrackSequence(const TrackOptions& options) {
     fs::create_directories(dir, ec);
     if (ec) throw std::runtime_error(dir.string() + ": cannot create: " + ec.message());
   }
+  // Pose files of an earlier run into the same directory would be scored as this run's for
+  // frames it does not write (lost frames keep no file): the run replaces them.
+  RemoveEarlierPoseFiles(pose_dir);
 
   int total = reader.NumFrames();
   if (options.max_frames) total = std::min(total, *options.max_frames);

@@ -159,7 +159,7 @@ bool Tracker::IsJump(const SE3& T, const SE3& T_pred) const {
 }
 
 int Tracker::AssociateDense(const std::vector<const RefMatch*>& used,
-                            const std::vector<SE3>& T_cam_srf, const PreprocessedFrame& pre,
+                            const std::vector<GraphVertex>& vertices, const PreprocessedFrame& pre,
                             const Eigen::Matrix3d& K, std::vector<GraphEdge>& edges) const {
   int total = 0;
   for (size_t a = 0; a < used.size(); ++a) {
@@ -171,8 +171,9 @@ int Tracker::AssociateDense(const std::vector<const RefMatch*>& used,
     const double threshold = r.inlier_threshold + r.inlier_threshold_per_metre * kf.median_depth;
     const DenseGates gates{config_.dense.distance_gate_factor * threshold,
                            config_.dense.plane_gate_factor * threshold};
-    plane = AssociateProjective(kf.p_cam, kf.n_cam, T_cam_srf[0] * T_cam_srf[a + 1].Inverse(), pre,
-                                K, gates, config_.dense);
+    plane = AssociateProjective(kf.p_cam, kf.n_cam,
+                                vertices[0].T_cam_srf * vertices[a + 1].T_cam_srf.Inverse(), pre, K,
+                                gates, config_.dense);
     if (static_cast<int>(plane.size()) < config_.dense.min_matches) plane.clear();
     total += static_cast<int>(plane.size());
   }
@@ -193,24 +194,21 @@ PoseGraphResult Tracker::DenseRounds(const std::vector<const RefMatch*>& used,
   // hubble_large_motion seeds 1-3 was 2.20/0.19/13.7 deg, without 0.10/0.06/5.09). Directions
   // the geometry leaves free keep the feature estimate (the solve starts there and has no
   // gradient along them). Without any dense edge: the feature graph.
-  PoseGraphResult solved;
-  solved.report.usable = false;
+  for (size_t a = 0; a < used.size(); ++a) edges[a].matches.clear();
+  PoseGraphResult best;
+  best.report.usable = false;
   result.dense_matches = 0;
   const int rounds = config_.dense.enabled ? config_.dense.iterations : 0;
-  std::vector<SE3> poses;
-  for (const GraphVertex& v : vertices) poses.push_back(v.T_cam_srf);
   for (int round = 0; round < rounds; ++round) {
-    const int dense = AssociateDense(used, poses, pre, K, edges);
+    const int dense = AssociateDense(used, vertices, pre, K, edges);
     if (dense == 0) break;
-    std::vector<GraphEdge> round_edges = edges;
-    for (size_t a = 0; a < used.size(); ++a) round_edges[a].matches.clear();
-    for (size_t v = 0; v < vertices.size(); ++v) vertices[v].T_cam_srf = poses[v];
-    solved = OptimizePoseGraph(vertices, round_edges, config_.graph);
+    PoseGraphResult solved = OptimizePoseGraph(vertices, edges, config_.graph);
     if (!solved.report.usable) break;
-    poses = solved.T_cam_srf;
+    for (size_t v = 0; v < vertices.size(); ++v) vertices[v].T_cam_srf = solved.T_cam_srf[v];
     result.dense_matches = dense;
+    best = std::move(solved);
   }
-  return solved;
+  return best;
 }
 
 bool Tracker::LocaliseDense(const Keyframe& current_frame, const PreprocessedFrame& pre,
@@ -243,6 +241,7 @@ bool Tracker::LocaliseDense(const Keyframe& current_frame, const PreprocessedFra
     return false;
   }
   result.T_cam_srf = solved.T_cam_srf[0];
+  result.has_pose = true;
   return true;
 }
 
@@ -317,10 +316,7 @@ bool Tracker::Localise(const std::vector<RefMatch>& matched, const FrameFeatures
     }
   }
   PoseGraphResult solved = DenseRounds(used, vertices, edges, pre, K, result);
-  if (result.dense_matches == 0) {
-    for (GraphEdge& e : edges) e.plane_matches.clear();
-    solved = OptimizePoseGraph(vertices, edges, config_.graph);
-  }
+  if (result.dense_matches == 0) solved = OptimizePoseGraph(vertices, edges, config_.graph);
   result.timings.graph_ms += MsSince(graph_start);
   result.graph_vertices = static_cast<int>(vertices.size());
   result.graph_edges = static_cast<int>(edges.size());

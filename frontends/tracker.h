@@ -108,14 +108,14 @@ class Tracker {
                 const PreprocessedFrame& pre, const Eigen::Matrix3d& K, const SE3& T_pred,
                 bool check_jump, int min_inliers, FrameResult& result);
   // The point-to-plane associations of each memory reference's edge (edges[a] belongs to
-  // used[a]) under the solved poses; returns their total.
-  int AssociateDense(const std::vector<const RefMatch*>& used, const std::vector<SE3>& T_cam_srf,
-                     const PreprocessedFrame& pre, const Eigen::Matrix3d& K,
-                     std::vector<GraphEdge>& edges) const;
+  // used[a], vertex a + 1) under the vertices' poses; returns their total.
+  int AssociateDense(const std::vector<const RefMatch*>& used,
+                     const std::vector<GraphVertex>& vertices, const PreprocessedFrame& pre,
+                     const Eigen::Matrix3d& K, std::vector<GraphEdge>& edges) const;
   bool IsJump(const SE3& T, const SE3& T_pred) const;
   // ICP rounds (dense_association.h): associate under the vertices' poses, solve with the
-  // current frame held by its dense edges alone; result.dense_matches is 0 (and the result
-  // unusable) when no round found associations.
+  // current frame held by its dense edges alone, move the vertices there. Returns the last
+  // usable solve; result.dense_matches is 0 (and the result unusable) when no round succeeded.
   PoseGraphResult DenseRounds(const std::vector<const RefMatch*>& used,
                               std::vector<GraphVertex>& vertices,
                               const std::vector<GraphEdge>& edges, const PreprocessedFrame& pre,

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <opencv2/imgcodecs.hpp>
 
 #include "eval/generator/generate_sequence.h"
@@ -129,6 +131,7 @@ TEST_F(TrackerTest, FeaturelessFramesAreTrackedByTheDenseTerm) {
         continue;
       }
       EXPECT_EQ(results[k].state, TrackingState::kTracking) << k;
+      EXPECT_TRUE(results[k].has_pose) << k;
       EXPECT_NE(results[k].note.find("dense only"), std::string::npos) << results[k].note;
       // T_cam_srf against the truth, both relative to frame 0 (the SRF is frame 0's camera).
       const SE3 est = results[k].T_cam_srf * results[0].T_cam_srf.Inverse();
@@ -137,6 +140,28 @@ TEST_F(TrackerTest, FeaturelessFramesAreTrackedByTheDenseTerm) {
     }
     EXPECT_EQ(results[13].state, TrackingState::kTracking);
   }
+}
+
+// A run into the directory of an earlier one replaces its pose files: a frame this run does not
+// write must not be scored with the earlier run's pose. Other files stay.
+TEST_F(TrackerTest, ARunReplacesThePoseFilesOfAnEarlierRun) {
+  test::TempDir run;
+  fs::create_directories(run.path() / "ob_in_cam");
+  const fs::path stale = run.path() / "ob_in_cam" / "000039.txt";
+  const fs::path other = run.path() / "ob_in_cam" / "notes.md";
+  for (const fs::path& f : {stale, other})
+    std::ofstream(f) << "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n";
+  TrackOptions options;
+  options.data = Sequence();
+  options.out = run.path();
+  options.max_frames = 5;
+  options.config.trfe.enabled = false;
+  const TrackSummary s = TrackSequence(options);
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(other));
+  EXPECT_EQ(eval::ReadPoseDirectory(run.path() / "ob_in_cam").size(), 5u);
+  ASSERT_TRUE(s.evaluation.has_value());
+  EXPECT_EQ(s.evaluation->kpec.missing_frames.size(), 35u);
 }
 
 // Before the target is seen there is nothing to track: no pose, no SRF.
