@@ -164,6 +164,41 @@ TEST_F(TrackerTest, ARunReplacesThePoseFilesOfAnEarlierRun) {
   EXPECT_EQ(s.evaluation->kpec.missing_frames.size(), 35u);
 }
 
+// The target sliding out of the image and back (columns blanked from the left, as when it
+// leaves the field of view): partly visible frames keep a pose, frames without it are lost with
+// the prediction, and tracking resumes within a few degrees of the truth once it is back.
+TEST_F(TrackerTest, ATargetLeavingTheViewIsLostThenFoundAgain) {
+  const SequenceReader reader(Sequence());
+  const eval::PoseMap gt = eval::ReadPoseDirectory(Sequence() / "ob_in_cam");
+  Tracker tracker{TrackerConfig{}};
+  const std::vector<double> hidden{0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.45,
+                                   0.6, 1.0, 1.0, 0.6, 0.3, 0.0, 0.0, 0.0, 0.0};
+  std::vector<FrameResult> results;
+  for (int k = 0; k < static_cast<int>(hidden.size()); ++k) {
+    RgbdFrame frame = reader.Read(k);
+    const int cols = static_cast<int>(hidden[k] * frame.depth.cols);
+    if (cols > 0) {
+      frame.depth(cv::Rect(0, 0, cols, frame.depth.rows)).setTo(0.0f);
+      frame.rgb(cv::Rect(0, 0, cols, frame.rgb.rows)).setTo(cv::Scalar::all(0));
+      if (!frame.mask.empty()) frame.mask(cv::Rect(0, 0, cols, frame.mask.rows)).setTo(0);
+    }
+    results.push_back(tracker.Track(frame));
+    EXPECT_TRUE(results.back().has_pose) << k;
+  }
+  for (int k : {8, 9}) EXPECT_EQ(results[k].state, TrackingState::kTracking) << k;
+  EXPECT_EQ(results[12].state, TrackingState::kRelocalised) << results[12].note;
+  for (int k : {10, 11}) {
+    EXPECT_EQ(results[k].state, TrackingState::kLost) << k;
+    EXPECT_NE(results[k].note.find("no target depth"), std::string::npos) << results[k].note;
+  }
+  for (int k = 15; k < static_cast<int>(hidden.size()); ++k) {
+    EXPECT_EQ(results[k].state, TrackingState::kTracking) << k << ": " << results[k].note;
+    const SE3 est = results[k].T_cam_srf * results[0].T_cam_srf.Inverse();
+    const SE3 truth = gt.at(k) * gt.at(0).Inverse();
+    EXPECT_LT(RotationGeodesicDistance(est.rotation(), truth.rotation()) * 180 / M_PI, 3.0) << k;
+  }
+}
+
 // Before the target is seen there is nothing to track: no pose, no SRF.
 TEST_F(TrackerTest, WaitsForTheTarget) {
   const SequenceReader reader(Sequence());
