@@ -21,6 +21,7 @@ struct TrackArgs {
   int max_frames = 0;
   bool no_temporal = false;
   bool no_3d_filter = false;
+  bool no_dense = false;
   bool print_config = false;
   bool no_plot = false;
   bool draw_axes = false;
@@ -32,6 +33,7 @@ TrackerConfig ConfigFrom(const TrackArgs& args) {
   TrackerConfig config = args.config.empty() ? TrackerConfig{} : LoadTrackerConfig(args.config);
   if (args.no_temporal) config.tracking.temporal = false;
   if (args.no_3d_filter) config.tracking.use_3d_filter = false;
+  if (args.no_dense) config.dense.enabled = false;
   if (args.no_trfe) config.trfe.enabled = false;
   return config;
 }
@@ -105,6 +107,9 @@ void AddTrackCommand(CLI::App& app) {
                 "Frame-to-frame only, no memory pool (the paper's 'w/o temporal context')");
   cmd->add_flag("--no-3d-filter", args->no_3d_filter,
                 "Keep RGB-only matches (the paper's 'w/o 3D feature match')");
+  cmd->add_flag("--no-dense", args->no_dense,
+                "Features only: no point-to-plane refinement against the keyframes (the paper's "
+                "graph; docs/TRACKING.md)");
   cmd->add_flag("--no-plot", args->no_plot, "Do not write euler_angles.png");
   cmd->add_flag("--draw-axes", args->draw_axes,
                 "Write overlay/NNNNNN.png: the tracked axes drawn over each colour image");

@@ -57,13 +57,14 @@ TEST_F(TrackCommandTest, AblationsAndConfigAreRecorded) {
   TempDir run;
   test::WriteFile(run / "c.yaml", "tracking:\n  memory_frames: 3\n");
   const CommandResult r = RunNcslam(
-      "track --no-temporal --no-3d-filter --max-frames 8 --no-plot --config " +
+      "track --no-temporal --no-3d-filter --no-dense --max-frames 8 --no-plot --config " +
       (run / "c.yaml").string() + " --data " + Seq() + " --out " + (run / "out").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string yaml = test::ReadFile(run / "out" / "run.yaml");
   EXPECT_TRUE(Contains(yaml, "frames: 8")) << yaml;
   EXPECT_TRUE(Contains(yaml, "temporal: false")) << yaml;
   EXPECT_TRUE(Contains(yaml, "use_3d_filter: false")) << yaml;
+  EXPECT_TRUE(Contains(yaml, "  dense:\n    enabled: false")) << yaml;
   EXPECT_TRUE(Contains(yaml, "memory_frames: 3")) << yaml;
   EXPECT_FALSE(fs::exists(run / "out" / "euler_angles.png"));
 }
