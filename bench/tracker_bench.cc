@@ -1,0 +1,79 @@
+// Benchmark of the tracker per frame (issue target: >= 30 Hz at 640x480 on the 2-core machine),
+// with and without the dense point-to-plane term, in one process so that the ratio is measured
+// on the same machine state. The sequence (a preset of the generator as `ncslam generate` makes
+// it: 300 frames at 640x480, seed 1) is generated once into a temporary directory and read into
+// memory (about 1 GB): image I/O is not timed. One iteration tracks the whole sequence.
+//
+//   build/bench/ncslam_bench_tracker --benchmark_repetitions=5
+//
+// Arguments: preset index (0 gaofen_partial, the slowest preset; 1 hubble_large_motion) and
+// dense on (1) or off (0). The `Hz` counter is frames per wall-clock second of Tracker::Track.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "eval/generator/generate_sequence.h"
+#include "frontends/heap_tuning.h"
+#include "frontends/sequence_reader.h"
+#include "frontends/tracker.h"
+
+namespace ncslam {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::vector<std::string> kPresets{"gaofen_partial", "hubble_large_motion"};
+
+const std::vector<RgbdFrame>& Frames(int preset) {
+  static std::map<int, std::vector<RgbdFrame>> cache;
+  auto it = cache.find(preset);
+  if (it != cache.end()) return it->second;
+  const fs::path dir = fs::temp_directory_path() /
+                       ("ncslam_bench_tracker_" + std::to_string(std::random_device{}()));
+  gen::GenerateOptions options;
+  options.preset = kPresets[preset];
+  options.out = dir;
+  gen::GenerateSequence(options);
+  const SequenceReader reader(dir);
+  std::vector<RgbdFrame> frames;
+  for (int k = 0; k < reader.NumFrames(); ++k) frames.push_back(reader.Read(k));
+  fs::remove_all(dir);
+  return cache.emplace(preset, std::move(frames)).first->second;
+}
+
+void BM_Track(benchmark::State& state) {
+  const std::vector<RgbdFrame>& frames = Frames(static_cast<int>(state.range(0)));
+  TrackerConfig config;
+  config.dense.enabled = state.range(1) != 0;
+  state.SetLabel(kPresets[state.range(0)] + (config.dense.enabled ? ", dense" : ", features only"));
+  for (auto _ : state) {
+    Tracker tracker(config);
+    for (const RgbdFrame& frame : frames) benchmark::DoNotOptimize(tracker.Track(frame));
+  }
+  state.counters["Hz"] = benchmark::Counter(static_cast<double>(frames.size()) * state.iterations(),
+                                            benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Track)
+    ->Args({0, 1})
+    ->Args({0, 0})
+    ->Args({1, 1})
+    ->Args({1, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace
+}  // namespace ncslam
+
+// BENCHMARK_MAIN with the allocator tuned as in `ncslam` (frontends/heap_tuning.h).
+int main(int argc, char** argv) {
+  ncslam::KeepLargeBlocksInHeap();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
