@@ -52,8 +52,11 @@ TrfeScores Summarise(const std::vector<gen::TrfeCloud>& clouds, const std::vecto
     TrfeScore s;
     s.count = static_cast<int>(e.size());
     if (e.empty()) return s;
-    for (double v : e)
-      s.mean_error_deg += v / e.size(), s.within_10deg += (v < 10.0) / double(e.size());
+    for (double v : e) {
+      s.mean_error_deg += v / e.size();
+      s.within_10deg += (v < 10.0) / double(e.size());
+      s.beyond_90deg += (v > 90.0) / double(e.size());
+    }
     // The middle value, or the mean of the two middle values for an even count.
     const size_t middle = e.size() / 2;
     std::nth_element(e.begin(), e.begin() + middle, e.end());

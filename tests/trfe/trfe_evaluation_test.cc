@@ -31,7 +31,7 @@ TEST(Summarise, GivesMeanMedianWithin10DegAndAccuracyPerCategory) {
       CloudsOf({ShapeCategory::kNoSymmetry, ShapeCategory::kTwoFold, ShapeCategory::kNoSymmetry,
                 ShapeCategory::kAxial, ShapeCategory::kNoSymmetry, ShapeCategory::kTwoFold,
                 ShapeCategory::kTwoFold, ShapeCategory::kTwoFold});
-  const auto errors = Radians({30.0, 2.0, 4.0, 9.9, 8.0, 50.0, 10.0, 6.0});
+  const auto errors = Radians({30.0, 2.0, 4.0, 9.9, 8.0, 150.0, 10.0, 6.0});
   const std::vector<bool> correct = {true, true, false, false, true, false, true, true};
   const TrfeScores s = Summarise(clouds, errors, correct, 12.5);
 
@@ -42,11 +42,13 @@ TEST(Summarise, GivesMeanMedianWithin10DegAndAccuracyPerCategory) {
   EXPECT_NEAR(nosym.within_10deg, 2.0 / 3.0, 1e-12);
   EXPECT_NEAR(nosym.accuracy, 2.0 / 3.0, 1e-12);
 
-  const TrfeScore& twofold = s.per_category[kTwoFold];  // 2, 50, 10, 6: even count
+  const TrfeScore& twofold = s.per_category[kTwoFold];  // 2, 150, 10, 6: even count
   EXPECT_EQ(twofold.count, 4);
-  EXPECT_NEAR(twofold.mean_error_deg, 17.0, 1e-9);
+  EXPECT_NEAR(twofold.mean_error_deg, 42.0, 1e-9);
   EXPECT_NEAR(twofold.median_error_deg, 8.0, 1e-9);  // the mean of the middle two, 6 and 10
   EXPECT_NEAR(twofold.within_10deg, 0.5, 1e-12);     // 10 itself is not within
+  EXPECT_NEAR(twofold.beyond_90deg, 0.25, 1e-12);    // 150
+  EXPECT_NEAR(nosym.beyond_90deg, 0.0, 1e-12);
   EXPECT_NEAR(twofold.accuracy, 0.75, 1e-12);
 
   const TrfeScore& axial = s.per_category[kAxial];
@@ -57,7 +59,8 @@ TEST(Summarise, GivesMeanMedianWithin10DegAndAccuracyPerCategory) {
   EXPECT_NEAR(axial.accuracy, 0.0, 1e-12);
 
   EXPECT_EQ(s.all.count, 8);
-  EXPECT_NEAR(s.all.mean_error_deg, 119.9 / 8.0, 1e-9);
+  EXPECT_NEAR(s.all.mean_error_deg, 219.9 / 8.0, 1e-9);
+  EXPECT_NEAR(s.all.beyond_90deg, 1.0 / 8.0, 1e-12);
   EXPECT_NEAR(s.all.median_error_deg, (8.0 + 9.9) / 2.0, 1e-9);
   EXPECT_NEAR(s.all.within_10deg, 5.0 / 8.0, 1e-12);
   EXPECT_NEAR(s.all.accuracy, 5.0 / 8.0, 1e-12);
