@@ -5,7 +5,8 @@
 // where the light and the camera are, and on a surface of revolution (Hubble's tube rolling
 // about its axis) their 3D points stay on the surface, so neither the 3D filter nor RANSAC can
 // tell them from keypoints fixed to the hardware; the graph then averages the two motions
-// (measured on hubble_large_motion: every pairwise estimate 5-35% short along the roll axis).
+// (measured on hubble_large_motion seed 3: median estimate / truth along the roll axis 0.84
+// frame to frame and 0.93-0.64 at 2-20 degrees of baseline).
 // Point-to-plane residuals against a keyframe's own surface are blind along such a symmetry
 // and exact across it, so the parts that do break it (solar wings, antennas, the door) decide.
 //
