@@ -6,7 +6,7 @@
 // about its axis) their 3D points stay on the surface, so neither the 3D filter nor RANSAC can
 // tell them from keypoints fixed to the hardware; the graph then averages the two motions
 // (measured on hubble_large_motion seed 3: median estimate / truth along the roll axis 0.84
-// frame to frame and 0.93-0.64 at 2-20 degrees of baseline).
+// frame to frame and 0.94-0.64 at 2-20 degrees of baseline).
 // Point-to-plane residuals against a keyframe's own surface are blind along such a symmetry
 // and exact across it, so the parts that do break it (solar wings, antennas, the door) decide.
 //
