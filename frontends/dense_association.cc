@@ -42,7 +42,7 @@ std::vector<PointMatch> AssociateProjective(const std::vector<Eigen::Vector3d>& 
     for (int y = std::max(0, v0 - r); y <= std::min(rows - 1, v0 + r); ++y) {
       for (int x = std::max(0, u0 - r); x <= std::min(cols - 1, u0 + r); ++x) {
         const cv::Vec3f& n = current.normals.at<cv::Vec3f>(y, x);
-        if (n[0] == 0.0f && n[1] == 0.0f && n[2] == 0.0f) continue;
+        if (!HasNormal(n)) continue;
         const cv::Vec3f& p = current.points.at<cv::Vec3f>(y, x);
         if (!(p[2] > 0.0f)) continue;
         const Eigen::Vector3d pc(p[0], p[1], p[2]);

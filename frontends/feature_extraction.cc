@@ -24,8 +24,6 @@ cv::Ptr<cv::Feature2D> CreateDetector(const FeatureConfig& config) {
   throw std::invalid_argument("ExtractFeatures: unknown detector");
 }
 
-bool HasNormal(const cv::Vec3f& n) { return n[0] != 0.0f || n[1] != 0.0f || n[2] != 0.0f; }
-
 }  // namespace
 
 std::string FeatureDetectorName(FeatureDetector detector) {

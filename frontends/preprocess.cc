@@ -139,7 +139,7 @@ OrientedCloud ExtractCloud(const PreprocessedFrame& frame, int stride) {
     const cv::Vec3f* n_row = frame.normals.ptr<cv::Vec3f>(v);
     for (int u = 0; u < frame.depth.cols; u += stride) {
       const cv::Vec3f& n = n_row[u];
-      if (n[0] == 0.0f && n[1] == 0.0f && n[2] == 0.0f) continue;
+      if (!HasNormal(n)) continue;
       cloud.p_cam.emplace_back(p_row[u][0], p_row[u][1], p_row[u][2]);
       cloud.n_cam.emplace_back(n[0], n[1], n[2]);
     }

@@ -67,6 +67,9 @@ struct PreprocessedFrame {
   PreprocessStats stats;
 };
 
+// Whether a pixel of PreprocessedFrame::normals carries a normal ((0, 0, 0) marks none).
+inline bool HasNormal(const cv::Vec3f& n) { return n[0] != 0.0f || n[1] != 0.0f || n[2] != 0.0f; }
+
 // Throws std::invalid_argument for a frame with missing or wrongly typed images (see
 // rgbd_frame.h), images of different sizes, or a bad config. A frame without valid depth is
 // returned with num_points == 0 and an empty (all-zero) mask.

@@ -71,17 +71,21 @@ TEST(MatchSetFactor, CostEqualsPerMatchFactors) {
 }
 
 // Cost, gradient and Gauss-Newton Hessian are those of the per-match factors under Ceres' own
-// Huber loss, at random states with some matches inside and most outside the quadratic zone.
+// Huber loss, at random states with some matches inside and most outside the quadratic zone;
+// for the point-to-plane form, those of per-match PointToPlane factors (the box matches are
+// perturbed along and across the surface, as ICP associations are).
 TEST(MatchSetFactor, LinearizationEqualsPerMatchFactors) {
+  enum class Form { kPointAndNormal, kPointOnly, kPointToPlane };
   std::mt19937 rng(62);
-  for (bool use_normals : {true, false}) {
+  for (Form form : {Form::kPointAndNormal, Form::kPointOnly, Form::kPointToPlane}) {
     for (int trial = 0; trial < 10; ++trial) {
       const SE3 T_i = test::RandomPose(rng, 3.0, 5.0), T_j = test::RandomPose(rng, 3.0, 5.0);
       const std::vector<PointMatch> matches = BoxMatches(T_i, T_j, 20, 0.3, rng);
       const SE3 T_i_off = T_i * test::RandomPose(rng, 0.05, 0.03);
       MatchSetOptions options;
       options.huber_width = 0.02;
-      options.use_normals = use_normals;
+      options.use_normals = form == Form::kPointAndNormal;
+      options.point_to_plane = form == Form::kPointToPlane;
       FactorGraph aggregated, per_match;
       for (FactorGraph* g : {&aggregated, &per_match}) {
         g->AddPose(PoseKey(0), T_i_off);
@@ -90,54 +94,27 @@ TEST(MatchSetFactor, LinearizationEqualsPerMatchFactors) {
       aggregated.AddFactor(
           std::make_unique<MatchSetFactor>(PoseKey(0), PoseKey(1), matches, options));
       for (const PointMatch& m : matches) {
+        if (form == Form::kPointToPlane) {
+          per_match.AddFactor(std::make_unique<PointToPlaneFactor>(PoseKey(0), PoseKey(1), m.p_i,
+                                                                   m.p_j, m.n_j, 0.02));
+          continue;
+        }
         per_match.AddFactor(
             std::make_unique<PointToPointFactor>(PoseKey(0), PoseKey(1), m.p_i, m.p_j, 0.02));
-        if (!use_normals) continue;
+        if (form != Form::kPointAndNormal) continue;
         per_match.AddFactor(std::make_unique<NormalAngleFactor>(
             PoseKey(0), PoseKey(1), m.p_i, m.n_i, m.p_j, m.n_j, RobustKernel::Huber(0.02)));
       }
       const CeresBackend backend;
       const Linearization a = backend.Linearize(aggregated), b = backend.Linearize(per_match);
       EXPECT_NEAR(a.cost, b.cost, 1e-10 * b.cost);
+      const MatchSetFactor factor(PoseKey(0), PoseKey(1), matches, options);
+      EXPECT_NEAR(factor.Cost(T_i_off, T_j), b.cost, 1e-10 * b.cost);
       const double g_scale = b.gradient.cwiseAbs().maxCoeff();
       EXPECT_LT((a.gradient - b.gradient).cwiseAbs().maxCoeff(), 1e-9 * g_scale);
       const double h_scale = b.hessian.cwiseAbs().maxCoeff();
       EXPECT_LT((a.hessian - b.hessian).cwiseAbs().maxCoeff(), 1e-9 * h_scale);
     }
-  }
-}
-
-// The point-to-plane form: cost, gradient and Hessian are those of per-match PointToPlane
-// factors (matches perturbed along and across the surface, as ICP associations are).
-TEST(MatchSetFactor, PointToPlaneLinearizationEqualsPerMatchFactors) {
-  std::mt19937 rng(66);
-  for (int trial = 0; trial < 10; ++trial) {
-    const SE3 T_i = test::RandomPose(rng, 3.0, 5.0), T_j = test::RandomPose(rng, 3.0, 5.0);
-    const std::vector<PointMatch> matches = BoxMatches(T_i, T_j, 30, 0.3, rng);
-    const SE3 T_i_off = T_i * test::RandomPose(rng, 0.05, 0.03);
-    MatchSetOptions options;
-    options.huber_width = 0.02;
-    options.point_to_plane = true;
-    FactorGraph aggregated, per_match;
-    for (FactorGraph* g : {&aggregated, &per_match}) {
-      g->AddPose(PoseKey(0), T_i_off);
-      g->AddPose(PoseKey(1), T_j);
-    }
-    aggregated.AddFactor(
-        std::make_unique<MatchSetFactor>(PoseKey(0), PoseKey(1), matches, options));
-    for (const PointMatch& m : matches) {
-      per_match.AddFactor(
-          std::make_unique<PointToPlaneFactor>(PoseKey(0), PoseKey(1), m.p_i, m.p_j, m.n_j, 0.02));
-    }
-    const CeresBackend backend;
-    const Linearization a = backend.Linearize(aggregated), b = backend.Linearize(per_match);
-    EXPECT_NEAR(a.cost, b.cost, 1e-10 * b.cost);
-    const MatchSetFactor factor(PoseKey(0), PoseKey(1), matches, options);
-    EXPECT_NEAR(factor.Cost(T_i_off, T_j), b.cost, 1e-10 * b.cost);
-    const double g_scale = b.gradient.cwiseAbs().maxCoeff();
-    EXPECT_LT((a.gradient - b.gradient).cwiseAbs().maxCoeff(), 1e-9 * g_scale);
-    const double h_scale = b.hessian.cwiseAbs().maxCoeff();
-    EXPECT_LT((a.hessian - b.hessian).cwiseAbs().maxCoeff(), 1e-9 * h_scale);
   }
 }
 
