@@ -21,6 +21,7 @@ struct TrainArgs {
   std::string out;
   trfe::TrfeTrainOptions options;
   bool no_two_stage = false, quaternion = false, no_expanded_space = false, raw_frame = false;
+  bool no_direction_head = false;
 };
 
 void RunTrain(TrainArgs args) {
@@ -29,6 +30,8 @@ void RunTrain(TrainArgs args) {
   o.net.rotation_output =
       args.quaternion ? trfe::RotationOutput::kQuaternion : trfe::RotationOutput::kAxes;
   o.net.pca_input_frame = !args.raw_frame;
+  // A quaternion has no separate axes to give directions to.
+  o.net.direction_head = !args.no_direction_head && !args.quaternion;
   o.loss.expanded_solution_space = !args.no_expanded_space;
   o.checkpoint = args.out;
   std::cout << fmt::format(
@@ -43,12 +46,14 @@ void RunTrain(TrainArgs args) {
   callbacks.on_epoch = [&](const trfe::TrfeEpochReport& r) {
     bar->Finish();
     std::cout << fmt::format(
-                     "epoch {:>3}/{} {:<9} loss {:.3f} (regression {:.3f}, classification "
-                     "{:.3f})  validation: accuracy {:.1f}%, mean E_R {:.2f} deg  lr {:.2e}  "
+                     "epoch {:>3}/{} {:<9} loss {:.3f} (regression {:.3f}, direction {:.3f}, "
+                     "classification {:.3f})  validation: accuracy {:.1f}%, mean E_R {:.2f} deg  "
+                     "lr {:.2e}  "
                      "{:.0f} s",
                      r.epoch, r.total_epochs, r.pretraining ? "[pretrain]" : "", r.train_loss,
-                     r.train_regression, r.train_classification, 100 * r.validation_accuracy,
-                     r.validation_error_deg, r.learning_rate, r.seconds)
+                     r.train_regression, r.train_direction, r.train_classification,
+                     100 * r.validation_accuracy, r.validation_error_deg, r.learning_rate,
+                     r.seconds)
               << std::endl;
     bar = std::make_unique<ProgressBar>(fmt::format("epoch {}", r.epoch + 1));
   };
@@ -156,7 +161,11 @@ void AddTrfeCommand(CLI::App& app) {
   train->add_flag("--no-two-stage", train_args->no_two_stage,
                   "Ablation: one shared regressor instead of one expert per category");
   train->add_flag("--quaternion", train_args->quaternion,
-                  "Ablation: regress a quaternion instead of the decoupled X and Y axes");
+                  "Ablation: regress a quaternion instead of the decoupled X and Y axes (no "
+                  "direction head either)");
+  train->add_flag("--no-direction-head", train_args->no_direction_head,
+                  "Ablation: regress X and Y with their directions, without the separate "
+                  "decision of which way each points");
   train->add_flag("--no-expanded-space", train_args->no_expanded_space,
                   "Ablation: score only the generated frame, not every accepted answer");
   train->add_flag("--raw-frame", train_args->raw_frame,

@@ -50,6 +50,10 @@ void PrintTrfePrediction(std::ostream& out, const std::string& source,
   for (int i = 0; i < 3; ++i) {
     out << fmt::format("  {: .6f} {: .6f} {: .6f}\n", R(i, 0), R(i, 1), R(i, 2));
   }
+  out << fmt::format(
+      "directions  confidence {:.3f} (that X and Y point the right way; 1 where the category or "
+      "the network leaves it open)\n",
+      p.direction_confidence);
   if (trfe::IsAxial(p.category)) out << "(axial: any rotation about X is equally valid)\n";
   if (p.category == trfe::kTwoFold) out << "(two-fold: X or -X, Y or -Y are equally valid)\n";
   out << fmt::format("inference   {:.1f} ms\n", p.milliseconds);

@@ -72,7 +72,8 @@ void WriteTrfeYaml(std::ostream& out, const TrackSummary& s) {
   out << "  state: done\n  after_frame: " << e.frame_index << "\n  trigger: " << e.trigger
       << "\n  coverage: " << e.coverage << "\n  keyframes: " << e.keyframes
       << "\n  cloud_points: " << e.cloud_points << "\n  category: " << p.category_name
-      << "\n  confidence: " << p.confidence << "\n  probabilities: [";
+      << "\n  confidence: " << p.confidence
+      << "\n  direction_confidence: " << p.direction_confidence << "\n  probabilities: [";
   for (size_t c = 0; c < p.probabilities.size(); ++c) {
     out << (c ? ", " : "") << p.probabilities[c];
   }

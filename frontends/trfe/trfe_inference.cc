@@ -49,6 +49,14 @@ std::vector<TrfePrediction> PredictBatch(TrfeNetImpl& net,
   auto probabilities = torch::softmax(output.logits, 1).to(torch::kDouble).contiguous();
   auto category = output.logits.argmax(1);
   auto R_input = ToMatrices(ExpertRotations(net, output.raw, category));
+  // The probability of each chosen direction, sigmoid(|logit|), per sample and axis.
+  torch::Tensor direction_probability;
+  if (net.options().direction_head) {
+    direction_probability =
+        torch::sigmoid(SelectExpert(net, output.raw, category).slice(1, 6, 8).abs())
+            .to(torch::kDouble)
+            .contiguous();
+  }
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() /
       double(clouds.size());
@@ -61,6 +69,12 @@ std::vector<TrfePrediction> PredictBatch(TrfeNetImpl& net,
       p.probabilities.push_back(probabilities[b][c].item<double>());
     }
     p.confidence = p.probabilities[p.category];
+    if (direction_probability.defined()) {
+      if (p.category != kTwoFold)
+        p.direction_confidence *= direction_probability[b][0].item<double>();
+      if (p.category == kNoSymmetry)
+        p.direction_confidence *= direction_probability[b][1].item<double>();
+    }
     p.R_cloud_trf = R_cloud_input[b] * R_input[b];
     p.milliseconds = ms;
   }

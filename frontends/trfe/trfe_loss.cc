@@ -14,27 +14,51 @@ torch::Tensor VectorAngle(const torch::Tensor& a, const torch::Tensor& b) {
 }
 
 torch::Tensor RegressionLoss(const torch::Tensor& R_pred, const TrfeTargets& targets,
-                             bool expanded_solution_space) {
+                             bool expanded_solution_space, bool up_to_sign) {
   auto x_hat = R_pred.select(2, 0), y_hat = R_pred.select(2, 1);
   auto a_x = VectorAngle(x_hat, targets.x_axis);
   auto a_y = VectorAngle(y_hat, targets.y_axis);
-  auto nosym = a_x + a_y;
+  auto line_x = torch::minimum(a_x, M_PI - a_x), line_y = torch::minimum(a_y, M_PI - a_y);
+  auto twofold = line_x + line_y;
+  auto nosym = up_to_sign ? twofold : a_x + a_y;
   if (!expanded_solution_space) return nosym;
-  auto twofold = torch::minimum(a_x, M_PI - a_x) + torch::minimum(a_y, M_PI - a_y);
-  auto axial = a_x + (y_hat * targets.x_axis).sum(1).abs();
+  auto axial = (up_to_sign ? line_x : a_x) + (y_hat * targets.x_axis).sum(1).abs();
   auto category = targets.category;
   return torch::where(category == kTwoFold, twofold,
                       torch::where(category == kAxial, axial, nosym));
 }
 
+torch::Tensor DirectionLoss(const torch::Tensor& R_lines, const torch::Tensor& direction_logits,
+                            const TrfeTargets& targets, bool expanded_solution_space) {
+  auto lines = R_lines.detach();  // the labels depend on the prediction, not through it
+  auto label_x = ((lines.select(2, 0) * targets.x_axis).sum(1) > 0).to(torch::kFloat);
+  auto label_y = ((lines.select(2, 1) * targets.y_axis).sum(1) > 0).to(torch::kFloat);
+  auto ones = torch::ones_like(label_x);
+  auto use_x = expanded_solution_space ? (targets.category != kTwoFold).to(torch::kFloat) : ones;
+  auto use_y = expanded_solution_space ? (targets.category == kNoSymmetry).to(torch::kFloat) : ones;
+  namespace F = torch::nn::functional;
+  const auto none = F::BinaryCrossEntropyWithLogitsFuncOptions().reduction(torch::kNone);
+  auto logits = direction_logits.to(torch::kFloat);
+  return use_x * F::binary_cross_entropy_with_logits(logits.select(1, 0), label_x, none) +
+         use_y * F::binary_cross_entropy_with_logits(logits.select(1, 1), label_y, none);
+}
+
 TrfeLoss ComputeTrfeLoss(const TrfeNetImpl& net, const TrfeNetOutput& output,
                          const TrfeTargets& targets, const TrfeLossOptions& options) {
   TrfeLoss loss;
-  auto R_pred = ExpertRotations(net, output.raw, targets.category);
-  loss.per_sample = RegressionLoss(R_pred, targets, options.expanded_solution_space);
+  const bool directions = net.options().direction_head;
+  auto chosen = SelectExpert(net, output.raw, targets.category);
+  auto R_lines = ExpertAxes(net, chosen);  // the final rotation without the direction head
+  loss.per_sample =
+      RegressionLoss(R_lines, targets, options.expanded_solution_space, /*up_to_sign=*/directions);
   loss.regression = loss.per_sample.mean();
+  loss.direction = directions ? DirectionLoss(R_lines, chosen.slice(1, 6, 8), targets,
+                                              options.expanded_solution_space)
+                                    .mean()
+                              : torch::zeros({}, loss.regression.options());
   loss.classification = torch::nn::functional::cross_entropy(output.logits, targets.category);
-  loss.total = loss.regression + options.classification_weight * loss.classification;
+  loss.total = loss.regression + options.direction_weight * loss.direction +
+               options.classification_weight * loss.classification;
   return loss;
 }
 

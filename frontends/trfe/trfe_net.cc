@@ -13,6 +13,11 @@ namespace nn = torch::nn;
 
 namespace {
 
+// Columns X, Y, X x Y from two (B, 3) axes.
+torch::Tensor WithZ(const torch::Tensor& x, const torch::Tensor& y) {
+  return torch::stack({x, y, torch::cross(x, y, 1)}, 2);
+}
+
 // Two 1x1 conv + BN + ReLU layers on (B, C, N): in -> out -> out. (Sequentials cannot nest in
 // libtorch, hence one builder for both layers.)
 nn::Sequential PointMlp(int64_t in, int64_t out) {
@@ -75,7 +80,8 @@ std::pair<torch::Tensor, torch::Tensor> SampleAndGroup(const torch::Tensor& xyz,
 
 TrfeNetImpl::TrfeNetImpl(const TrfeNetOptions& o) : options_(o) {
   if (o.num_categories < 1 || o.embed_dim < 1 || o.group2_dim % 4 != 0 ||
-      o.group2_centres > o.group1_centres || o.attention_layers < 1) {
+      o.group2_centres > o.group1_centres || o.attention_layers < 1 ||
+      (o.direction_head && o.rotation_output != RotationOutput::kAxes)) {
     throw std::invalid_argument("TrfeNet: invalid options: " + DescribeOptions(o));
   }
   embedding_ = register_module("embedding", PointMlp(6, o.embed_dim));
@@ -98,8 +104,12 @@ TrfeNetImpl::TrfeNetImpl(const TrfeNetOptions& o) : options_(o) {
   };
   classifier_ = register_module("classifier", head(o.num_categories));
   experts_ = register_module("experts", nn::ModuleList());
-  const int64_t out = o.rotation_output == RotationOutput::kAxes ? 6 : 4;
-  for (int64_t i = 0; i < NumExperts(); ++i) experts_->push_back(head(out));
+  for (int64_t i = 0; i < NumExperts(); ++i) experts_->push_back(head(ExpertWidth()));
+}
+
+int64_t TrfeNetImpl::ExpertWidth() const {
+  if (options_.rotation_output == RotationOutput::kQuaternion) return 4;
+  return options_.direction_head ? 8 : 6;
 }
 
 torch::Tensor TrfeNetImpl::Encode(const torch::Tensor& cloud) {
@@ -143,8 +153,7 @@ torch::Tensor GramSchmidt(const torch::Tensor& raw) {
   auto y = torch::nn::functional::normalize(
       y_raw - (x * y_raw).sum(1, true) * x,
       torch::nn::functional::NormalizeFuncOptions().dim(1).eps(1e-8));
-  auto z = torch::cross(x, y, 1);
-  return torch::stack({x, y, z}, 2);
+  return WithZ(x, y);
 }
 
 torch::Tensor QuaternionToMatrix(const torch::Tensor& raw) {
@@ -157,26 +166,63 @@ torch::Tensor QuaternionToMatrix(const torch::Tensor& raw) {
   return torch::stack({row0, row1, row2}, 1);
 }
 
+namespace {
+
+// +1 or -1 per row of v (B, 3): the sign of its component of largest magnitude.
+torch::Tensor CanonicalSign(const torch::Tensor& v) {
+  auto largest = v.gather(1, v.abs().argmax(1, /*keepdim=*/true));  // (B, 1)
+  return torch::where(largest < 0, -torch::ones_like(largest), torch::ones_like(largest));
+}
+
+}  // namespace
+
+torch::Tensor CanonicalAxisSigns(const torch::Tensor& R) {
+  auto x = R.select(2, 0), y = R.select(2, 1);
+  return WithZ(x * CanonicalSign(x), y * CanonicalSign(y));
+}
+
+torch::Tensor ApplyDirections(const torch::Tensor& R, const torch::Tensor& direction_logits) {
+  auto sign = torch::where(direction_logits < 0, -torch::ones_like(direction_logits),
+                           torch::ones_like(direction_logits));  // (B, 2)
+  return WithZ(R.select(2, 0) * sign.slice(1, 0, 1), R.select(2, 1) * sign.slice(1, 1, 2));
+}
+
+torch::Tensor SelectExpert(const TrfeNetImpl& net, const torch::Tensor& raw,
+                           const torch::Tensor& expert) {
+  const int64_t b = raw.size(0);
+  return net.NumExperts() == 1 ? raw.select(1, 0)
+                               : raw.index({torch::arange(b, torch::kLong), expert});
+}
+
+torch::Tensor ExpertAxes(const TrfeNetImpl& net, const torch::Tensor& chosen) {
+  if (net.options().rotation_output == RotationOutput::kQuaternion) {
+    return QuaternionToMatrix(chosen);
+  }
+  auto R = GramSchmidt(chosen.slice(1, 0, 6));
+  return net.options().direction_head ? CanonicalAxisSigns(R) : R;
+}
+
 torch::Tensor ExpertRotations(const TrfeNetImpl& net, const torch::Tensor& raw,
                               const torch::Tensor& expert) {
-  const int64_t b = raw.size(0);
-  auto chosen = net.NumExperts() == 1 ? raw.select(1, 0)
-                                      : raw.index({torch::arange(b, torch::kLong), expert});
-  return net.options().rotation_output == RotationOutput::kAxes ? GramSchmidt(chosen)
-                                                                : QuaternionToMatrix(chosen);
+  auto chosen = SelectExpert(net, raw, expert);
+  auto R = ExpertAxes(net, chosen);
+  return net.options().direction_head ? ApplyDirections(R, chosen.slice(1, 6, 8)) : R;
 }
 
 torch::Tensor EncodeOptions(const TrfeNetOptions& o) {
   return torch::tensor(std::vector<int64_t>{
-      1, o.num_categories, o.embed_dim, o.group1_dim, o.group2_dim, o.group1_centres,
+      2, o.num_categories, o.embed_dim, o.group1_dim, o.group2_dim, o.group1_centres,
       o.group2_centres, o.neighbours, o.attention_layers, o.fused_dim, o.head_hidden,
       static_cast<int64_t>(std::lround(o.dropout * 1000)), o.two_stage ? 1 : 0,
-      o.rotation_output == RotationOutput::kAxes ? 0 : 1, o.pca_input_frame ? 1 : 0});
+      o.rotation_output == RotationOutput::kAxes ? 0 : 1, o.pca_input_frame ? 1 : 0,
+      o.direction_head ? 1 : 0});
 }
 
 TrfeNetOptions DecodeOptions(const torch::Tensor& encoded) {
+  // Version 1 (15 fields) predates the direction head; version 2 adds it as field 15.
   auto v = encoded.to(torch::kLong).contiguous();
-  if (v.dim() != 1 || v.size(0) != 15 || v[0].item<int64_t>() != 1) {
+  const int64_t version = v.dim() == 1 && v.size(0) > 0 ? v[0].item<int64_t>() : 0;
+  if (!((version == 1 && v.size(0) == 15) || (version == 2 && v.size(0) == 16))) {
     throw std::runtime_error("TRFE weights: unknown options record (version or size)");
   }
   auto at = [&](int i) { return v[i].item<int64_t>(); };
@@ -195,18 +241,19 @@ TrfeNetOptions DecodeOptions(const torch::Tensor& encoded) {
   o.two_stage = at(12) != 0;
   o.rotation_output = at(13) == 0 ? RotationOutput::kAxes : RotationOutput::kQuaternion;
   o.pca_input_frame = at(14) != 0;
+  o.direction_head = version >= 2 && at(15) != 0;
   return o;
 }
 
 std::string DescribeOptions(const TrfeNetOptions& o) {
   return fmt::format(
       "categories {}, embed {}, group {}x{} -> {}x{}, k {}, attention {}x{}, fused {}, head {}, "
-      "{}, {} output, {} input frame",
+      "{}, {} output{}, {} input frame",
       o.num_categories, o.embed_dim, o.group1_centres, o.group1_dim, o.group2_centres, o.group2_dim,
       o.neighbours, o.attention_layers, o.group2_dim, o.fused_dim, o.head_hidden,
       o.two_stage ? "one expert per category" : "one shared regressor",
       o.rotation_output == RotationOutput::kAxes ? "X/Y" : "quaternion",
-      o.pca_input_frame ? "principal-axes" : "raw");
+      o.direction_head ? " with direction head" : "", o.pca_input_frame ? "principal-axes" : "raw");
 }
 
 }  // namespace ncslam::trfe

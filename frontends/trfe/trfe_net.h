@@ -10,6 +10,10 @@
 //   heads       a classifier over the categories, and one expert regressor per category
 //               (or one shared regressor, the "no two-stage" ablation) that outputs X and Y
 //               (6 numbers, made orthonormal by Gram-Schmidt) or a quaternion (ablation)
+//   directions  with the direction head (default), 2 more numbers per expert: the logits of
+//               "X points along its canonical sign" and the same for Y, where the canonical
+//               sign of an axis makes its largest component positive. The 6 numbers then only
+//               give the two lines (trained up to sign), the logits which way each one points.
 //
 // Heavy header (Torch): include it only from frontends/trfe sources.
 #pragma once
@@ -41,6 +45,12 @@ struct TrfeNetOptions {
   // The input is rotated into its principal-axes frame (pca_frame.h) before the network and
   // the prediction rotated back, so the network sees nearly canonical orientations.
   bool pca_input_frame = true;
+  // Which way X and Y point as two binary decisions beside the regression of their lines
+  // (CanonicalAxisSigns, ApplyDirections). Without it (weights made before it, or the
+  // `--no-direction-head` ablation) the regressor must get the directions right by itself,
+  // and a regressor trained on angles answers the likelier of X and -X with full confidence.
+  // Needs RotationOutput::kAxes.
+  bool direction_head = true;
 };
 
 // Writes/reads the options as one int64 tensor (stored in the weights file).
@@ -50,7 +60,9 @@ std::string DescribeOptions(const TrfeNetOptions& options);
 
 struct TrfeNetOutput {
   torch::Tensor logits;  // (B, categories)
-  torch::Tensor raw;     // (B, experts, 6 or 4): unnormalised X,Y or quaternion (x y z w)
+  // (B, experts, width): unnormalised X, Y (6), then the direction logits of X and Y (2) with
+  // the direction head; or a quaternion x y z w (4).
+  torch::Tensor raw;
 };
 
 class TrfeNetImpl : public torch::nn::Module {
@@ -64,6 +76,7 @@ class TrfeNetImpl : public torch::nn::Module {
 
   const TrfeNetOptions& options() const { return options_; }
   int64_t NumExperts() const { return options_.two_stage ? options_.num_categories : 1; }
+  int64_t ExpertWidth() const;
 
  private:
   TrfeNetOptions options_;
@@ -76,10 +89,26 @@ class TrfeNetImpl : public torch::nn::Module {
 };
 TORCH_MODULE(TrfeNet);
 
-// The rotation (B, 3, 3), columns X, Y, Z = X x Y, from each sample's expert output:
-// expert[b] picks the expert (the category, or 0 for a shared regressor).
+// Each sample's expert output (B, width): expert[b] picks the expert (the category, or 0 for a
+// shared regressor).
+torch::Tensor SelectExpert(const TrfeNetImpl& net, const torch::Tensor& raw,
+                           const torch::Tensor& expert);
+
+// The rotation (B, 3, 3), columns X, Y, Z = X x Y, from each sample's expert output, with the
+// direction head's decisions applied when the network has one.
 torch::Tensor ExpertRotations(const TrfeNetImpl& net, const torch::Tensor& raw,
                               const torch::Tensor& expert);
+
+// The rotation from one expert output (B, width) before the direction decisions: Gram-Schmidt
+// of the first 6 numbers, with X and Y given their canonical signs when the net has a direction
+// head (the lines the regressor is trained on), or the quaternion's rotation.
+torch::Tensor ExpertAxes(const TrfeNetImpl& net, const torch::Tensor& chosen);
+
+// Rotations (B, 3, 3) with X and Y each negated where needed so that its component of largest
+// magnitude is positive, and Z = X x Y. A sign flip only: the lines stay, and so does Z's line.
+torch::Tensor CanonicalAxisSigns(const torch::Tensor& R);
+// X negated where direction_logits[:, 0] < 0, Y where direction_logits[:, 1] < 0, Z = X x Y.
+torch::Tensor ApplyDirections(const torch::Tensor& R, const torch::Tensor& direction_logits);
 
 // Gram-Schmidt of raw (B, 6) = [x ; y] into (B, 3, 3) with columns X, Y, X x Y.
 torch::Tensor GramSchmidt(const torch::Tensor& raw);

@@ -21,6 +21,10 @@ struct TrfePrediction {
   std::string category_name;
   std::vector<double> probabilities;  // per category, softmax of the classifier
   double confidence = 0.0;            // probability of the chosen category
+  // With the direction head: the probability of the chosen directions of the axes the
+  // category defines (X and Y for nosym, X for axial), their product; 1 for twofold and for
+  // networks without the head.
+  double direction_confidence = 1.0;
   Eigen::Matrix3d R_cloud_trf = Eigen::Matrix3d::Identity();  // columns: body X, Y, Z
   double milliseconds = 0.0;  // inference time, preprocessing included
   // The input cloud's centroid and largest radius (its frame and units), as NormaliseCloud

@@ -120,6 +120,7 @@ TrfeNet TrainTrfeNet(const TrfeTrainOptions& o, const TrfeTrainCallbacks& callba
       report.train_loss += objective.item<double>() / steps;
       report.train_regression += loss.regression.item<double>() / steps;
       report.train_classification += loss.classification.item<double>() / steps;
+      report.train_direction += loss.direction.item<double>() / steps;
       if (callbacks.on_step) callbacks.on_step(step + 1, steps);
     }
     const TrfeScores scores = EvaluateTrfeNet(*net, validation);

@@ -162,7 +162,9 @@ TEST(VectorAngle, HasFiniteGradientsAtExactlyParallelAndAntiparallelVectors) {
 }
 
 TEST(ComputeTrfeLoss, UsesTheTrueCategorysExpertAndAddsWeightedCrossEntropy) {
-  TrfeNet net(test::SmallNetOptions());
+  TrfeNetOptions net_options = test::SmallNetOptions();
+  net_options.direction_head = false;
+  TrfeNet net(net_options);
   const auto R = RandomRotations(3, 9);
   TrfeNetOutput output;
   output.logits =
@@ -195,6 +197,7 @@ TEST(ComputeTrfeLoss, UsesTheTrueCategorysExpertAndAddsWeightedCrossEntropy) {
   }
   EXPECT_NEAR(loss.classification.item<double>(), ce, 1e-5);
   EXPECT_NEAR(loss.total.item<double>(), loss.regression.item<double>() + 0.25 * ce, 1e-5);
+  EXPECT_EQ(loss.direction.item<double>(), 0.0);
 
   // Labelled nosym, every sample is scored with expert 0, whose axes are reversed for samples
   // 1 and 2: 2 pi each.
@@ -203,6 +206,98 @@ TEST(ComputeTrfeLoss, UsesTheTrueCategorysExpertAndAddsWeightedCrossEntropy) {
   EXPECT_NEAR(loss.per_sample[0].item<double>(), 0.0, 1e-3);
   EXPECT_NEAR(loss.per_sample[1].item<double>(), 2 * M_PI, 1e-3);
   EXPECT_NEAR(loss.per_sample[2].item<double>(), 2 * M_PI, 1e-3);
+}
+
+// The direction head's form: the regression scores lines only, the logits the directions.
+TEST(ComputeTrfeLoss, WithTheDirectionHeadScoresLinesAndTheDirectionsApart) {
+  TrfeNet net(test::SmallNetOptions());
+  ASSERT_TRUE(net->options().direction_head);
+  const auto R = RandomRotations(3, 13);
+  auto R_true = ToTensor(R).to(torch::kFloat);
+  // Every expert outputs the exact axes, negated for sample 1; logits +8 / +8 everywhere.
+  TrfeNetOutput output;
+  output.logits = torch::zeros({3, 3});
+  output.raw = torch::empty({3, 3, 8});
+  for (int64_t b = 0; b < 3; ++b) {
+    for (int64_t e = 0; e < 3; ++e) {
+      const double sign = b == 1 ? -1.0 : 1.0;
+      for (int i = 0; i < 3; ++i) {
+        output.raw[b][e][i] = sign * R[b](i, 0);
+        output.raw[b][e][3 + i] = sign * R[b](i, 1);
+      }
+      output.raw[b][e][6] = 8.0;
+      output.raw[b][e][7] = 8.0;
+    }
+  }
+  // The right decisions: the logit says "canonical sign" where the true axis has it.
+  auto labels = [&](int64_t b, int axis) {
+    Eigen::Index largest;
+    R[b].col(axis).cwiseAbs().maxCoeff(&largest);
+    return R[b](largest, axis) > 0;
+  };
+  TrfeTargets targets{torch::zeros({3}, torch::kLong), R_true.select(2, 0), R_true.select(2, 1)};
+  TrfeLossOptions options;
+  options.direction_weight = 0.5;
+  TrfeLoss loss = ComputeTrfeLoss(*net, output, targets, options);
+  // The negated sample 1 has the right lines: no regression loss, whatever the signs.
+  EXPECT_LT(loss.per_sample.abs().max().item<double>(), 1e-3);
+  // BCE by hand: log(1 + e^-8) for a right label, log(1 + e^8) for a wrong one, nosym: X and Y.
+  const double right = std::log1p(std::exp(-8.0)), wrong = std::log1p(std::exp(8.0));
+  double expected = 0.0;
+  for (int64_t b = 0; b < 3; ++b) {
+    for (int axis = 0; axis < 2; ++axis) expected += (labels(b, axis) ? right : wrong) / 3.0;
+  }
+  EXPECT_NEAR(loss.direction.item<double>(), expected, 1e-4);
+  EXPECT_NEAR(loss.total.item<double>(),
+              loss.regression.item<double>() + 0.5 * expected +
+                  options.classification_weight * loss.classification.item<double>(),
+              1e-4);
+
+  // Per category: twofold has no direction term, axial only X's.
+  auto per_sample = DirectionLoss(ExpertAxes(*net, output.raw.select(1, 0)),
+                                  output.raw.select(1, 0).slice(1, 6, 8),
+                                  {torch::tensor({1L, 2L, 0L}), targets.x_axis, targets.y_axis},
+                                  /*expanded_solution_space=*/true);
+  EXPECT_NEAR(per_sample[0].item<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(per_sample[1].item<double>(), labels(1, 0) ? right : wrong, 1e-4);
+  EXPECT_NEAR(per_sample[2].item<double>(),
+              (labels(2, 0) ? right : wrong) + (labels(2, 1) ? right : wrong), 1e-4);
+  // Without the expanded space every category decides both directions.
+  per_sample = DirectionLoss(ExpertAxes(*net, output.raw.select(1, 0)),
+                             output.raw.select(1, 0).slice(1, 6, 8),
+                             {torch::tensor({1L, 2L, 0L}), targets.x_axis, targets.y_axis},
+                             /*expanded_solution_space=*/false);
+  EXPECT_NEAR(per_sample[0].item<double>(),
+              (labels(0, 0) ? right : wrong) + (labels(0, 1) ? right : wrong), 1e-4);
+
+  // The gradient reaches the logits (towards the right label) and not the labels' axes.
+  auto raw = output.raw.clone().requires_grad_(true);
+  TrfeNetOutput with_grad{output.logits, raw};
+  ComputeTrfeLoss(*net, with_grad, targets, options).direction.backward();
+  for (int64_t b = 0; b < 3; ++b) {
+    const double g = raw.grad()[b][0][6].item<double>();
+    EXPECT_TRUE(labels(b, 0) ? g < 0 : g > 0) << b << " " << g;
+    EXPECT_EQ(raw.grad()[b][0].slice(0, 0, 6).abs().sum().item<double>(), 0.0);
+  }
+}
+
+TEST(RegressionLoss, UpToSignIgnoresTheAxesDirectionsButNotTheirLines) {
+  const auto R = RandomRotations(3, 17);
+  auto R_true = ToTensor(R).to(torch::kFloat);
+  TrfeTargets targets{torch::tensor({0L, 1L, 2L}), R_true.select(2, 0), R_true.select(2, 1)};
+  // X and Y both negated (a rotation by pi about Z): right lines, wrong directions.
+  auto flipped = torch::stack({-R_true.select(2, 0), -R_true.select(2, 1), R_true.select(2, 2)}, 2);
+  auto up_to_sign = RegressionLoss(flipped, targets, true, /*up_to_sign=*/true);
+  EXPECT_LT(up_to_sign.abs().max().item<double>(), 1e-3);
+  auto with_sign = RegressionLoss(flipped, targets, true, /*up_to_sign=*/false);
+  EXPECT_NEAR(with_sign[0].item<double>(), 2 * M_PI, 1e-3);  // nosym
+  EXPECT_NEAR(with_sign[1].item<double>(), 0.0, 1e-3);       // twofold accepts it
+  EXPECT_NEAR(with_sign[2].item<double>(), M_PI, 1e-3);      // axial: X reversed
+  // A wrong line still costs: X and Z swapped is pi/2 off for X whatever its sign.
+  auto swapped = torch::stack({R_true.select(2, 2), R_true.select(2, 1), -R_true.select(2, 0)}, 2);
+  auto s = RegressionLoss(swapped, targets, true, /*up_to_sign=*/true);
+  EXPECT_NEAR(s[0].item<double>(), M_PI / 2, 1e-3);
+  EXPECT_NEAR(s[2].item<double>(), M_PI / 2, 1e-3);
 }
 
 }  // namespace

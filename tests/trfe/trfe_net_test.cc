@@ -30,6 +30,7 @@ Eigen::Vector3d ToVector(const torch::Tensor& v) {
 struct ShapeCase {
   bool two_stage;
   RotationOutput output;
+  bool direction_head;
   int64_t experts;
   int64_t width;
 };
@@ -41,8 +42,10 @@ TEST_P(TrfeNetShapes, OutputsLogitsPerCategoryAndOneRawRowPerExpert) {
   TrfeNetOptions options = test::SmallNetOptions();
   options.two_stage = GetParam().two_stage;
   options.rotation_output = GetParam().output;
+  options.direction_head = GetParam().direction_head;
   TrfeNet net(options);
   EXPECT_EQ(net->NumExperts(), GetParam().experts);
+  EXPECT_EQ(net->ExpertWidth(), GetParam().width);
   auto cloud = torch::randn({2, 100, 6});
   TrfeNetOutput out = net->forward(cloud);
   EXPECT_EQ(out.logits.sizes(), (Shape{2, 3}));
@@ -63,14 +66,27 @@ TEST_P(TrfeNetShapes, OutputsLogitsPerCategoryAndOneRawRowPerExpert) {
   EXPECT_GT(net->named_parameters()["embedding.0.weight"].grad().abs().sum().item<double>(), 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Ablations, TrfeNetShapes,
-                         ::testing::Values(ShapeCase{true, RotationOutput::kAxes, 3, 6},
-                                           ShapeCase{false, RotationOutput::kAxes, 1, 6},
-                                           ShapeCase{true, RotationOutput::kQuaternion, 3, 4},
-                                           ShapeCase{false, RotationOutput::kQuaternion, 1, 4}));
+INSTANTIATE_TEST_SUITE_P(
+    Ablations, TrfeNetShapes,
+    ::testing::Values(ShapeCase{true, RotationOutput::kAxes, true, 3, 8},
+                      ShapeCase{false, RotationOutput::kAxes, true, 1, 8},
+                      ShapeCase{true, RotationOutput::kAxes, false, 3, 6},
+                      ShapeCase{false, RotationOutput::kAxes, false, 1, 6},
+                      ShapeCase{true, RotationOutput::kQuaternion, false, 3, 4},
+                      ShapeCase{false, RotationOutput::kQuaternion, false, 1, 4}));
+
+TEST(TrfeNet, ADirectionHeadNeedsTheAxesOutput) {
+  TrfeNetOptions o = test::SmallNetOptions();
+  o.rotation_output = RotationOutput::kQuaternion;
+  EXPECT_THROW(TrfeNet{o}, std::invalid_argument);
+  o.direction_head = false;
+  EXPECT_NO_THROW(TrfeNet{o});
+}
 
 TEST(TrfeNet, ExpertRotationsPicksEachSamplesExpert) {
-  TrfeNet net(test::SmallNetOptions());
+  TrfeNetOptions options = test::SmallNetOptions();
+  options.direction_head = false;
+  TrfeNet net(options);
   // Expert e of sample b outputs X = e_e, Y = e_{(e+1)%3}.
   auto raw = torch::zeros({2, 3, 6});
   for (int64_t b = 0; b < 2; ++b) {
@@ -84,6 +100,61 @@ TEST(TrfeNet, ExpertRotationsPicksEachSamplesExpert) {
   EXPECT_TRUE(ToEigen(R[0]).col(1).isApprox(Eigen::Vector3d::UnitZ(), 1e-6));
   EXPECT_TRUE(ToEigen(R[1]).col(0).isApprox(Eigen::Vector3d::UnitZ(), 1e-6));
   EXPECT_TRUE(ToEigen(R[1]).col(1).isApprox(Eigen::Vector3d::UnitX(), 1e-6));
+}
+
+TEST(CanonicalAxisSigns, MakesEachAxissLargestComponentPositiveAndKeepsItsLine) {
+  torch::manual_seed(4);
+  auto R = GramSchmidt(torch::randn({200, 6}, torch::kDouble));
+  auto C = CanonicalAxisSigns(R);
+  for (int64_t b = 0; b < 200; ++b) {
+    const Eigen::Matrix3d r = ToEigen(R[b]), c = ToEigen(C[b]);
+    test::ExpectProperRotation(c, 1e-9);
+    for (int axis = 0; axis < 2; ++axis) {
+      Eigen::Index largest;
+      c.col(axis).cwiseAbs().maxCoeff(&largest);
+      EXPECT_GT(c(largest, axis), 0.0) << b;
+      EXPECT_NEAR(std::abs(c.col(axis).dot(r.col(axis))), 1.0, 1e-12) << b;  // same line
+    }
+  }
+  // Already canonical axes are left alone; applying it twice changes nothing.
+  EXPECT_TRUE(torch::allclose(CanonicalAxisSigns(C), C));
+}
+
+TEST(ApplyDirections, NegatesTheAxesWhoseLogitIsNegative) {
+  auto I = torch::eye(3, torch::kDouble).unsqueeze(0).repeat({4, 1, 1});
+  auto logits =
+      torch::tensor({2.0, 0.5, -1.0, 3.0, 0.1, -0.2, -4.0, -4.0}, torch::kDouble).reshape({4, 2});
+  auto R = ApplyDirections(I, logits);
+  const double sx[4] = {1, -1, 1, -1}, sy[4] = {1, 1, -1, -1};
+  for (int64_t b = 0; b < 4; ++b) {
+    const Eigen::Matrix3d r = ToEigen(R[b]);
+    test::ExpectProperRotation(r, 1e-12);
+    EXPECT_TRUE(r.col(0).isApprox(sx[b] * Eigen::Vector3d::UnitX())) << b;
+    EXPECT_TRUE(r.col(1).isApprox(sy[b] * Eigen::Vector3d::UnitY())) << b;
+  }
+}
+
+TEST(TrfeNet, ExpertRotationsApplyTheDirectionHeadsDecisionsToTheCanonicalAxes) {
+  TrfeNet net(test::SmallNetOptions());  // direction head on by default
+  ASSERT_TRUE(net->options().direction_head);
+  // One shared layout for every expert: X along -e_x (canonical: +e_x), Y along e_y.
+  auto raw = torch::zeros({3, 3, 8});
+  const float logit_x[3] = {1, -1, 1}, logit_y[3] = {1, 1, -1};
+  for (int64_t b = 0; b < 3; ++b) {
+    for (int64_t e = 0; e < 3; ++e) {
+      raw[b][e][0] = -1.0;
+      raw[b][e][4] = 1.0;
+      raw[b][e][6] = logit_x[b];
+      raw[b][e][7] = logit_y[b];
+    }
+  }
+  auto R = ExpertRotations(*net, raw, torch::tensor({0L, 1L, 2L}));
+  for (int64_t b = 0; b < 3; ++b) {
+    const Eigen::Matrix3d r = ToEigen(R[b]);
+    test::ExpectProperRotation(r);
+    EXPECT_TRUE(r.col(0).isApprox(logit_x[b] * Eigen::Vector3d::UnitX(), 1e-6)) << b;
+    EXPECT_TRUE(r.col(1).isApprox(logit_y[b] * Eigen::Vector3d::UnitY(), 1e-6)) << b;
+  }
 }
 
 TEST(GramSchmidt, GivesProperRotationsKeepingXsDirectionAndYsHalfPlane) {
@@ -134,6 +205,7 @@ TEST(TrfeNetOptions, EncodeDecodeRoundTripsEveryField) {
   o.two_stage = false;
   o.rotation_output = RotationOutput::kQuaternion;
   o.pca_input_frame = false;
+  o.direction_head = false;
   const TrfeNetOptions d = DecodeOptions(EncodeOptions(o));
   EXPECT_EQ(d.num_categories, 5);
   EXPECT_EQ(d.embed_dim, 7);
@@ -149,21 +221,34 @@ TEST(TrfeNetOptions, EncodeDecodeRoundTripsEveryField) {
   EXPECT_FALSE(d.two_stage);
   EXPECT_EQ(d.rotation_output, RotationOutput::kQuaternion);
   EXPECT_FALSE(d.pca_input_frame);
+  EXPECT_FALSE(d.direction_head);
   EXPECT_EQ(DescribeOptions(d), DescribeOptions(o));
 
   const TrfeNetOptions defaults = DecodeOptions(EncodeOptions(TrfeNetOptions()));
   EXPECT_TRUE(defaults.two_stage);
   EXPECT_EQ(defaults.rotation_output, RotationOutput::kAxes);
   EXPECT_TRUE(defaults.pca_input_frame);
+  EXPECT_TRUE(defaults.direction_head);
+}
+
+TEST(TrfeNetOptions, AVersion1RecordDecodesWithoutTheDirectionHead) {
+  // Weights written before the direction head: version 1, 15 fields.
+  auto record = EncodeOptions(TrfeNetOptions()).slice(0, 0, 15).clone();
+  record[0] = 1;
+  const TrfeNetOptions d = DecodeOptions(record);
+  EXPECT_FALSE(d.direction_head);
+  EXPECT_TRUE(d.two_stage);
+  EXPECT_EQ(d.group1_centres, TrfeNetOptions().group1_centres);
 }
 
 TEST(TrfeNetOptions, DecodeRejectsAnUnknownRecord) {
   auto record = EncodeOptions(TrfeNetOptions());
   auto wrong_version = record.clone();
-  wrong_version[0] = 2;
+  wrong_version[0] = 3;
   EXPECT_THROW(DecodeOptions(wrong_version), std::runtime_error);
-  EXPECT_THROW(DecodeOptions(record.slice(0, 0, 14)), std::runtime_error);
-  EXPECT_THROW(DecodeOptions(record.reshape({3, 5})), std::runtime_error);
+  EXPECT_THROW(DecodeOptions(record.slice(0, 0, 15)), std::runtime_error);  // v2 needs 16
+  EXPECT_THROW(DecodeOptions(record.reshape({4, 4})), std::runtime_error);
+  EXPECT_THROW(DecodeOptions(torch::zeros({0}, torch::kLong)), std::runtime_error);
 }
 
 TEST(TrfeNet, RejectsBadInputShapes) {

@@ -76,8 +76,10 @@ TEST(TrainTrfeNet, ATinyRunFiresTheCallbacksReportsEachEpochAndWritesCheckpoints
   EXPECT_DOUBLE_EQ(reports[0].train_loss, reports[0].train_classification);
   EXPECT_NEAR(reports[1].train_loss,
               reports[1].train_regression +
+                  options.loss.direction_weight * reports[1].train_direction +
                   options.loss.classification_weight * reports[1].train_classification,
               1e-6);
+  EXPECT_GT(reports[1].train_direction, 0.0);
   // Constant rate in pre-training, then the cosine from the rate down to its final fraction.
   EXPECT_DOUBLE_EQ(reports[0].learning_rate, options.learning_rate);
   EXPECT_DOUBLE_EQ(reports[1].learning_rate, options.learning_rate);

@@ -49,6 +49,7 @@ TrfeNet TrainedLookingNet(const TrfeNetOptions& options) {
 TEST_F(TrfeWeights, SaveThenLoadGivesIdenticalOutputsInEvalMode) {
   TrfeNetOptions options = test::SmallNetOptions();
   options.rotation_output = RotationOutput::kQuaternion;
+  options.direction_head = false;
   options.pca_input_frame = false;
   TrfeNet net = TrainedLookingNet(options);
   const fs::path path = dir_ / "sub" / "net.pt";  // the folder is created
