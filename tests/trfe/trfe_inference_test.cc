@@ -73,5 +73,42 @@ TEST(PredictBatch, APredictionDoesNotDependOnTheRestOfTheBatch) {
   EXPECT_FALSE(batch[0].R_cloud_trf.isApprox(batch[1].R_cloud_trf, 1e-3));
 }
 
+// With every head's last layer reduced to its bias, the outputs are known: the category, the
+// lines, the direction logits, and so the rotation and the direction confidence.
+TEST(PredictBatch, ReportsTheChosenDirectionsProbabilityForTheAxesTheCategoryDefines) {
+  torch::manual_seed(6);
+  TrfeNet net(test::SmallNetOptions());
+  auto params = net->named_parameters();
+  const double logit_x = -1.5, logit_y = 0.7;
+  {
+    torch::NoGradGuard no_grad;
+    for (int e = 0; e < 3; ++e) {
+      params["experts." + std::to_string(e) + ".4.weight"].zero_();
+      // X along -e_z (canonical +e_z, then reversed by logit_x < 0), Y along +e_x.
+      params["experts." + std::to_string(e) + ".4.bias"].copy_(
+          torch::tensor({0.0, 0.0, -2.0, 3.0, 0.0, 0.0, logit_x, logit_y}));
+    }
+    params["classifier.4.weight"].zero_();
+  }
+  const auto clouds = Clouds(1, 120, 7);
+  const Eigen::Matrix3d R_cloud_input = PrincipalAxes(clouds[0]);
+  auto sigmoid = [](double v) { return 1.0 / (1.0 + std::exp(-v)); };
+  const double expected[3] = {sigmoid(1.5) * sigmoid(0.7), 1.0, sigmoid(1.5)};
+  for (int category = 0; category < 3; ++category) {
+    {
+      torch::NoGradGuard no_grad;
+      auto bias = torch::full({3}, -5.0);
+      bias[category] = 5.0;
+      params["classifier.4.bias"].copy_(bias);
+    }
+    const TrfePrediction p = PredictBatch(*net, clouds).front();
+    ASSERT_EQ(p.category, category);
+    EXPECT_NEAR(p.direction_confidence, expected[category], 1e-6) << category;
+    const Eigen::Matrix3d R_input = R_cloud_input.transpose() * p.R_cloud_trf;
+    EXPECT_TRUE(R_input.col(0).isApprox(-Eigen::Vector3d::UnitZ(), 1e-5)) << R_input;
+    EXPECT_TRUE(R_input.col(1).isApprox(Eigen::Vector3d::UnitX(), 1e-5)) << R_input;
+  }
+}
+
 }  // namespace
 }  // namespace ncslam::trfe
