@@ -13,8 +13,9 @@ namespace ncslam::apps {
 void PrintTrfeTable(std::ostream& out, const std::vector<TrfeTableRow>& rows) {
   out << "\nRotation error E_R in degrees, minimised over the accepted answers of the true "
          "category (mean / median)\n";
-  out << fmt::format("{:<28} {:>15} {:>15} {:>15} {:>15} {:>9} {:>9} {:>8} {:>9}\n", "method",
-                     "nosym", "twofold", "axial", "all", "<10 deg", ">90 deg", "class", "ms/cloud");
+  out << fmt::format("{:<28} {:>15} {:>15} {:>15} {:>15} {:>9} {:>9} {:>7} {:>8} {:>9}\n", "method",
+                     "nosym", "twofold", "axial", "all", "<10 deg", ">90 deg", "lines", "class",
+                     "ms/cloud");
   auto cell = [](const trfe::TrfeScore& s) {
     return fmt::format("{:.2f} / {:.2f}", s.mean_error_deg, s.median_error_deg);
   };
@@ -23,15 +24,17 @@ void PrintTrfeTable(std::ostream& out, const std::vector<TrfeTableRow>& rows) {
     std::string method =
         row.method.size() > 28 ? "..." + row.method.substr(row.method.size() - 25) : row.method;
     out << fmt::format(
-        "{:<28} {:>15} {:>15} {:>15} {:>15} {:>8.1f}% {:>8.1f}% {:>7.1f}% {:>9.2f}\n", method,
-        cell(s.per_category[0]), cell(s.per_category[1]), cell(s.per_category[2]), cell(s.all),
-        100 * s.all.within_10deg, 100 * s.all.beyond_90deg, 100 * s.all.accuracy,
-        s.milliseconds_per_cloud);
+        "{:<28} {:>15} {:>15} {:>15} {:>15} {:>8.1f}% {:>8.1f}% {:>7.2f} {:>7.1f}% {:>9.2f}\n",
+        method, cell(s.per_category[0]), cell(s.per_category[1]), cell(s.per_category[2]),
+        cell(s.all), 100 * s.all.within_10deg, 100 * s.all.beyond_90deg, s.all.mean_line_error_deg,
+        100 * s.all.accuracy, s.milliseconds_per_cloud);
   }
   out << "\n";
   for (const TrfeTableRow& row : rows) out << "  " << row.method << ": " << row.description << "\n";
   out << "  (" << rows.front().scores.all.count
-      << " test clouds; >90 deg = an axis reversed or swapped; class = classifier accuracy)\n";
+      << " test clouds; >90 deg = an axis reversed or swapped; lines = mean E_R up to the "
+         "directions of X and Y, as if every direction were right; class = classifier "
+         "accuracy)\n";
 }
 
 void PrintTrfePrediction(std::ostream& out, const std::string& source,

@@ -46,4 +46,13 @@ double CategoryRotationError(const Eigen::Matrix3d& R_pred, const Eigen::Matrix3
   return best;
 }
 
+double LineRotationError(const Eigen::Matrix3d& R_pred, const Eigen::Matrix3d& R_true,
+                         int category) {
+  if (IsAxial(category)) {
+    const double e = CategoryRotationError(R_pred, R_true, category);
+    return std::min(e, M_PI - e);
+  }
+  return CategoryRotationError(R_pred, R_true, kTwoFold);
+}
+
 }  // namespace ncslam::trfe

@@ -28,4 +28,11 @@ inline bool IsAxial(int category) { return category == kAxial; }
 double CategoryRotationError(const Eigen::Matrix3d& R_pred, const Eigen::Matrix3d& R_true,
                              int category);
 
+// The rotation error up to the directions of the axes: CategoryRotationError minimised also
+// over X -> -X and Y -> -Y (the two-fold answers); for the axial category the angle between the
+// lines of X. What the error would be with every direction decision right: the part of an
+// error that is the regressed lines' own.
+double LineRotationError(const Eigen::Matrix3d& R_pred, const Eigen::Matrix3d& R_true,
+                         int category);
+
 }  // namespace ncslam::trfe

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include "frontends/trfe/pca_frame.h"
 #include "frontends/trfe/trfe_categories.h"
@@ -40,18 +41,26 @@ std::vector<gen::TrfeCloud> MakeTrfeClouds(gen::TrfeSplit split, int shapes_per_
 }
 
 TrfeScores Summarise(const std::vector<gen::TrfeCloud>& clouds, const std::vector<double>& errors,
-                     const std::vector<bool>& correct, double milliseconds_per_cloud) {
+                     const std::vector<double>& line_errors, const std::vector<bool>& correct,
+                     double milliseconds_per_cloud) {
+  if (errors.size() != clouds.size() || line_errors.size() != clouds.size() ||
+      correct.size() != clouds.size()) {
+    throw std::invalid_argument("Summarise: one error, line error and verdict per cloud");
+  }
   auto score = [&](int category) {
     std::vector<double> e;
+    double line_sum = 0.0;
     int right = 0;
     for (size_t i = 0; i < clouds.size(); ++i) {
       if (category >= 0 && static_cast<int>(clouds[i].category) != category) continue;
       e.push_back(errors[i] * 180.0 / M_PI);
+      line_sum += line_errors[i] * 180.0 / M_PI;
       right += correct[i] ? 1 : 0;
     }
     TrfeScore s;
     s.count = static_cast<int>(e.size());
     if (e.empty()) return s;
+    s.mean_line_error_deg = line_sum / e.size();
     for (double v : e) {
       s.mean_error_deg += v / e.size();
       s.within_10deg += (v < 10.0) / double(e.size());
@@ -77,7 +86,7 @@ TrfeScores Summarise(const std::vector<gen::TrfeCloud>& clouds, const std::vecto
 
 TrfeScores EvaluateTrfeNet(TrfeNetImpl& net, const std::vector<gen::TrfeCloud>& clouds,
                            int batch_size, const std::function<void(int, int)>& progress) {
-  std::vector<double> errors(clouds.size());
+  std::vector<double> errors(clouds.size()), line_errors(clouds.size());
   std::vector<bool> correct(clouds.size());
   double milliseconds = 0.0;
   for (size_t begin = 0; begin < clouds.size(); begin += batch_size) {
@@ -89,25 +98,29 @@ TrfeScores EvaluateTrfeNet(TrfeNetImpl& net, const std::vector<gen::TrfeCloud>& 
       const TrfePrediction& p = predictions[i - begin];
       const int truth = static_cast<int>(clouds[i].category);
       errors[i] = CategoryRotationError(p.R_cloud_trf, clouds[i].R_cloud_trf, truth);
+      line_errors[i] = LineRotationError(p.R_cloud_trf, clouds[i].R_cloud_trf, truth);
       correct[i] = p.category == truth;
       milliseconds += p.milliseconds;
     }
     if (progress) progress(static_cast<int>(end), static_cast<int>(clouds.size()));
   }
-  return Summarise(clouds, errors, correct, milliseconds / std::max<size_t>(1, clouds.size()));
+  return Summarise(clouds, errors, line_errors, correct,
+                   milliseconds / std::max<size_t>(1, clouds.size()));
 }
 
 TrfeScores EvaluatePcaBaseline(const std::vector<gen::TrfeCloud>& clouds) {
-  std::vector<double> errors(clouds.size());
+  std::vector<double> errors(clouds.size()), line_errors(clouds.size());
   std::vector<bool> correct(clouds.size(), true);
   const auto start = std::chrono::steady_clock::now();
   for (size_t i = 0; i < clouds.size(); ++i) {
-    errors[i] = CategoryRotationError(PcaBaselineRotation(clouds[i].points_normals),
-                                      clouds[i].R_cloud_trf, static_cast<int>(clouds[i].category));
+    const Eigen::Matrix3d R = PcaBaselineRotation(clouds[i].points_normals);
+    const int truth = static_cast<int>(clouds[i].category);
+    errors[i] = CategoryRotationError(R, clouds[i].R_cloud_trf, truth);
+    line_errors[i] = LineRotationError(R, clouds[i].R_cloud_trf, truth);
   }
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  return Summarise(clouds, errors, correct, ms / std::max<size_t>(1, clouds.size()));
+  return Summarise(clouds, errors, line_errors, correct, ms / std::max<size_t>(1, clouds.size()));
 }
 
 }  // namespace ncslam::trfe

@@ -24,9 +24,11 @@ std::vector<gen::TrfeCloud> MakeTrfeClouds(gen::TrfeSplit split, int shapes_per_
                                            const gen::TrfeCloudOptions& options,
                                            std::uint64_t seed);
 
-// Scores from per-cloud errors (radians) and whether the category was right.
+// Scores from per-cloud errors and line errors (LineRotationError; radians) and whether the
+// category was right.
 TrfeScores Summarise(const std::vector<gen::TrfeCloud>& clouds, const std::vector<double>& errors,
-                     const std::vector<bool>& correct, double milliseconds_per_cloud);
+                     const std::vector<double>& line_errors, const std::vector<bool>& correct,
+                     double milliseconds_per_cloud);
 
 TrfeScores EvaluateTrfeNet(TrfeNetImpl& net, const std::vector<gen::TrfeCloud>& clouds,
                            int batch_size = 32,

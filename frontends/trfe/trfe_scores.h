@@ -11,7 +11,8 @@ struct TrfeScore {
   double median_error_deg = 0.0;
   double within_10deg = 0.0;  // fraction of clouds with an error under 10 degrees
   double beyond_90deg = 0.0;  // fraction over 90 degrees: an axis came out reversed or swapped
-  double accuracy = 0.0;      // classifier (1 for the baseline, which does not classify)
+  double mean_line_error_deg = 0.0;  // mean LineRotationError: as if every direction were right
+  double accuracy = 0.0;             // classifier (1 for the baseline, which does not classify)
 };
 
 struct TrfeScores {

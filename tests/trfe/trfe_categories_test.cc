@@ -104,5 +104,30 @@ TEST(CategoryRotationError, AxialIsTheAngleBetweenTheXAxes) {
   EXPECT_NEAR(CategoryRotationError(R * test::AngleAxis(M_PI, kZ), R, kAxial), M_PI, 1e-9);
 }
 
+TEST(LineRotationError, IgnoresTheDirectionsOfXAndYButNotTheirLines) {
+  std::mt19937 rng(4);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Eigen::Matrix3d R = test::RandomRotation(rng);
+    const Eigen::Matrix3d D = test::AngleAxis(0.2, test::RandomRotation(rng).col(0));
+    // Every sign pair of X and Y (a rotation by pi about X, Y or Z) on a small error D.
+    for (const Eigen::Quaterniond& s : CategorySymmetries(kTwoFold)) {
+      const Eigen::Matrix3d R_pred = R * s.toRotationMatrix() * D;
+      for (int category : {kNoSymmetry, kTwoFold}) {
+        EXPECT_NEAR(LineRotationError(R_pred, R, category), 0.2, 1e-7) << category;
+      }
+      // The full error of nosym is the flip's, of twofold the same 0.2.
+      EXPECT_NEAR(CategoryRotationError(R_pred, R, kTwoFold), 0.2, 1e-7);
+    }
+    // Axial: X reversed and tilted by 0.3 is 0.3 off its line (pi - 0.3 off its direction).
+    const Eigen::Matrix3d R_pred = R * test::AngleAxis(M_PI, kZ) * test::AngleAxis(0.3, kY);
+    EXPECT_NEAR(LineRotationError(R_pred, R, kAxial), 0.3, 1e-9);
+    EXPECT_NEAR(CategoryRotationError(R_pred, R, kAxial), M_PI - 0.3, 1e-9);
+    // X and Z swapped: a line error of pi/2 whatever the signs.
+    const Eigen::Matrix3d swapped = R * test::AngleAxis(M_PI / 2, kY);
+    EXPECT_NEAR(LineRotationError(swapped, R, kNoSymmetry), M_PI / 2, 1e-9);
+    EXPECT_NEAR(LineRotationError(swapped, R, kAxial), M_PI / 2, 1e-9);
+  }
+}
+
 }  // namespace
 }  // namespace ncslam::trfe

@@ -33,7 +33,8 @@ TEST(Summarise, GivesMeanMedianWithin10DegAndAccuracyPerCategory) {
                 ShapeCategory::kTwoFold, ShapeCategory::kTwoFold});
   const auto errors = Radians({30.0, 2.0, 4.0, 9.9, 8.0, 150.0, 10.0, 6.0});
   const std::vector<bool> correct = {true, true, false, false, true, false, true, true};
-  const TrfeScores s = Summarise(clouds, errors, correct, 12.5);
+  const auto line_errors = Radians({10.0, 2.0, 4.0, 9.9, 8.0, 30.0, 10.0, 6.0});
+  const TrfeScores s = Summarise(clouds, errors, line_errors, correct, 12.5);
 
   const TrfeScore& nosym = s.per_category[kNoSymmetry];  // 30, 4, 8
   EXPECT_EQ(nosym.count, 3);
@@ -41,6 +42,7 @@ TEST(Summarise, GivesMeanMedianWithin10DegAndAccuracyPerCategory) {
   EXPECT_NEAR(nosym.median_error_deg, 8.0, 1e-9);
   EXPECT_NEAR(nosym.within_10deg, 2.0 / 3.0, 1e-12);
   EXPECT_NEAR(nosym.accuracy, 2.0 / 3.0, 1e-12);
+  EXPECT_NEAR(nosym.mean_line_error_deg, 22.0 / 3.0, 1e-9);  // 10, 4, 8
 
   const TrfeScore& twofold = s.per_category[kTwoFold];  // 2, 150, 10, 6: even count
   EXPECT_EQ(twofold.count, 4);
@@ -50,6 +52,7 @@ TEST(Summarise, GivesMeanMedianWithin10DegAndAccuracyPerCategory) {
   EXPECT_NEAR(twofold.beyond_90deg, 0.25, 1e-12);    // 150
   EXPECT_NEAR(nosym.beyond_90deg, 0.0, 1e-12);
   EXPECT_NEAR(twofold.accuracy, 0.75, 1e-12);
+  EXPECT_NEAR(twofold.mean_line_error_deg, 12.0, 1e-9);  // 2, 30, 10, 6
 
   const TrfeScore& axial = s.per_category[kAxial];
   EXPECT_EQ(axial.count, 1);
@@ -68,11 +71,23 @@ TEST(Summarise, GivesMeanMedianWithin10DegAndAccuracyPerCategory) {
 }
 
 TEST(Summarise, ACategoryWithoutCloudsScoresZeroWithCountZero) {
-  const TrfeScores s = Summarise(CloudsOf({ShapeCategory::kAxial}), Radians({3.0}), {true}, 0);
+  const TrfeScores s =
+      Summarise(CloudsOf({ShapeCategory::kAxial}), Radians({3.0}), Radians({3.0}), {true}, 0);
   EXPECT_EQ(s.per_category[kNoSymmetry].count, 0);
   EXPECT_EQ(s.per_category[kNoSymmetry].mean_error_deg, 0.0);
   EXPECT_EQ(s.per_category[kAxial].count, 1);
   EXPECT_NEAR(s.all.median_error_deg, 3.0, 1e-12);
+  EXPECT_EQ(s.per_category[kNoSymmetry].mean_line_error_deg, 0.0);
+}
+
+TEST(Summarise, RejectsVectorsOfAnotherLength) {
+  const auto clouds = CloudsOf({ShapeCategory::kAxial, ShapeCategory::kTwoFold});
+  EXPECT_THROW(Summarise(clouds, Radians({1.0}), Radians({1.0, 2.0}), {true, true}, 0),
+               std::invalid_argument);
+  EXPECT_THROW(Summarise(clouds, Radians({1.0, 2.0}), Radians({1.0}), {true, true}, 0),
+               std::invalid_argument);
+  EXPECT_THROW(Summarise(clouds, Radians({1.0, 2.0}), Radians({1.0, 2.0}), {true}, 0),
+               std::invalid_argument);
 }
 
 // A cloud whose body frame is known exactly: largest spread along body Y, the second along X,
