@@ -65,6 +65,7 @@ TEST_F(TrfeCommandTest, TrainsWithProgressAndWritesWeights) {
   EXPECT_TRUE(Contains(train_->stdout_only, "epoch   1/2 [pretrain]")) << train_->stdout_only;
   EXPECT_TRUE(Contains(train_->stdout_only, "epoch   2/2")) << train_->stdout_only;
   EXPECT_TRUE(Contains(train_->stdout_only, "validation: accuracy")) << train_->stdout_only;
+  EXPECT_TRUE(Contains(train_->stdout_only, "direction head")) << train_->stdout_only;
   EXPECT_TRUE(fs::exists(Weights()));
 }
 
@@ -72,7 +73,8 @@ TEST_F(TrfeCommandTest, EvalPrintsTheTableWithThePcaBaseline) {
   ASSERT_EQ(train_->exit_code, 0) << train_->output;
   const CommandResult r = RunNcslam("trfe eval --shapes 2 --clouds 1 --weights " + Weights());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const char* text : {"nosym", "twofold", "axial", "PCA baseline", "w.pt", "6 test clouds"}) {
+  for (const char* text :
+       {"nosym", "twofold", "axial", "lines", "PCA baseline", "w.pt", "6 test clouds"}) {
     EXPECT_TRUE(Contains(r.stdout_only, text)) << text << "\n" << r.stdout_only;
   }
   // Each row has its own scores: the network's row is not the baseline's.
@@ -97,7 +99,8 @@ TEST_F(TrfeCommandTest, PredictsOnACloudWithNormalsAndOnAMesh) {
     const CommandResult r =
         RunNcslam("trfe predict --weights " + Weights() + " --cloud " + (tmp / file).string());
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    for (const char* text : {"category", "confidence", "X (payload)", "R_cloud_trf", "ms"}) {
+    for (const char* text :
+         {"category", "confidence", "directions", "X (payload)", "R_cloud_trf", "ms"}) {
       EXPECT_TRUE(Contains(r.stdout_only, text)) << text << "\n" << r.stdout_only;
     }
   }
@@ -137,6 +140,7 @@ TEST_F(TrfeCommandTest, TrackingReportsTheBodyFrame) {
   EXPECT_TRUE(Contains(yaml, "pose_frame: trf")) << yaml;
   EXPECT_TRUE(Contains(yaml, "trfe:\n  state: done")) << yaml;
   EXPECT_TRUE(Contains(yaml, "T_srf_trf:")) << yaml;
+  EXPECT_TRUE(Contains(yaml, "direction_confidence: ")) << yaml;
   EXPECT_TRUE(Contains(test::ReadFile(tmp / "run" / "report.txt"), "trf (estimate scored"));
 
   r = RunNcslam("track --no-plot --no-trfe --data " + (tmp / "seq").string() + " --out " +
