@@ -1,5 +1,6 @@
 #include "eval/generator/procedural_spacecraft.h"
 
+#include <algorithm>
 #include <random>
 #include <stdexcept>
 
@@ -185,22 +186,31 @@ SpacecraftModel MakeRandomSpacecraft(ShapeCategory category, unsigned seed) {
     return b.Build(name, AxialSymmetries(360));
   }
 
-  // A box or hexagonal-prism bus.
-  const Eigen::Vector3d bus(range(0.8, 2.5), range(0.8, 2.5), range(0.8, 2.5));
+  // A box or hexagonal-prism bus. (The draws keep their order: a seed gives the same shape as
+  // before the wingless-box convention below.)
+  Eigen::Vector3d bus(range(0.8, 2.5), range(0.8, 2.5), range(0.8, 2.5));
   const bool hexagonal = u(rng) < 0.3;
+  const int panels = 1 + static_cast<int>(rng() % 4);
+  const Eigen::Vector2d panel(range(0.6, 1.0) * bus.x(), range(0.8, 2.0));
+  const double yoke = range(0.2, 1.0);
+  const bool wings = category != ShapeCategory::kTwoFold || u(rng) < 0.8;
+  if (!wings && !hexagonal) {
+    // A bare box has no feature that tells its axes apart but their lengths: its body frame is
+    // set by them, Y along the longest edge and X along the second (the principal-axes
+    // convention), else X and Y would be an arbitrary pair of the box's axes.
+    std::sort(bus.data(), bus.data() + 3);
+    bus = Eigen::Vector3d(bus[1], bus[2], bus[0]);
+  }
   if (hexagonal) {
     b.AddCylinder(At(Eigen::Vector3d(-0.5 * bus.x(), 0, 0)), 0.5 * bus.y(), bus.x(), 6, skin);
   } else {
     b.AddBox(SE3(), bus, skin);
   }
   const double half_y = 0.5 * bus.y();
-  const int panels = 1 + static_cast<int>(rng() % 4);
-  const Eigen::Vector2d panel(range(0.6, 1.0) * bus.x(), range(0.8, 2.0));
-  const double yoke = range(0.2, 1.0);
   if (category == ShapeCategory::kTwoFold) {
     // Two equal wings (or none) and nothing else: the shape is symmetric under D2. A hexagonal
     // prism along X is too (its vertices lie on +-Y).
-    if (u(rng) < 0.8) {
+    if (wings) {
       for (double sign : {1.0, -1.0}) AddWing(b, sign, half_y, yoke, panels, panel, cells, metal);
     }
     return b.Build(name, TwoFoldSymmetries());

@@ -61,6 +61,22 @@ TEST(ProceduralSpacecraft, NonSymmetriesAreDetected) {
       5.0);
 }
 
+// A bare box (two-fold, no wings) has nothing but its edge lengths to set its frame: Y along
+// the longest edge, X the second, so that the frame can be told from the shape.
+TEST(ProceduralSpacecraft, ABareTwoFoldBoxHasYAlongItsLongestEdgeAndXAlongTheSecond) {
+  int bare_boxes = 0;
+  for (unsigned seed = 1; seed <= 60; ++seed) {
+    const SpacecraftModel model = MakeRandomSpacecraft(ShapeCategory::kTwoFold, seed);
+    if (model.mesh.NumTriangles() != 12) continue;  // wings or a hexagonal prism
+    ++bare_boxes;
+    const Eigen::Vector3d extent =
+        model.mesh.vertices.colwise().maxCoeff() - model.mesh.vertices.colwise().minCoeff();
+    EXPECT_GT(extent.y(), extent.x()) << seed;
+    EXPECT_GT(extent.x(), extent.z()) << seed;
+  }
+  EXPECT_GE(bare_boxes, 3);  // about one shape in seven
+}
+
 TEST(ProceduralSpacecraft, TrfAxesFollowTheConvention) {
   // Gaofen: the wing extends along +Y, the camera looks along +X.
   const SpacecraftModel gaofen = MakeGaofenLike();
