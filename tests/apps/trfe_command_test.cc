@@ -69,6 +69,23 @@ TEST_F(TrfeCommandTest, TrainsWithProgressAndWritesWeights) {
   EXPECT_TRUE(fs::exists(Weights()));
 }
 
+// The ablation flags reach the network that is trained (its description is printed first).
+TEST_F(TrfeCommandTest, AblationFlagsChangeTheTrainedNetwork) {
+  TempDir tmp;
+  const std::string tiny =
+      "trfe train --shapes 2 --validation-shapes 1 --pretrain-epochs 0 --epochs 1 --batch 2 "
+      "--max-steps 1 --out " +
+      (tmp / "a.pt").string();
+  CommandResult r = RunNcslam(tiny + " --no-direction-head --no-two-stage");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(Contains(r.stdout_only, "one shared regressor, X/Y output,")) << r.stdout_only;
+  EXPECT_FALSE(Contains(r.stdout_only, "direction head")) << r.stdout_only;
+  r = RunNcslam(tiny + " --quaternion");  // a quaternion has no axes to give directions to
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(Contains(r.stdout_only, "quaternion output,")) << r.stdout_only;
+  EXPECT_FALSE(Contains(r.stdout_only, "direction head")) << r.stdout_only;
+}
+
 TEST_F(TrfeCommandTest, EvalPrintsTheTableWithThePcaBaseline) {
   ASSERT_EQ(train_->exit_code, 0) << train_->output;
   const CommandResult r = RunNcslam("trfe eval --shapes 2 --clouds 1 --weights " + Weights());
