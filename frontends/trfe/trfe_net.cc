@@ -168,10 +168,14 @@ torch::Tensor QuaternionToMatrix(const torch::Tensor& raw) {
 
 namespace {
 
+// -1 where t < 0, else +1 (zero counts as positive, unlike torch::sign).
+torch::Tensor SignOrOne(const torch::Tensor& t) {
+  return torch::where(t < 0, -torch::ones_like(t), torch::ones_like(t));
+}
+
 // +1 or -1 per row of v (B, 3): the sign of its component of largest magnitude.
 torch::Tensor CanonicalSign(const torch::Tensor& v) {
-  auto largest = v.gather(1, v.abs().argmax(1, /*keepdim=*/true));  // (B, 1)
-  return torch::where(largest < 0, -torch::ones_like(largest), torch::ones_like(largest));
+  return SignOrOne(v.gather(1, v.abs().argmax(1, /*keepdim=*/true)));  // (B, 1)
 }
 
 }  // namespace
@@ -182,8 +186,7 @@ torch::Tensor CanonicalAxisSigns(const torch::Tensor& R) {
 }
 
 torch::Tensor ApplyDirections(const torch::Tensor& R, const torch::Tensor& direction_logits) {
-  auto sign = torch::where(direction_logits < 0, -torch::ones_like(direction_logits),
-                           torch::ones_like(direction_logits));  // (B, 2)
+  auto sign = SignOrOne(direction_logits);  // (B, 2)
   return WithZ(R.select(2, 0) * sign.slice(1, 0, 1), R.select(2, 1) * sign.slice(1, 1, 2));
 }
 
