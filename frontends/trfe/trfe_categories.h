@@ -23,6 +23,13 @@ std::string CategoryName(int category);
 std::vector<Eigen::Quaterniond> CategorySymmetries(int category);
 inline bool IsAxial(int category) { return category == kAxial; }
 
+// Whether the category defines which way body axis `axis` (0: X, 1: Y) points: nosym both,
+// axial X only, twofold neither (X or -X, Y or -Y are accepted). The direction head is trained
+// and scored on these axes only.
+inline bool DefinesDirection(int category, int axis) {
+  return category == kNoSymmetry || (category == kAxial && axis == 0);
+}
+
 // The rotation error (radians) of R_pred against R_true, minimised over the category's
 // accepted answers; for the axial category it is the angle between the predicted and true X.
 double CategoryRotationError(const Eigen::Matrix3d& R_pred, const Eigen::Matrix3d& R_true,

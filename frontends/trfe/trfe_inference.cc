@@ -69,11 +69,10 @@ std::vector<TrfePrediction> PredictBatch(TrfeNetImpl& net,
       p.probabilities.push_back(probabilities[b][c].item<double>());
     }
     p.confidence = p.probabilities[p.category];
-    if (direction_probability.defined()) {
-      if (p.category != kTwoFold)
-        p.direction_confidence *= direction_probability[b][0].item<double>();
-      if (p.category == kNoSymmetry)
-        p.direction_confidence *= direction_probability[b][1].item<double>();
+    for (int axis = 0; axis < 2 && direction_probability.defined(); ++axis) {
+      if (DefinesDirection(p.category, axis)) {
+        p.direction_confidence *= direction_probability[b][axis].item<double>();
+      }
     }
     p.R_cloud_trf = R_cloud_input[b] * R_input[b];
     p.milliseconds = ms;

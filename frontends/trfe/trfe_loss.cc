@@ -1,6 +1,7 @@
 #include "frontends/trfe/trfe_loss.h"
 
 #include <cmath>
+#include <vector>
 
 #include "frontends/trfe/trfe_categories.h"
 
@@ -33,9 +34,16 @@ torch::Tensor DirectionLoss(const torch::Tensor& R_lines, const torch::Tensor& d
   auto lines = R_lines.detach();  // the labels depend on the prediction, not through it
   auto label_x = ((lines.select(2, 0) * targets.x_axis).sum(1) > 0).to(torch::kFloat);
   auto label_y = ((lines.select(2, 1) * targets.y_axis).sum(1) > 0).to(torch::kFloat);
-  auto ones = torch::ones_like(label_x);
-  auto use_x = expanded_solution_space ? (targets.category != kTwoFold).to(torch::kFloat) : ones;
-  auto use_y = expanded_solution_space ? (targets.category == kNoSymmetry).to(torch::kFloat) : ones;
+  // Per sample, 1 where its category defines the axis' direction (every axis without the
+  // expanded solution space).
+  auto use = [&](int axis) {
+    std::vector<float> defined;
+    for (int c = 0; c < kNumCategories; ++c) {
+      defined.push_back(!expanded_solution_space || DefinesDirection(c, axis) ? 1.0f : 0.0f);
+    }
+    return torch::tensor(defined).index_select(0, targets.category);
+  };
+  auto use_x = use(0), use_y = use(1);
   namespace F = torch::nn::functional;
   const auto none = F::BinaryCrossEntropyWithLogitsFuncOptions().reduction(torch::kNone);
   auto logits = direction_logits.to(torch::kFloat);

@@ -129,5 +129,14 @@ TEST(LineRotationError, IgnoresTheDirectionsOfXAndYButNotTheirLines) {
   }
 }
 
+TEST(DefinesDirection, NosymBothAxesAxialXTwofoldNeither) {
+  EXPECT_TRUE(DefinesDirection(kNoSymmetry, 0));
+  EXPECT_TRUE(DefinesDirection(kNoSymmetry, 1));
+  EXPECT_TRUE(DefinesDirection(kAxial, 0));
+  EXPECT_FALSE(DefinesDirection(kAxial, 1));
+  EXPECT_FALSE(DefinesDirection(kTwoFold, 0));
+  EXPECT_FALSE(DefinesDirection(kTwoFold, 1));
+}
+
 }  // namespace
 }  // namespace ncslam::trfe
