@@ -10,6 +10,7 @@
 #include "apps/progress_bar.h"
 #include "apps/trfe_table.h"
 #include "frontends/trfe/trfe_evaluation.h"
+#include "frontends/trfe/trfe_inference.h"
 #include "frontends/trfe/trfe_predictor.h"
 #include "frontends/trfe/trfe_trainer.h"
 #include "frontends/trfe/trfe_weights.h"
@@ -21,7 +22,7 @@ struct TrainArgs {
   std::string out;
   trfe::TrfeTrainOptions options;
   bool no_two_stage = false, quaternion = false, no_expanded_space = false, raw_frame = false;
-  bool no_direction_head = false;
+  bool no_direction_head = false, no_flip_views = false;
 };
 
 void RunTrain(TrainArgs args) {
@@ -32,6 +33,8 @@ void RunTrain(TrainArgs args) {
   o.net.pca_input_frame = !args.raw_frame;
   // A quaternion has no separate axes to give directions to.
   o.net.direction_head = !args.no_direction_head && !args.quaternion;
+  // The flips only exist in the principal-axes frame.
+  o.net.flip_views = !args.no_flip_views && !args.raw_frame;
   o.loss.expanded_solution_space = !args.no_expanded_space;
   o.checkpoint = args.out;
   std::cout << fmt::format(
@@ -78,6 +81,7 @@ struct EvalArgs {
   bool augment = false;
   std::uint64_t seed = 1;
   int threads = 2;
+  int views = 0;
 };
 
 void RunEval(const EvalArgs& args) {
@@ -95,10 +99,14 @@ void RunEval(const EvalArgs& args) {
   for (const std::string& w : weights) {
     trfe::TrfeNet net = trfe::LoadTrfeWeights(w);
     ProgressBar bar("eval " + w);
-    auto scores = trfe::EvaluateTrfeNet(*net, clouds, 32,
-                                        [&](int done, int total) { bar.Update(done, total); });
+    const int views = args.views > 0 ? args.views : trfe::DefaultViews(net->options());
+    auto scores = trfe::EvaluateTrfeNet(
+        *net, clouds, 32, [&](int done, int total) { bar.Update(done, total); }, views);
     bar.Finish();
-    rows.push_back({w, trfe::DescribeOptions(net->options()), scores});
+    rows.push_back({w,
+                    fmt::format("{}; {} view{}", trfe::DescribeOptions(net->options()), views,
+                                views > 1 ? "s" : ""),
+                    scores});
   }
   rows.push_back({"PCA baseline", "principal axes, Y = largest spread, skewness signs",
                   trfe::EvaluatePcaBaseline(clouds)});
@@ -108,14 +116,16 @@ void RunEval(const EvalArgs& args) {
 struct PredictArgs {
   std::string cloud;
   std::string weights;
+  int views = 0;
 };
 
 void RunPredict(const PredictArgs& args) {
   const std::string weights = WeightsOrDefault(args.weights);
   const trfe::CloudMatrix6f cloud = ReadCloudWithNormals(args.cloud);
-  const trfe::TrfePredictor predictor(weights);
+  const trfe::TrfePredictor predictor(weights, args.views);
   const trfe::TrfePrediction p = predictor.Predict(cloud);
   PrintTrfePrediction(std::cout, args.cloud, p);
+  std::cout << fmt::format("weights     {}\n", predictor.Describe());
 }
 
 }  // namespace
@@ -169,7 +179,12 @@ void AddTrfeCommand(CLI::App& app) {
   train->add_flag("--no-expanded-space", train_args->no_expanded_space,
                   "Ablation: score only the generated frame, not every accepted answer");
   train->add_flag("--raw-frame", train_args->raw_frame,
-                  "Ablation: feed the cloud as it is, not in its principal-axes frame");
+                  "Ablation: feed the cloud as it is, not in its principal-axes frame (no flip "
+                  "views either)");
+  train->add_flag("--no-flip-views", train_args->no_flip_views,
+                  "Ablation: train on the principal-axes frame as the sign heuristic gives it, "
+                  "and predict from that one view (default: a random one of its four sign "
+                  "flips per training cloud, all four combined at inference)");
   train->callback([train_args] { RunTrain(*train_args); });
 
   auto eval_args = std::make_shared<EvalArgs>();
@@ -185,6 +200,11 @@ void AddTrfeCommand(CLI::App& app) {
                  "Augment the test clouds too (jitter, scaling, panels, crops, dropout)");
   eval->add_option("--seed", eval_args->seed, "Seed of the test clouds")->capture_default_str();
   eval->add_option("--threads", eval_args->threads, "CPU threads")->capture_default_str();
+  eval->add_option("--views", eval_args->views,
+                   "Principal-axes flips to predict from and combine, 1..4 (0: 4 for weights "
+                   "trained with flip views, else 1)")
+      ->check(CLI::Range(0, 4))
+      ->capture_default_str();
   eval->callback([eval_args] { RunEval(*eval_args); });
 
   auto predict_args = std::make_shared<PredictArgs>();
@@ -196,6 +216,12 @@ void AddTrfeCommand(CLI::App& app) {
       ->required();
   predict->add_option("--weights", predict_args->weights,
                       "Weights file (default models/trfe_net.pt)");
+  predict
+      ->add_option("--views", predict_args->views,
+                   "Principal-axes flips to predict from and combine, 1..4 (0: 4 for weights "
+                   "trained with flip views, else 1)")
+      ->check(CLI::Range(0, 4))
+      ->capture_default_str();
   predict->callback([predict_args] { RunPredict(*predict_args); });
 }
 

@@ -2,7 +2,8 @@
 // cloud of 2048 points with normals through TrfePredictor::Predict (normalisation, principal
 // axes, the network, the expert's rotation), with the committed weights (models/trfe_net.pt)
 // or, when they are missing, a freshly initialised network of the same architecture. The
-// argument is the number of Torch threads.
+// arguments are the number of Torch threads and of views (principal-axes flips combined; the
+// committed weights' default is 4 when they were trained with flip views).
 #include <benchmark/benchmark.h>
 #include <torch/torch.h>
 
@@ -26,7 +27,7 @@ std::filesystem::path Weights() {
 
 void BM_TrfePredict(benchmark::State& state) {
   torch::set_num_threads(static_cast<int>(state.range(0)));
-  const ncslam::trfe::TrfePredictor predictor(Weights());
+  const ncslam::trfe::TrfePredictor predictor(Weights(), static_cast<int>(state.range(1)));
   const auto shape = ncslam::gen::MakeTrfeShape(ncslam::gen::ShapeCategory::kNoSymmetry, 900001,
                                                 ncslam::gen::TrfeShapeOptions{});
   ncslam::gen::TrfeCloudOptions options;
@@ -36,7 +37,11 @@ void BM_TrfePredict(benchmark::State& state) {
     benchmark::DoNotOptimize(predictor.Predict(cloud.points_normals));
   }
 }
-BENCHMARK(BM_TrfePredict)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TrfePredict)
+    ->ArgsProduct({{1, 2}, {1, 2, 4}})
+    ->ArgNames({"threads", "views"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

@@ -193,12 +193,18 @@ SpacecraftModel MakeRandomSpacecraft(ShapeCategory category, unsigned seed) {
   const int panels = 1 + static_cast<int>(rng() % 4);
   const Eigen::Vector2d panel(range(0.6, 1.0) * bus.x(), range(0.8, 2.0));
   const double yoke = range(0.2, 1.0);
-  const bool wings = category != ShapeCategory::kTwoFold || u(rng) < 0.8;
-  if (!wings && !hexagonal) {
+  // A two-fold hexagonal prism always has its wings: bare, its section is six-fold (Y would be
+  // any of three vertex directions, not one of the four two-fold answers).
+  const bool wings = category != ShapeCategory::kTwoFold || u(rng) < 0.8 || hexagonal;
+  if (!wings) {
     // A bare box has no feature that tells its axes apart but their lengths: its body frame is
     // set by them, Y along the longest edge and X along the second (the principal-axes
-    // convention), else X and Y would be an arbitrary pair of the box's axes.
+    // convention), else X and Y would be an arbitrary pair of the box's axes. The edges are kept
+    // at least kBareBoxEdgeRatio apart: a near-cubic box has more than two-fold symmetry.
+    constexpr double kBareBoxEdgeRatio = 1.25;
     std::sort(bus.data(), bus.data() + 3);
+    bus[1] = std::max(bus[1], kBareBoxEdgeRatio * bus[0]);
+    bus[2] = std::max(bus[2], kBareBoxEdgeRatio * bus[1]);
     bus = Eigen::Vector3d(bus[1], bus[2], bus[0]);
   }
   if (hexagonal) {

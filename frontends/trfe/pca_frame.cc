@@ -27,6 +27,16 @@ Eigen::Matrix3d PrincipalAxes(const CloudMatrix6f& cloud) {
   return axes;
 }
 
+Eigen::Matrix3d PrincipalAxesFlip(int k) {
+  if (k < 0 || k > 3) {
+    throw std::out_of_range("PrincipalAxesFlip: k must be 0..3, got " + std::to_string(k));
+  }
+  constexpr int kAxis[4] = {-1, 2, 0, 1};  // the axis of each half turn
+  Eigen::Vector3d signs = Eigen::Vector3d::Ones();
+  if (k > 0) signs = -signs, signs[kAxis[k]] = 1.0;
+  return signs.asDiagonal();
+}
+
 Eigen::Matrix3d PcaBaselineRotation(const CloudMatrix6f& cloud) {
   const Eigen::Matrix3d axes = PrincipalAxes(cloud);
   Eigen::Matrix3d R;

@@ -17,6 +17,12 @@ using CloudMatrix6f = Eigen::Matrix<float, Eigen::Dynamic, 6, Eigen::RowMajor>; 
 // std::invalid_argument for fewer than 3 points or non-finite values.
 Eigen::Matrix3d PrincipalAxes(const CloudMatrix6f& cloud);
 
+// The four rotations of the principal-axes frame that keep its axes' lines, k = 0..3: I, then
+// the half turns about its third, first and second axis (the other sign choices of the
+// heuristic that give a right-handed frame). Flips 0 and 1 alone already show both ways of the
+// two largest axes. Throws std::out_of_range for another k.
+Eigen::Matrix3d PrincipalAxesFlip(int k);
+
 // The PCA baseline's estimate of R_cloud_trf (columns X, Y, Z).
 Eigen::Matrix3d PcaBaselineRotation(const CloudMatrix6f& cloud);
 

@@ -30,9 +30,11 @@ TrfeScores Summarise(const std::vector<gen::TrfeCloud>& clouds, const std::vecto
                      const std::vector<double>& line_errors, const std::vector<bool>& correct,
                      double milliseconds_per_cloud);
 
+// views: as PredictBatch (0: the network's default).
 TrfeScores EvaluateTrfeNet(TrfeNetImpl& net, const std::vector<gen::TrfeCloud>& clouds,
                            int batch_size = 32,
-                           const std::function<void(int done, int total)>& progress = {});
+                           const std::function<void(int done, int total)>& progress = {},
+                           int views = 0);
 TrfeScores EvaluatePcaBaseline(const std::vector<gen::TrfeCloud>& clouds);
 
 }  // namespace ncslam::trfe

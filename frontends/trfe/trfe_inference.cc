@@ -5,12 +5,17 @@
 #include <stdexcept>
 
 #include "frontends/trfe/trfe_categories.h"
+#include "frontends/trfe/trfe_views.h"
 
 namespace ncslam::trfe {
 
 torch::Tensor StackInput(const std::vector<CloudMatrix6f>& clouds, bool pca_input_frame,
-                         std::vector<Eigen::Matrix3d>* R_cloud_input) {
+                         std::vector<Eigen::Matrix3d>* R_cloud_input,
+                         const std::vector<int>& flips) {
   if (clouds.empty()) throw std::invalid_argument("TRFE: empty batch");
+  if (!flips.empty() && flips.size() != clouds.size()) {
+    throw std::invalid_argument("TRFE: one flip per cloud expected");
+  }
   const int64_t n = clouds.front().rows();
   auto batch = torch::empty({static_cast<int64_t>(clouds.size()), n, 6}, torch::kFloat);
   R_cloud_input->assign(clouds.size(), Eigen::Matrix3d::Identity());
@@ -19,6 +24,7 @@ torch::Tensor StackInput(const std::vector<CloudMatrix6f>& clouds, bool pca_inpu
     CloudMatrix6f input = clouds[b];
     if (pca_input_frame) {
       (*R_cloud_input)[b] = PrincipalAxes(clouds[b]);
+      if (!flips.empty()) (*R_cloud_input)[b] *= PrincipalAxesFlip(flips[b]);
       input = RotateCloud(clouds[b], (*R_cloud_input)[b]);
     }
     std::memcpy(batch[b].data_ptr<float>(), input.data(), sizeof(float) * n * 6);
@@ -38,30 +44,47 @@ std::vector<Eigen::Matrix3d> ToMatrices(const torch::Tensor& R) {
   return out;
 }
 
-std::vector<TrfePrediction> PredictBatch(TrfeNetImpl& net,
-                                         const std::vector<CloudMatrix6f>& clouds) {
+int DefaultViews(const TrfeNetOptions& options) { return options.flip_views ? 4 : 1; }
+
+std::vector<TrfePrediction> PredictBatch(TrfeNetImpl& net, const std::vector<CloudMatrix6f>& clouds,
+                                         int views) {
+  if (views == 0) views = DefaultViews(net.options());
+  if (views < 1 || views > 4 || (views > 1 && !net.options().pca_input_frame)) {
+    throw std::invalid_argument(
+        "TRFE: views must be 1..4 (the principal-axes flips), and 1 for a network without the "
+        "principal-axes input frame");
+  }
   const auto start = std::chrono::steady_clock::now();
   torch::NoGradGuard no_grad;
   net.eval();
-  std::vector<Eigen::Matrix3d> R_cloud_input;
-  auto input = StackInput(clouds, net.options().pca_input_frame, &R_cloud_input);
-  auto output = net.forward(input);
-  auto probabilities = torch::softmax(output.logits, 1).to(torch::kDouble).contiguous();
-  auto category = output.logits.argmax(1);
-  auto R_input = ToMatrices(ExpertRotations(net, output.raw, category));
-  // The probability of each chosen direction, sigmoid(|logit|), per sample and axis.
-  torch::Tensor direction_probability;
-  if (net.options().direction_head) {
-    direction_probability =
-        torch::sigmoid(SelectExpert(net, output.raw, category).slice(1, 6, 8).abs())
-            .to(torch::kDouble)
-            .contiguous();
+  // View v of cloud b is row b * views + v: the cloud in its principal axes turned by flip v.
+  std::vector<CloudMatrix6f> inputs;
+  std::vector<int> flips;
+  for (const CloudMatrix6f& cloud : clouds) {
+    for (int v = 0; v < views; ++v) inputs.push_back(cloud), flips.push_back(v);
   }
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() /
-      double(clouds.size());
+  std::vector<Eigen::Matrix3d> R_cloud_input;
+  auto input = StackInput(inputs, net.options().pca_input_frame, &R_cloud_input,
+                          views > 1 ? flips : std::vector<int>{});
+  auto output = net.forward(input);
+  const int64_t batch = static_cast<int64_t>(clouds.size());
+  // The classifier's probabilities averaged over the views; every view then uses the expert of
+  // the category chosen from them.
+  auto probabilities = torch::softmax(output.logits, 1).view({batch, views, -1}).mean(1);
+  auto category = probabilities.argmax(1);
+  auto view_category = category.repeat_interleave(views);
+  auto R_input = ToMatrices(ExpertRotations(net, output.raw, view_category));
+  torch::Tensor strength;  // |direction logit| per view and axis
+  if (net.options().direction_head) {
+    strength = SelectExpert(net, output.raw, view_category)
+                   .slice(1, 6, 8)
+                   .abs()
+                   .to(torch::kDouble)
+                   .contiguous();
+  }
+  probabilities = probabilities.to(torch::kDouble).contiguous();
   std::vector<TrfePrediction> out(clouds.size());
-  for (size_t b = 0; b < clouds.size(); ++b) {
+  for (int64_t b = 0; b < batch; ++b) {
     TrfePrediction& p = out[b];
     p.category = static_cast<int>(category[b].item<int64_t>());
     p.category_name = CategoryName(p.category);
@@ -69,14 +92,26 @@ std::vector<TrfePrediction> PredictBatch(TrfeNetImpl& net,
       p.probabilities.push_back(probabilities[b][c].item<double>());
     }
     p.confidence = p.probabilities[p.category];
-    for (int axis = 0; axis < 2 && direction_probability.defined(); ++axis) {
-      if (DefinesDirection(p.category, axis)) {
-        p.direction_confidence *= direction_probability[b][axis].item<double>();
+    std::vector<TrfeView> cloud_views(views);
+    for (int v = 0; v < views; ++v) {
+      const int64_t row = b * views + v;
+      cloud_views[v].R_cloud_trf = R_cloud_input[row] * R_input[row];
+      for (int axis = 0; axis < 2 && strength.defined(); ++axis) {
+        cloud_views[v].direction_strength[axis] = strength[row][axis].item<double>();
       }
     }
-    p.R_cloud_trf = R_cloud_input[b] * R_input[b];
-    p.milliseconds = ms;
+    const TrfeCombinedView combined = CombineViews(cloud_views, p.category);
+    p.R_cloud_trf = combined.R_cloud_trf;
+    for (int axis = 0; axis < 2 && strength.defined(); ++axis) {
+      if (DefinesDirection(p.category, axis)) {
+        p.direction_confidence *= combined.direction_probability[axis];
+      }
+    }
   }
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() /
+      double(clouds.size());
+  for (TrfePrediction& p : out) p.milliseconds = ms;
   return out;
 }
 

@@ -11,13 +11,23 @@
 namespace ncslam::trfe {
 
 // The clouds (each N x 6, all the same N) stacked into (B, N, 6), each rotated into its
-// principal axes when pca_input_frame; R_cloud_input receives the rotation used per cloud.
+// principal axes when pca_input_frame, turned further by PrincipalAxesFlip(flips[b]) when flips
+// is not empty (one per cloud); R_cloud_input receives the rotation used per cloud.
 torch::Tensor StackInput(const std::vector<CloudMatrix6f>& clouds, bool pca_input_frame,
-                         std::vector<Eigen::Matrix3d>* R_cloud_input);
+                         std::vector<Eigen::Matrix3d>* R_cloud_input,
+                         const std::vector<int>& flips = {});
+
+// The views inference uses by default: 4 (every principal-axes flip) for a network trained with
+// flip views, else 1.
+int DefaultViews(const TrfeNetOptions& options);
 
 // Predictions in eval mode without gradients; `milliseconds` is the batch time / batch size.
-std::vector<TrfePrediction> PredictBatch(TrfeNetImpl& net,
-                                         const std::vector<CloudMatrix6f>& clouds);
+// Each cloud is predicted from `views` inputs, its principal axes turned by flips 0 .. views-1
+// (0: DefaultViews), combined by CombineViews (trfe_views.h) after the category is chosen from
+// the classifier's probabilities averaged over the views. Throws std::invalid_argument for
+// views outside 0..4, or above 1 for a network without the principal-axes input frame.
+std::vector<TrfePrediction> PredictBatch(TrfeNetImpl& net, const std::vector<CloudMatrix6f>& clouds,
+                                         int views = 0);
 
 // (B, 3, 3) float tensor to Eigen matrices.
 std::vector<Eigen::Matrix3d> ToMatrices(const torch::Tensor& R);

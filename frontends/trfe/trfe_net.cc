@@ -81,7 +81,8 @@ std::pair<torch::Tensor, torch::Tensor> SampleAndGroup(const torch::Tensor& xyz,
 TrfeNetImpl::TrfeNetImpl(const TrfeNetOptions& o) : options_(o) {
   if (o.num_categories < 1 || o.embed_dim < 1 || o.group2_dim % 4 != 0 ||
       o.group2_centres > o.group1_centres || o.attention_layers < 1 ||
-      (o.direction_head && o.rotation_output != RotationOutput::kAxes)) {
+      (o.direction_head && o.rotation_output != RotationOutput::kAxes) ||
+      (o.flip_views && !o.pca_input_frame)) {
     throw std::invalid_argument("TrfeNet: invalid options: " + DescribeOptions(o));
   }
   embedding_ = register_module("embedding", PointMlp(6, o.embed_dim));
@@ -214,18 +215,19 @@ torch::Tensor ExpertRotations(const TrfeNetImpl& net, const torch::Tensor& raw,
 
 torch::Tensor EncodeOptions(const TrfeNetOptions& o) {
   return torch::tensor(std::vector<int64_t>{
-      2, o.num_categories, o.embed_dim, o.group1_dim, o.group2_dim, o.group1_centres,
+      3, o.num_categories, o.embed_dim, o.group1_dim, o.group2_dim, o.group1_centres,
       o.group2_centres, o.neighbours, o.attention_layers, o.fused_dim, o.head_hidden,
       static_cast<int64_t>(std::lround(o.dropout * 1000)), o.two_stage ? 1 : 0,
       o.rotation_output == RotationOutput::kAxes ? 0 : 1, o.pca_input_frame ? 1 : 0,
-      o.direction_head ? 1 : 0});
+      o.direction_head ? 1 : 0, o.flip_views ? 1 : 0});
 }
 
 TrfeNetOptions DecodeOptions(const torch::Tensor& encoded) {
-  // Version 1 (15 fields) predates the direction head; version 2 adds it as field 15.
+  // Version 1 (15 fields) predates the direction head; version 2 adds it as field 15, version 3
+  // the flip views as field 16.
   auto v = encoded.to(torch::kLong).contiguous();
   const int64_t version = v.dim() == 1 && v.size(0) > 0 ? v[0].item<int64_t>() : 0;
-  if (!((version == 1 && v.size(0) == 15) || (version == 2 && v.size(0) == 16))) {
+  if (!(version >= 1 && version <= 3 && v.size(0) == 14 + version)) {
     throw std::runtime_error("TRFE weights: unknown options record (version or size)");
   }
   auto at = [&](int i) { return v[i].item<int64_t>(); };
@@ -245,18 +247,20 @@ TrfeNetOptions DecodeOptions(const torch::Tensor& encoded) {
   o.rotation_output = at(13) == 0 ? RotationOutput::kAxes : RotationOutput::kQuaternion;
   o.pca_input_frame = at(14) != 0;
   o.direction_head = version >= 2 && at(15) != 0;
+  o.flip_views = version >= 3 && at(16) != 0;
   return o;
 }
 
 std::string DescribeOptions(const TrfeNetOptions& o) {
   return fmt::format(
       "categories {}, embed {}, group {}x{} -> {}x{}, k {}, attention {}x{}, fused {}, head {}, "
-      "{}, {} output{}, {} input frame",
+      "{}, {} output{}, {} input frame{}",
       o.num_categories, o.embed_dim, o.group1_centres, o.group1_dim, o.group2_centres, o.group2_dim,
       o.neighbours, o.attention_layers, o.group2_dim, o.fused_dim, o.head_hidden,
       o.two_stage ? "one expert per category" : "one shared regressor",
       o.rotation_output == RotationOutput::kAxes ? "X/Y" : "quaternion",
-      o.direction_head ? " with direction head" : "", o.pca_input_frame ? "principal-axes" : "raw");
+      o.direction_head ? " with direction head" : "", o.pca_input_frame ? "principal-axes" : "raw",
+      o.flip_views ? " with flip views" : "");
 }
 
 }  // namespace ncslam::trfe

@@ -51,6 +51,13 @@ struct TrfeNetOptions {
   // and a regressor trained on angles answers the likelier of X and -X with full confidence.
   // Needs RotationOutput::kAxes.
   bool direction_head = true;
+  // The principal axes' signs are a heuristic's guess (pca_frame.h), and a cloud whose
+  // skewness is near zero along an axis can come in either way. With flip views, training
+  // turns each input by a random one of the four rotations that keep the principal axes'
+  // lines (PrincipalAxesFlip), and inference predicts from all four and combines them
+  // (CombineViews in trfe_inference.h), so the answer no longer hangs on the heuristic.
+  // Needs pca_input_frame. Off for weights made before it (options record v1, v2).
+  bool flip_views = false;
 };
 
 // Writes/reads the options as one int64 tensor (stored in the weights file).

@@ -1,5 +1,7 @@
 #include "frontends/trfe/trfe_predictor.h"
 
+#include <fmt/core.h>
+
 #include <chrono>
 #include <numeric>
 #include <random>
@@ -50,11 +52,19 @@ CloudMatrix6f NormaliseCloud(const CloudMatrix6f& cloud, int num_points, std::ui
 struct TrfePredictor::Impl {
   TrfeNet net{nullptr};
   std::filesystem::path path;
+  int views = 1;
 };
 
-TrfePredictor::TrfePredictor(const std::filesystem::path& weights) : impl_(new Impl) {
+TrfePredictor::TrfePredictor(const std::filesystem::path& weights, int views) : impl_(new Impl) {
   impl_->net = LoadTrfeWeights(weights);
   impl_->path = weights;
+  impl_->views = views == 0 ? DefaultViews(impl_->net->options()) : views;
+  if (impl_->views < 1 || impl_->views > 4 ||
+      (impl_->views > 1 && !impl_->net->options().pca_input_frame)) {
+    throw std::invalid_argument(fmt::format(
+        "TRFE: {} views asked for {}: 1..4, and 1 without the principal-axes input frame",
+        impl_->views, weights.string()));
+  }
 }
 TrfePredictor::~TrfePredictor() = default;
 TrfePredictor::TrfePredictor(TrfePredictor&&) noexcept = default;
@@ -66,7 +76,7 @@ TrfePrediction TrfePredictor::Predict(const CloudMatrix6f& cloud) const {
   double scale = 0.0;
   const CloudMatrix6f input =
       NormaliseCloud(cloud, kTrfeCloudPoints, /*seed=*/0, &centroid, &scale);
-  TrfePrediction prediction = PredictBatch(*impl_->net, {input}).front();
+  TrfePrediction prediction = PredictBatch(*impl_->net, {input}, impl_->views).front();
   prediction.centroid = centroid;
   prediction.scale = scale;
   prediction.milliseconds =
@@ -75,8 +85,12 @@ TrfePrediction TrfePredictor::Predict(const CloudMatrix6f& cloud) const {
 }
 
 std::string TrfePredictor::Describe() const {
-  return impl_->path.string() + " (" + DescribeOptions(impl_->net->options()) + ")";
+  return fmt::format("{} ({}; {} view{})", impl_->path.string(),
+                     DescribeOptions(impl_->net->options()), impl_->views,
+                     impl_->views > 1 ? "s" : "");
 }
+
+int TrfePredictor::views() const { return impl_->views; }
 
 std::filesystem::path DefaultTrfeWeights() {
 #ifdef NCSLAM_DEFAULT_TRFE_WEIGHTS

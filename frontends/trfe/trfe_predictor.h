@@ -42,14 +42,18 @@ CloudMatrix6f NormaliseCloud(const CloudMatrix6f& cloud, int num_points, std::ui
 
 class TrfePredictor {
  public:
-  // Throws std::runtime_error naming the file (see trfe_weights.h).
-  explicit TrfePredictor(const std::filesystem::path& weights);
+  // Throws std::runtime_error naming the file (see trfe_weights.h). views: the principal-axes
+  // flips each cloud is predicted from and combined (1..4; 0: 4 for weights trained with flip
+  // views, else 1; see TrfeNetOptions::flip_views); std::invalid_argument for views the
+  // network cannot have.
+  explicit TrfePredictor(const std::filesystem::path& weights, int views = 0);
   ~TrfePredictor();
   TrfePredictor(TrfePredictor&&) noexcept;
   TrfePredictor& operator=(TrfePredictor&&) noexcept;
 
   TrfePrediction Predict(const CloudMatrix6f& cloud) const;
   std::string Describe() const;
+  int views() const;
 
  private:
   struct Impl;

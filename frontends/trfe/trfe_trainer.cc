@@ -108,8 +108,12 @@ TrfeNet TrainTrfeNet(const TrfeTrainOptions& o, const TrfeTrainCallbacks& callba
       });
       std::vector<CloudMatrix6f> clouds;
       for (const auto& c : batch) clouds.push_back(c.points_normals);
+      std::vector<int> flips;  // a random principal-axes flip per cloud (flip views)
+      for (size_t i = 0; i < clouds.size() && net_options.flip_views; ++i) {
+        flips.push_back(static_cast<int>(rng() % 4));
+      }
       std::vector<Eigen::Matrix3d> R_cloud_input;
-      auto input = StackInput(clouds, net_options.pca_input_frame, &R_cloud_input);
+      auto input = StackInput(clouds, net_options.pca_input_frame, &R_cloud_input, flips);
       const TrfeTargets targets = MakeTargets(batch, R_cloud_input);
       auto output = net->forward(input);
       TrfeLoss loss = ComputeTrfeLoss(*net, output, targets, o.loss);

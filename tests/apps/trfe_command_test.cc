@@ -66,6 +66,7 @@ TEST_F(TrfeCommandTest, TrainsWithProgressAndWritesWeights) {
   EXPECT_TRUE(Contains(train_->stdout_only, "epoch   2/2")) << train_->stdout_only;
   EXPECT_TRUE(Contains(train_->stdout_only, "validation: accuracy")) << train_->stdout_only;
   EXPECT_TRUE(Contains(train_->stdout_only, "direction head")) << train_->stdout_only;
+  EXPECT_TRUE(Contains(train_->stdout_only, "with flip views")) << train_->stdout_only;
   EXPECT_TRUE(fs::exists(Weights()));
 }
 
@@ -80,6 +81,14 @@ TEST_F(TrfeCommandTest, AblationFlagsChangeTheTrainedNetwork) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(Contains(r.stdout_only, "one shared regressor, X/Y output,")) << r.stdout_only;
   EXPECT_FALSE(Contains(r.stdout_only, "direction head")) << r.stdout_only;
+  EXPECT_TRUE(Contains(r.stdout_only, "with flip views")) << r.stdout_only;
+  r = RunNcslam(tiny + " --no-flip-views");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(Contains(r.stdout_only, "flip views")) << r.stdout_only;
+  r = RunNcslam(tiny + " --raw-frame");  // the flips are of the principal axes
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(Contains(r.stdout_only, "raw input frame")) << r.stdout_only;
+  EXPECT_FALSE(Contains(r.stdout_only, "flip views")) << r.stdout_only;
   r = RunNcslam(tiny + " --quaternion");  // a quaternion has no axes to give directions to
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(Contains(r.stdout_only, "quaternion output,")) << r.stdout_only;
@@ -91,7 +100,7 @@ TEST_F(TrfeCommandTest, EvalPrintsTheTableWithThePcaBaseline) {
   const CommandResult r = RunNcslam("trfe eval --shapes 2 --clouds 1 --weights " + Weights());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* text :
-       {"nosym", "twofold", "axial", "lines", "PCA baseline", "w.pt", "6 test clouds"}) {
+       {"nosym", "twofold", "axial", "lines", "PCA baseline", "w.pt", "6 test clouds", "4 views"}) {
     EXPECT_TRUE(Contains(r.stdout_only, text)) << text << "\n" << r.stdout_only;
   }
   // Each row has its own scores: the network's row is not the baseline's.
@@ -105,6 +114,12 @@ TEST_F(TrfeCommandTest, EvalPrintsTheTableWithThePcaBaseline) {
   ASSERT_FALSE(net_row.empty()) << r.stdout_only;
   ASSERT_FALSE(pca_row.empty()) << r.stdout_only;
   EXPECT_NE(net_row, pca_row) << r.stdout_only;
+  // --views overrides the weights' default.
+  const CommandResult one =
+      RunNcslam("trfe eval --shapes 1 --clouds 1 --views 1 --weights " + Weights());
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  EXPECT_TRUE(Contains(one.stdout_only, "; 1 view\n")) << one.stdout_only;
+  EXPECT_NE(RunNcslam("trfe eval --views 5 --weights " + Weights()).exit_code, 0);
 }
 
 TEST_F(TrfeCommandTest, PredictsOnACloudWithNormalsAndOnAMesh) {
@@ -117,10 +132,14 @@ TEST_F(TrfeCommandTest, PredictsOnACloudWithNormalsAndOnAMesh) {
         RunNcslam("trfe predict --weights " + Weights() + " --cloud " + (tmp / file).string());
     ASSERT_EQ(r.exit_code, 0) << r.output;
     for (const char* text :
-         {"category", "confidence", "directions", "X (payload)", "R_cloud_trf", "ms"}) {
+         {"category", "confidence", "directions", "X (payload)", "R_cloud_trf", "ms", "4 views"}) {
       EXPECT_TRUE(Contains(r.stdout_only, text)) << text << "\n" << r.stdout_only;
     }
   }
+  const CommandResult two = RunNcslam("trfe predict --views 2 --weights " + Weights() +
+                                      " --cloud " + (tmp / "cloud.ply").string());
+  ASSERT_EQ(two.exit_code, 0) << two.output;
+  EXPECT_TRUE(Contains(two.stdout_only, "2 views")) << two.stdout_only;
 }
 
 TEST_F(TrfeCommandTest, BadInputsAreClearErrors) {

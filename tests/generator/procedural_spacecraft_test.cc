@@ -62,7 +62,8 @@ TEST(ProceduralSpacecraft, NonSymmetriesAreDetected) {
 }
 
 // A bare box (two-fold, no wings) has nothing but its edge lengths to set its frame: Y along
-// the longest edge, X the second, so that the frame can be told from the shape.
+// the longest edge, X the second, each at least 1.25 times the next so that the frame can be
+// told from the shape (a near-cubic box would have more than two-fold symmetry).
 TEST(ProceduralSpacecraft, ABareTwoFoldBoxHasYAlongItsLongestEdgeAndXAlongTheSecond) {
   int bare_boxes = 0;
   for (unsigned seed = 1; seed <= 60; ++seed) {
@@ -71,10 +72,27 @@ TEST(ProceduralSpacecraft, ABareTwoFoldBoxHasYAlongItsLongestEdgeAndXAlongTheSec
     ++bare_boxes;
     const Eigen::Vector3d extent =
         model.mesh.vertices.colwise().maxCoeff() - model.mesh.vertices.colwise().minCoeff();
-    EXPECT_GT(extent.y(), extent.x()) << seed;
-    EXPECT_GT(extent.x(), extent.z()) << seed;
+    EXPECT_GE(extent.y(), 1.25 * extent.x() - 1e-9) << seed;
+    EXPECT_GE(extent.x(), 1.25 * extent.z() - 1e-9) << seed;
   }
   EXPECT_GE(bare_boxes, 3);  // about one shape in seven
+}
+
+// No two-fold shape has more symmetry than its four accepted answers: a turn of 60 degrees about
+// X (a bare hexagonal prism's symmetry) or of 90 degrees about any axis moves it visibly.
+TEST(ProceduralSpacecraft, TwoFoldShapesHaveNoExtraSymmetry) {
+  for (unsigned seed = 1; seed <= 24; ++seed) {
+    const SpacecraftModel model = MakeRandomSpacecraft(ShapeCategory::kTwoFold, seed);
+    const double spacing = Spacing(model);
+    EXPECT_GT(SymmetryDefect(model, RotationAbout(Eigen::Vector3d::UnitX(), M_PI / 3), spacing),
+              2.0)
+        << seed;
+    for (int axis = 0; axis < 3; ++axis) {
+      EXPECT_GT(
+          SymmetryDefect(model, RotationAbout(Eigen::Vector3d::Unit(axis), M_PI / 2), spacing), 2.0)
+          << seed << " axis " << axis;
+    }
+  }
 }
 
 TEST(ProceduralSpacecraft, TrfAxesFollowTheConvention) {

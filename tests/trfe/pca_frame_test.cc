@@ -4,6 +4,7 @@
 
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 #include "tests/trfe/trfe_test_util.h"
 
@@ -102,6 +103,26 @@ TEST(PcaBaselineRotation, PutsYOnTheLargestSpreadAndXOnTheSecond) {
       EXPECT_LT(test::Angle(R.col(i), R_cloud_trf.col(i)), kAxisTolerance) << "axis " << i;
     }
   }
+}
+
+// The four flips are the proper rotations among the sign changes of the axes: each keeps every
+// axis's line, and with the principal axes A, A * flip is the frame the heuristic would have
+// given had its signs gone the other way on two axes.
+TEST(PrincipalAxesFlip, GivesTheFourProperSignChangesOfTheAxesIdentityFirst) {
+  EXPECT_TRUE(PrincipalAxesFlip(0).isIdentity(0.0));
+  std::vector<Eigen::Matrix3d> seen;
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Matrix3d F = PrincipalAxesFlip(k);
+    EXPECT_TRUE(F.isDiagonal(0.0)) << k;
+    EXPECT_TRUE(F.cwiseAbs().isIdentity(0.0)) << k;
+    EXPECT_DOUBLE_EQ(F.determinant(), 1.0) << k;
+    const int axis[4] = {-1, 2, 0, 1};  // flip 1 reverses the two largest axes
+    if (k > 0) EXPECT_EQ(F(axis[k], axis[k]), 1.0) << "a half turn about axis " << axis[k];
+    for (const Eigen::Matrix3d& other : seen) EXPECT_FALSE(F.isApprox(other)) << k;
+    seen.push_back(F);
+  }
+  EXPECT_THROW(PrincipalAxesFlip(-1), std::out_of_range);
+  EXPECT_THROW(PrincipalAxesFlip(4), std::out_of_range);
 }
 
 TEST(RotateCloud, ExpressesPointsAndNormalsInTheNewFrame) {

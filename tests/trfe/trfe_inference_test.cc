@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <stdexcept>
 #include <vector>
 
+#include "frontends/trfe/trfe_categories.h"
 #include "tests/trfe/trfe_test_util.h"
 
 namespace ncslam::trfe {
@@ -43,6 +45,20 @@ TEST(StackInput, RejectsAnEmptyBatchAndCloudsOfDifferentSizes) {
   auto clouds = Clouds(2, 80, 2);
   clouds.push_back(Clouds(1, 81, 3).front());
   EXPECT_THROW(StackInput(clouds, false, &R), std::invalid_argument);
+}
+
+TEST(StackInput, TurnsEachCloudByItsPrincipalAxesFlip) {
+  const auto clouds = Clouds(4, 100, 11);
+  std::vector<Eigen::Matrix3d> R_cloud_input;
+  auto input = StackInput(clouds, true, &R_cloud_input, {0, 1, 2, 3});
+  for (int b = 0; b < 4; ++b) {
+    const Eigen::Matrix3d R = PrincipalAxes(clouds[b]) * PrincipalAxesFlip(b);
+    EXPECT_TRUE(R_cloud_input[b].isApprox(R, 1e-12)) << b;
+    auto row = input[b].contiguous();
+    EXPECT_EQ(Eigen::Map<const CloudMatrix6f>(row.data_ptr<float>(), 100, 6),
+              RotateCloud(clouds[b], R));
+  }
+  EXPECT_THROW(StackInput(clouds, true, &R_cloud_input, {0, 1}), std::invalid_argument);
 }
 
 TEST(ToMatrices, CopiesEachMatrixRowMajor) {
@@ -108,6 +124,58 @@ TEST(PredictBatch, ReportsTheChosenDirectionsProbabilityForTheAxesTheCategoryDef
     EXPECT_TRUE(R_input.col(0).isApprox(-Eigen::Vector3d::UnitZ(), 1e-5)) << R_input;
     EXPECT_TRUE(R_input.col(1).isApprox(Eigen::Vector3d::UnitX(), 1e-5)) << R_input;
   }
+}
+
+// With flip views a cloud is seen in its principal axes turned by each of the four flips. A
+// network whose heads ignore their input answers the same in each view's input frame, so its
+// answers in the cloud frame differ by the flips: the same lines, but two views each way for
+// every axis. It cannot tell directions, and the combined direction confidence says so (one half
+// per axis the category defines), where a single view would report its logits' confidence.
+TEST(PredictBatch, FourViewsExposeANetworkThatCannotTellDirections) {
+  torch::manual_seed(8);
+  TrfeNetOptions options = test::SmallNetOptions();
+  options.flip_views = true;
+  TrfeNet net(options);
+  EXPECT_EQ(DefaultViews(net->options()), 4);
+  EXPECT_EQ(DefaultViews(test::SmallNetOptions()), 1);
+  auto params = net->named_parameters();
+  {
+    torch::NoGradGuard no_grad;
+    for (int e = 0; e < 3; ++e) {
+      params["experts." + std::to_string(e) + ".4.weight"].zero_();
+      params["experts." + std::to_string(e) + ".4.bias"].copy_(
+          torch::tensor({0.0, 0.0, 2.0, 3.0, 0.0, 0.0, 2.0, 2.0}));
+    }
+    params["classifier.4.weight"].zero_();
+    params["classifier.4.bias"].copy_(torch::tensor({5.0, -5.0, -5.0}));  // nosym
+  }
+  const auto clouds = Clouds(2, 120, 9);
+  const Eigen::Matrix3d A = PrincipalAxes(clouds[0]);
+  const TrfePrediction one = PredictBatch(*net, {clouds[0]}, 1).front();
+  const double sure = 1.0 / (1.0 + std::exp(-2.0));
+  EXPECT_NEAR(one.direction_confidence, sure * sure, 1e-6);
+  const auto four = PredictBatch(*net, clouds);  // the default: four views
+  ASSERT_EQ(four.size(), 2u);
+  EXPECT_EQ(four[0].category, kNoSymmetry);
+  EXPECT_NEAR(four[0].direction_confidence, 0.25, 1e-6);
+  test::ExpectProperRotation(four[0].R_cloud_trf);
+  EXPECT_NEAR(std::abs(four[0].R_cloud_trf.col(0).dot(A.col(2))), 1.0, 1e-5);  // X's line
+  EXPECT_NEAR(std::abs(four[0].R_cloud_trf.col(1).dot(A.col(0))), 1.0, 1e-5);  // Y's line
+  // Views of one cloud do not mix with another cloud's in a batch.
+  const TrfePrediction single = PredictBatch(*net, {clouds[1]}).front();
+  EXPECT_TRUE(single.R_cloud_trf.isApprox(four[1].R_cloud_trf, 1e-5));
+}
+
+TEST(PredictBatch, RejectsViewsTheNetworkCannotHave) {
+  TrfeNet net(test::SmallNetOptions());
+  const auto clouds = Clouds(1, 120, 10);
+  EXPECT_THROW(PredictBatch(*net, clouds, 5), std::invalid_argument);
+  EXPECT_THROW(PredictBatch(*net, clouds, -1), std::invalid_argument);
+  TrfeNetOptions raw = test::SmallNetOptions();
+  raw.pca_input_frame = false;
+  TrfeNet raw_net(raw);
+  EXPECT_THROW(PredictBatch(*raw_net, clouds, 2), std::invalid_argument);
+  EXPECT_NO_THROW(PredictBatch(*raw_net, clouds, 1));
 }
 
 }  // namespace

@@ -206,6 +206,7 @@ TEST(TrfeNetOptions, EncodeDecodeRoundTripsEveryField) {
   o.rotation_output = RotationOutput::kQuaternion;
   o.pca_input_frame = false;
   o.direction_head = false;
+  o.flip_views = true;
   const TrfeNetOptions d = DecodeOptions(EncodeOptions(o));
   EXPECT_EQ(d.num_categories, 5);
   EXPECT_EQ(d.embed_dim, 7);
@@ -222,6 +223,7 @@ TEST(TrfeNetOptions, EncodeDecodeRoundTripsEveryField) {
   EXPECT_EQ(d.rotation_output, RotationOutput::kQuaternion);
   EXPECT_FALSE(d.pca_input_frame);
   EXPECT_FALSE(d.direction_head);
+  EXPECT_TRUE(d.flip_views);
   EXPECT_EQ(DescribeOptions(d), DescribeOptions(o));
 
   const TrfeNetOptions defaults = DecodeOptions(EncodeOptions(TrfeNetOptions()));
@@ -229,6 +231,7 @@ TEST(TrfeNetOptions, EncodeDecodeRoundTripsEveryField) {
   EXPECT_EQ(defaults.rotation_output, RotationOutput::kAxes);
   EXPECT_TRUE(defaults.pca_input_frame);
   EXPECT_TRUE(defaults.direction_head);
+  EXPECT_FALSE(defaults.flip_views);
 }
 
 TEST(TrfeNetOptions, AVersion1RecordDecodesWithoutTheDirectionHead) {
@@ -241,12 +244,23 @@ TEST(TrfeNetOptions, AVersion1RecordDecodesWithoutTheDirectionHead) {
   EXPECT_EQ(d.group1_centres, TrfeNetOptions().group1_centres);
 }
 
+TEST(TrfeNetOptions, AVersion2RecordDecodesWithoutFlipViews) {
+  // Weights written before the flip views: version 2, 16 fields.
+  TrfeNetOptions o;
+  o.flip_views = true;
+  auto record = EncodeOptions(o).slice(0, 0, 16).clone();
+  record[0] = 2;
+  const TrfeNetOptions d = DecodeOptions(record);
+  EXPECT_TRUE(d.direction_head);
+  EXPECT_FALSE(d.flip_views);
+}
+
 TEST(TrfeNetOptions, DecodeRejectsAnUnknownRecord) {
   auto record = EncodeOptions(TrfeNetOptions());
   auto wrong_version = record.clone();
-  wrong_version[0] = 3;
+  wrong_version[0] = 4;
   EXPECT_THROW(DecodeOptions(wrong_version), std::runtime_error);
-  EXPECT_THROW(DecodeOptions(record.slice(0, 0, 15)), std::runtime_error);  // v2 needs 16
+  EXPECT_THROW(DecodeOptions(record.slice(0, 0, 16)), std::runtime_error);  // v3 needs 17
   EXPECT_THROW(DecodeOptions(record.reshape({4, 4})), std::runtime_error);
   EXPECT_THROW(DecodeOptions(torch::zeros({0}, torch::kLong)), std::runtime_error);
 }
@@ -273,6 +287,10 @@ TEST(TrfeNet, RejectsInvalidOptions) {
   EXPECT_THROW(TrfeNet{o}, std::invalid_argument);
   o = test::SmallNetOptions();
   o.num_categories = 0;
+  EXPECT_THROW(TrfeNet{o}, std::invalid_argument);
+  o = test::SmallNetOptions();
+  o.flip_views = true;
+  o.pca_input_frame = false;  // the flips are of the principal axes
   EXPECT_THROW(TrfeNet{o}, std::invalid_argument);
 }
 

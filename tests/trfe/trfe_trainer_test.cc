@@ -116,6 +116,28 @@ TEST(TrainTrfeNet, TheLossFallsOverAShortRun) {
   EXPECT_LT(late, 0.95 * early) << "early " << early << ", late " << late;
 }
 
+// Flip views turn each training cloud by a random principal-axes flip: the same seed then
+// trains on other inputs (other weights), and the weights file records the option so that
+// inference uses the four views.
+TEST(TrainTrfeNet, FlipViewsChangeTheInputsAndAreRecordedInTheWeights) {
+  test::ScopedTempDir temp;
+  TrfeTrainOptions plain = TinyRun();
+  plain.epochs = 1;
+  TrfeTrainOptions flipped = plain;
+  flipped.net.flip_views = true;
+  flipped.checkpoint = temp.path() / "flipped.pt";
+  TrfeNet a = TrainTrfeNet(plain);
+  TrfeNet b = TrainTrfeNet(flipped);
+  TrfeNet again = TrainTrfeNet(plain);
+  torch::NoGradGuard no_grad;
+  auto cloud = torch::randn({2, 256, 6});
+  EXPECT_TRUE(torch::equal(a->forward(cloud).raw, again->forward(cloud).raw));  // seeded
+  EXPECT_FALSE(torch::allclose(a->forward(cloud).raw, b->forward(cloud).raw));
+  const TrfeNet loaded = LoadTrfeWeights(flipped.checkpoint);
+  EXPECT_TRUE(loaded->options().flip_views);
+  EXPECT_EQ(DefaultViews(loaded->options()), 4);
+}
+
 TEST(TrainTrfeNet, RejectsInconsistentOptions) {
   auto expect_rejected = [](const TrfeTrainOptions& o, const char* what) {
     EXPECT_THROW(TrainTrfeNet(o), std::invalid_argument) << what;
