@@ -1,10 +1,21 @@
-#TRFE - Net(frontends / trfe) : one test file per unit.Small networks and clouds throughout, so
-#the whole suite runs in seconds on the 2 - core machine.
+# TRFE-Net (frontends/trfe): one test file per unit. Small networks and clouds throughout, so
+# the whole suite runs in seconds on the 2-core machine.
 find_package(Torch REQUIRED)
 
-    ncslam_add_test_suite(
-        ncslam_trfe_tests SOURCES pca_frame_test.cc point_grouping_test.cc trfe_categories_test
-            .cc trfe_evaluation_test.cc trfe_inference_test.cc trfe_loss_test.cc trfe_net_test
-            .cc trfe_predictor_test.cc trfe_trainer_test.cc trfe_views_test.cc trfe_weights_test
-            .cc trf_estimation_test.cc committed_weights_test.cc LIBS ncslam_trfe_train
-                ncslam_frontends ${TORCH_LIBRARIES})
+ncslam_add_test_suite(ncslam_trfe_tests
+  SOURCES
+    pca_frame_test.cc
+    point_grouping_test.cc
+    trfe_categories_test.cc
+    trfe_evaluation_test.cc
+    trfe_inference_test.cc
+    trfe_loss_test.cc
+    trfe_net_test.cc
+    trfe_predictor_test.cc
+    trfe_trainer_test.cc
+    trfe_views_test.cc
+    trfe_weights_test.cc
+    trf_estimation_test.cc
+    committed_weights_test.cc
+  LIBS ncslam_trfe_train ncslam_frontends ${TORCH_LIBRARIES}
+)
