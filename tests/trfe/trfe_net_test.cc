@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "tests/trfe/trfe_test_util.h"
@@ -73,7 +74,14 @@ INSTANTIATE_TEST_SUITE_P(
                       ShapeCase{true, RotationOutput::kAxes, false, 3, 6},
                       ShapeCase{false, RotationOutput::kAxes, false, 1, 6},
                       ShapeCase{true, RotationOutput::kQuaternion, false, 3, 4},
-                      ShapeCase{false, RotationOutput::kQuaternion, false, 1, 4}));
+                      ShapeCase{false, RotationOutput::kQuaternion, false, 1, 4}),
+    // Readable, stable test names (gtest would print the struct's bytes, padding included).
+    [](const ::testing::TestParamInfo<ShapeCase>& info) {
+      const ShapeCase& c = info.param;
+      return std::string(c.two_stage ? "Experts" : "Shared") +
+             (c.output == RotationOutput::kAxes ? "Axes" : "Quaternion") +
+             (c.direction_head ? "WithDirectionHead" : "");
+    });
 
 TEST(TrfeNet, ADirectionHeadNeedsTheAxesOutput) {
   TrfeNetOptions o = test::SmallNetOptions();
