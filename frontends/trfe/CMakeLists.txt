@@ -14,7 +14,7 @@ add_library(ncslam_trfe
   trfe_weights.cc
 )
 target_include_directories(ncslam_trfe PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ncslam_trfe PUBLIC ncslam_core PRIVATE ${TORCH_LIBRARIES} fmt::fmt)
+target_link_libraries(ncslam_trfe PUBLIC ncslam_core PRIVATE ${TORCH_LIBRARIES} fmt::fmt nanoflann::nanoflann)
 target_compile_definitions(ncslam_trfe PRIVATE
   NCSLAM_DEFAULT_TRFE_WEIGHTS="${PROJECT_SOURCE_DIR}/models/trfe_net.pt")
 

@@ -2,6 +2,8 @@
 
 #include <ATen/Parallel.h>
 
+#include <nanoflann.hpp>
+
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
@@ -11,8 +13,8 @@
 
 namespace ncslam::trfe {
 
-// Both index functions are plain loops over the float data, parallel over the batch: the same
-// algorithms written as torch ops (one op per FPS step, cdist + topk) measured 10x slower here.
+// FPS is a plain loop over the float data, parallel over the batch: the same algorithm written
+// as torch ops (one op per FPS step; cdist + topk for the kNN) measured 10x slower here.
 torch::Tensor FarthestPointSample(const torch::Tensor& xyz_in, int64_t num_samples) {
   torch::NoGradGuard no_grad;
   auto xyz = xyz_in.to(torch::kFloat).contiguous();
@@ -56,6 +58,25 @@ torch::Tensor FarthestPointSample(const torch::Tensor& xyz_in, int64_t num_sampl
   return index;
 }
 
+namespace {
+
+// nanoflann's dataset interface over one cloud's row-major xyz floats.
+struct CloudAdaptor {
+  const float* xyz;
+  size_t n;
+  size_t kdtree_get_point_count() const { return n; }
+  float kdtree_get_pt(size_t index, size_t dim) const { return xyz[3 * index + dim]; }
+  template <class BBox>
+  bool kdtree_get_bbox(BBox&) const {
+    return false;
+  }
+};
+using CloudKdTree =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudAdaptor>,
+                                        CloudAdaptor, 3, uint32_t>;
+
+}  // namespace
+
 torch::Tensor KnnIndices(const torch::Tensor& query_in, const torch::Tensor& points_in, int64_t k) {
   torch::NoGradGuard no_grad;
   auto query = query_in.to(torch::kFloat).contiguous();
@@ -69,19 +90,20 @@ torch::Tensor KnnIndices(const torch::Tensor& query_in, const torch::Tensor& poi
   const float* q = query.data_ptr<float>();
   const float* p = points.data_ptr<float>();
   int64_t* out = index.data_ptr<int64_t>();
-  at::parallel_for(0, batch * m, 64, [&](int64_t begin, int64_t end) {
-    std::vector<std::pair<float, int64_t>> dist(n);
-    for (int64_t bq = begin; bq < end; ++bq) {
-      const int64_t b = bq / m;
-      const float* x = q + bq * 3;
-      const float* pb = p + b * n * 3;
-      for (int64_t i = 0; i < n; ++i) {
-        const float dx = pb[3 * i] - x[0], dy = pb[3 * i + 1] - x[1], dz = pb[3 * i + 2] - x[2];
-        dist[i] = {dx * dx + dy * dy + dz * dz, i};
+  // A KD-tree per cloud (nanoflann): the brute-force scan with nth_element over all N points
+  // took a third of the network's forward time (measured 42 of 122 ms for 4 clouds).
+  at::parallel_for(0, batch, 1, [&](int64_t begin, int64_t end) {
+    std::vector<uint32_t> found(k);
+    std::vector<float> distance(k);
+    for (int64_t b = begin; b < end; ++b) {
+      const CloudAdaptor cloud{p + b * n * 3, static_cast<size_t>(n)};
+      CloudKdTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+      for (int64_t j = 0; j < m; ++j) {
+        const size_t got = tree.knnSearch(q + (b * m + j) * 3, static_cast<size_t>(k), found.data(),
+                                          distance.data());
+        if (got != static_cast<size_t>(k)) throw std::logic_error("KnnIndices: short result");
+        for (int64_t i = 0; i < k; ++i) out[(b * m + j) * k + i] = found[i];  // nearest first
       }
-      std::nth_element(dist.begin(), dist.begin() + (k - 1), dist.end());
-      std::sort(dist.begin(), dist.begin() + k);
-      for (int64_t j = 0; j < k; ++j) out[bq * k + j] = dist[j].second;
     }
   });
   return index;
