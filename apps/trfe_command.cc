@@ -22,7 +22,7 @@ struct TrainArgs {
   std::string out;
   trfe::TrfeTrainOptions options;
   bool no_two_stage = false, quaternion = false, no_expanded_space = false, raw_frame = false;
-  bool no_direction_head = false, no_flip_views = false;
+  bool no_direction_head = false, flip_views = false;
 };
 
 void RunTrain(TrainArgs args) {
@@ -34,7 +34,7 @@ void RunTrain(TrainArgs args) {
   // A quaternion has no separate axes to give directions to.
   o.net.direction_head = !args.no_direction_head && !args.quaternion;
   // The flips only exist in the principal-axes frame.
-  o.net.flip_views = !args.no_flip_views && !args.raw_frame;
+  o.net.flip_views = args.flip_views && !args.raw_frame;
   o.loss.expanded_solution_space = !args.no_expanded_space;
   o.checkpoint = args.out;
   std::cout << fmt::format(
@@ -179,12 +179,11 @@ void AddTrfeCommand(CLI::App& app) {
   train->add_flag("--no-expanded-space", train_args->no_expanded_space,
                   "Ablation: score only the generated frame, not every accepted answer");
   train->add_flag("--raw-frame", train_args->raw_frame,
-                  "Ablation: feed the cloud as it is, not in its principal-axes frame (no flip "
-                  "views either)");
-  train->add_flag("--no-flip-views", train_args->no_flip_views,
-                  "Ablation: train on the principal-axes frame as the sign heuristic gives it, "
-                  "and predict from that one view (default: a random one of its four sign "
-                  "flips per training cloud, all four combined at inference)");
+                  "Ablation: feed the cloud as it is, not in its principal-axes frame");
+  train->add_flag("--flip-views", train_args->flip_views,
+                  "Variant: turn each training cloud's principal-axes frame by a random one of "
+                  "its four sign flips, and combine all four at inference (measured worse than "
+                  "the default, docs/TRFE.md)");
   train->callback([train_args] { RunTrain(*train_args); });
 
   auto eval_args = std::make_shared<EvalArgs>();

@@ -66,7 +66,7 @@ TEST_F(TrfeCommandTest, TrainsWithProgressAndWritesWeights) {
   EXPECT_TRUE(Contains(train_->stdout_only, "epoch   2/2")) << train_->stdout_only;
   EXPECT_TRUE(Contains(train_->stdout_only, "validation: accuracy")) << train_->stdout_only;
   EXPECT_TRUE(Contains(train_->stdout_only, "direction head")) << train_->stdout_only;
-  EXPECT_TRUE(Contains(train_->stdout_only, "with flip views")) << train_->stdout_only;
+  EXPECT_FALSE(Contains(train_->stdout_only, "flip views")) << train_->stdout_only;
   EXPECT_TRUE(fs::exists(Weights()));
 }
 
@@ -81,11 +81,15 @@ TEST_F(TrfeCommandTest, AblationFlagsChangeTheTrainedNetwork) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(Contains(r.stdout_only, "one shared regressor, X/Y output,")) << r.stdout_only;
   EXPECT_FALSE(Contains(r.stdout_only, "direction head")) << r.stdout_only;
-  EXPECT_TRUE(Contains(r.stdout_only, "with flip views")) << r.stdout_only;
-  r = RunNcslam(tiny + " --no-flip-views");
+  r = RunNcslam(tiny + " --flip-views");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_FALSE(Contains(r.stdout_only, "flip views")) << r.stdout_only;
-  r = RunNcslam(tiny + " --raw-frame");  // the flips are of the principal axes
+  EXPECT_TRUE(Contains(r.stdout_only, "with flip views")) << r.stdout_only;
+  // The weights record it: eval and predict then combine four views by default.
+  CommandResult e =
+      RunNcslam("trfe eval --shapes 1 --clouds 1 --weights " + (tmp / "a.pt").string());
+  ASSERT_EQ(e.exit_code, 0) << e.output;
+  EXPECT_TRUE(Contains(e.stdout_only, "with flip views; 4 views")) << e.stdout_only;
+  r = RunNcslam(tiny + " --flip-views --raw-frame");  // the flips are of the principal axes
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(Contains(r.stdout_only, "raw input frame")) << r.stdout_only;
   EXPECT_FALSE(Contains(r.stdout_only, "flip views")) << r.stdout_only;
@@ -99,8 +103,8 @@ TEST_F(TrfeCommandTest, EvalPrintsTheTableWithThePcaBaseline) {
   ASSERT_EQ(train_->exit_code, 0) << train_->output;
   const CommandResult r = RunNcslam("trfe eval --shapes 2 --clouds 1 --weights " + Weights());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const char* text :
-       {"nosym", "twofold", "axial", "lines", "PCA baseline", "w.pt", "6 test clouds", "4 views"}) {
+  for (const char* text : {"nosym", "twofold", "axial", "lines", "PCA baseline", "w.pt",
+                           "6 test clouds", "; 1 view"}) {
     EXPECT_TRUE(Contains(r.stdout_only, text)) << text << "\n" << r.stdout_only;
   }
   // Each row has its own scores: the network's row is not the baseline's.
@@ -115,10 +119,10 @@ TEST_F(TrfeCommandTest, EvalPrintsTheTableWithThePcaBaseline) {
   ASSERT_FALSE(pca_row.empty()) << r.stdout_only;
   EXPECT_NE(net_row, pca_row) << r.stdout_only;
   // --views overrides the weights' default.
-  const CommandResult one =
-      RunNcslam("trfe eval --shapes 1 --clouds 1 --views 1 --weights " + Weights());
-  ASSERT_EQ(one.exit_code, 0) << one.output;
-  EXPECT_TRUE(Contains(one.stdout_only, "; 1 view\n")) << one.stdout_only;
+  const CommandResult two =
+      RunNcslam("trfe eval --shapes 1 --clouds 1 --views 2 --weights " + Weights());
+  ASSERT_EQ(two.exit_code, 0) << two.output;
+  EXPECT_TRUE(Contains(two.stdout_only, "; 2 views\n")) << two.stdout_only;
   EXPECT_NE(RunNcslam("trfe eval --views 5 --weights " + Weights()).exit_code, 0);
 }
 
@@ -132,7 +136,7 @@ TEST_F(TrfeCommandTest, PredictsOnACloudWithNormalsAndOnAMesh) {
         RunNcslam("trfe predict --weights " + Weights() + " --cloud " + (tmp / file).string());
     ASSERT_EQ(r.exit_code, 0) << r.output;
     for (const char* text :
-         {"category", "confidence", "directions", "X (payload)", "R_cloud_trf", "ms", "4 views"}) {
+         {"category", "confidence", "directions", "X (payload)", "R_cloud_trf", "ms", "1 view)"}) {
       EXPECT_TRUE(Contains(r.stdout_only, text)) << text << "\n" << r.stdout_only;
     }
   }
