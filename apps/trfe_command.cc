@@ -82,6 +82,7 @@ struct EvalArgs {
   std::uint64_t seed = 1;
   int threads = 2;
   int views = 0;
+  bool ensemble = false;
 };
 
 void RunEval(const EvalArgs& args) {
@@ -96,21 +97,58 @@ void RunEval(const EvalArgs& args) {
   const auto clouds =
       trfe::MakeTrfeClouds(gen::TrfeSplit::kTest, args.shapes, args.clouds, cloud, args.seed);
   std::vector<TrfeTableRow> rows;
-  for (const std::string& w : weights) {
-    trfe::TrfeNet net = trfe::LoadTrfeWeights(w);
-    ProgressBar bar("eval " + w);
-    const int views = args.views > 0 ? args.views : trfe::DefaultViews(net->options());
-    auto scores = trfe::EvaluateTrfeNet(
-        *net, clouds, 32, [&](int done, int total) { bar.Update(done, total); }, views);
+  // Every network of every file (an ensemble file holds several), and the file of each.
+  std::vector<trfe::TrfeNet> nets;
+  std::vector<size_t> file_of;
+  for (size_t f = 0; f < weights.size(); ++f) {
+    for (trfe::TrfeNet& net : trfe::LoadTrfeEnsemble(weights[f])) {
+      nets.push_back(net);
+      file_of.push_back(f);
+    }
+  }
+  // One row per weights file, or with --ensemble one row for all of them together.
+  std::vector<std::vector<size_t>> row_members(args.ensemble ? 1 : weights.size());
+  for (size_t i = 0; i < nets.size(); ++i) row_members[args.ensemble ? 0 : file_of[i]].push_back(i);
+  for (const std::vector<size_t>& members : row_members) {
+    std::vector<trfe::TrfeNetImpl*> row_nets;
+    std::string name, description;
+    for (size_t k = 0; k < members.size(); ++k) {
+      const size_t i = members[k];
+      row_nets.push_back(nets[i].get());
+      if (k == 0 || file_of[i] != file_of[members[k - 1]]) {
+        name += (name.empty() ? "" : " + ") + weights[file_of[i]];
+      }
+      const int views = args.views > 0 ? args.views : trfe::DefaultViews(nets[i]->options());
+      description +=
+          fmt::format("{}{}; {} view{}", description.empty() ? "" : " | ",
+                      trfe::DescribeOptions(nets[i]->options()), views, views > 1 ? "s" : "");
+    }
+    if (members.size() > 1) {
+      description = fmt::format("ensemble of {} networks: {}", members.size(), description);
+    }
+    ProgressBar bar("eval " + name);
+    auto scores = trfe::EvaluateTrfeEnsemble(
+        row_nets, clouds, 32, [&](int done, int total) { bar.Update(done, total); }, args.views);
     bar.Finish();
-    rows.push_back({w,
-                    fmt::format("{}; {} view{}", trfe::DescribeOptions(net->options()), views,
-                                views > 1 ? "s" : ""),
-                    scores});
+    rows.push_back({name, description, scores});
   }
   rows.push_back({"PCA baseline", "principal axes, Y = largest spread, skewness signs",
                   trfe::EvaluatePcaBaseline(clouds)});
   PrintTrfeTable(std::cout, rows);
+}
+
+struct EnsembleArgs {
+  std::string out;
+  std::vector<std::string> weights;
+};
+
+void RunEnsemble(const EnsembleArgs& args) {
+  std::vector<trfe::TrfeNet> nets;
+  for (const std::string& w : args.weights) {
+    for (trfe::TrfeNet& net : trfe::LoadTrfeEnsemble(w)) nets.push_back(net);
+  }
+  trfe::SaveTrfeEnsemble(nets, args.out);
+  std::cout << fmt::format("Ensemble of {} networks written to {}\n", nets.size(), args.out);
 }
 
 struct PredictArgs {
@@ -204,7 +242,23 @@ void AddTrfeCommand(CLI::App& app) {
                    "trained with flip views, else 1)")
       ->check(CLI::Range(0, 4))
       ->capture_default_str();
+  eval->add_flag("--ensemble", eval_args->ensemble,
+                 "Score all the --weights files together as one ensemble (probabilities "
+                 "averaged, rotations combined) instead of one row each");
   eval->callback([eval_args] { RunEval(*eval_args); });
+
+  auto ensemble_args = std::make_shared<EnsembleArgs>();
+  auto* ensemble = trfe->add_subcommand(
+      "ensemble",
+      "Put several trained weights files into one ensemble file: eval, predict and track then "
+      "average the members' answers (docs/TRFE.md)");
+  ensemble->add_option("--out", ensemble_args->out, "Ensemble file to write")->required();
+  ensemble
+      ->add_option("--weights", ensemble_args->weights,
+                   "Weights files to combine (ensemble files are flattened into their members)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  ensemble->callback([ensemble_args] { RunEnsemble(*ensemble_args); });
 
   auto predict_args = std::make_shared<PredictArgs>();
   auto* predict = trfe->add_subcommand(

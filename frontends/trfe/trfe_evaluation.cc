@@ -87,6 +87,12 @@ TrfeScores Summarise(const std::vector<gen::TrfeCloud>& clouds, const std::vecto
 TrfeScores EvaluateTrfeNet(TrfeNetImpl& net, const std::vector<gen::TrfeCloud>& clouds,
                            int batch_size, const std::function<void(int, int)>& progress,
                            int views) {
+  return EvaluateTrfeEnsemble({&net}, clouds, batch_size, progress, views);
+}
+
+TrfeScores EvaluateTrfeEnsemble(const std::vector<TrfeNetImpl*>& nets,
+                                const std::vector<gen::TrfeCloud>& clouds, int batch_size,
+                                const std::function<void(int, int)>& progress, int views) {
   std::vector<double> errors(clouds.size()), line_errors(clouds.size());
   std::vector<bool> correct(clouds.size());
   double milliseconds = 0.0;
@@ -94,7 +100,7 @@ TrfeScores EvaluateTrfeNet(TrfeNetImpl& net, const std::vector<gen::TrfeCloud>& 
     const size_t end = std::min(clouds.size(), begin + batch_size);
     std::vector<CloudMatrix6f> batch;
     for (size_t i = begin; i < end; ++i) batch.push_back(clouds[i].points_normals);
-    const std::vector<TrfePrediction> predictions = PredictBatch(net, batch, views);
+    const std::vector<TrfePrediction> predictions = PredictEnsemble(nets, batch, views);
     for (size_t i = begin; i < end; ++i) {
       const TrfePrediction& p = predictions[i - begin];
       const int truth = static_cast<int>(clouds[i].category);

@@ -35,6 +35,11 @@ TrfeScores EvaluateTrfeNet(TrfeNetImpl& net, const std::vector<gen::TrfeCloud>& 
                            int batch_size = 32,
                            const std::function<void(int done, int total)>& progress = {},
                            int views = 0);
+// The same for an ensemble (PredictEnsemble).
+TrfeScores EvaluateTrfeEnsemble(const std::vector<TrfeNetImpl*>& nets,
+                                const std::vector<gen::TrfeCloud>& clouds, int batch_size = 32,
+                                const std::function<void(int done, int total)>& progress = {},
+                                int views = 0);
 TrfeScores EvaluatePcaBaseline(const std::vector<gen::TrfeCloud>& clouds);
 
 }  // namespace ncslam::trfe

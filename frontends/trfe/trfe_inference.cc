@@ -46,41 +46,92 @@ std::vector<Eigen::Matrix3d> ToMatrices(const torch::Tensor& R) {
 
 int DefaultViews(const TrfeNetOptions& options) { return options.flip_views ? 4 : 1; }
 
-std::vector<TrfePrediction> PredictBatch(TrfeNetImpl& net, const std::vector<CloudMatrix6f>& clouds,
-                                         int views) {
-  if (views == 0) views = DefaultViews(net.options());
-  if (views < 1 || views > 4 || (views > 1 && !net.options().pca_input_frame)) {
+namespace {
+
+// One member network's outputs for a batch, each cloud seen in `views` inputs (row b * views + v:
+// the cloud in its principal axes turned by flip v).
+struct MemberOutput {
+  int views = 1;
+  std::vector<Eigen::Matrix3d> R_cloud_input;
+  TrfeNetOutput output;
+  torch::Tensor probabilities;  // (B, categories), averaged over the views
+};
+
+MemberOutput RunMember(TrfeNetImpl& net, const std::vector<CloudMatrix6f>& clouds, int views) {
+  MemberOutput m;
+  m.views = views == 0 ? DefaultViews(net.options()) : views;
+  if (m.views < 1 || m.views > 4 || (m.views > 1 && !net.options().pca_input_frame)) {
     throw std::invalid_argument(
         "TRFE: views must be 1..4 (the principal-axes flips), and 1 for a network without the "
         "principal-axes input frame");
   }
-  const auto start = std::chrono::steady_clock::now();
-  torch::NoGradGuard no_grad;
   net.eval();
-  // View v of cloud b is row b * views + v: the cloud in its principal axes turned by flip v.
   std::vector<CloudMatrix6f> inputs;
   std::vector<int> flips;
   for (const CloudMatrix6f& cloud : clouds) {
-    for (int v = 0; v < views; ++v) inputs.push_back(cloud), flips.push_back(v);
+    for (int v = 0; v < m.views; ++v) inputs.push_back(cloud), flips.push_back(v);
   }
-  std::vector<Eigen::Matrix3d> R_cloud_input;
-  auto input = StackInput(inputs, net.options().pca_input_frame, &R_cloud_input,
-                          views > 1 ? flips : std::vector<int>{});
-  auto output = net.forward(input);
+  auto input = StackInput(inputs, net.options().pca_input_frame, &m.R_cloud_input,
+                          m.views > 1 ? flips : std::vector<int>{});
+  m.output = net.forward(input);
   const int64_t batch = static_cast<int64_t>(clouds.size());
-  // The classifier's probabilities averaged over the views; every view then uses the expert of
-  // the category chosen from them.
-  auto probabilities = torch::softmax(output.logits, 1).view({batch, views, -1}).mean(1);
+  m.probabilities = torch::softmax(m.output.logits, 1).view({batch, m.views, -1}).mean(1);
+  return m;
+}
+
+}  // namespace
+
+std::vector<TrfePrediction> PredictBatch(TrfeNetImpl& net, const std::vector<CloudMatrix6f>& clouds,
+                                         int views) {
+  return PredictEnsemble({&net}, clouds, views);
+}
+
+std::vector<TrfePrediction> PredictEnsemble(const std::vector<TrfeNetImpl*>& nets,
+                                            const std::vector<CloudMatrix6f>& clouds, int views) {
+  if (nets.empty()) throw std::invalid_argument("TRFE: no network");
+  const auto start = std::chrono::steady_clock::now();
+  torch::NoGradGuard no_grad;
+  std::vector<MemberOutput> members;
+  for (TrfeNetImpl* net : nets) {
+    members.push_back(RunMember(*net, clouds, views));
+    if (members.back().probabilities.size(1) != members.front().probabilities.size(1)) {
+      throw std::invalid_argument("TRFE: ensemble members with different categories");
+    }
+  }
+  const int64_t batch = static_cast<int64_t>(clouds.size());
+  // The classifier's probabilities averaged over the views and the members; every view of every
+  // member then uses the expert of the category chosen from them.
+  auto probabilities = members.front().probabilities.clone();
+  for (size_t i = 1; i < members.size(); ++i) probabilities += members[i].probabilities;
+  probabilities /= double(members.size());
   auto category = probabilities.argmax(1);
-  auto view_category = category.repeat_interleave(views);
-  auto R_input = ToMatrices(ExpertRotations(net, output.raw, view_category));
-  torch::Tensor strength;  // |direction logit| per view and axis
-  if (net.options().direction_head) {
-    strength = SelectExpert(net, output.raw, view_category)
-                   .slice(1, 6, 8)
-                   .abs()
-                   .to(torch::kDouble)
-                   .contiguous();
+  std::vector<std::vector<TrfeView>> cloud_views(clouds.size());
+  bool direction_head = true;
+  for (size_t i = 0; i < members.size(); ++i) {
+    const TrfeNetImpl& net = *nets[i];
+    const MemberOutput& m = members[i];
+    auto view_category = category.repeat_interleave(m.views);
+    const auto R_input = ToMatrices(ExpertRotations(net, m.output.raw, view_category));
+    torch::Tensor strength;  // |direction logit| per view and axis
+    if (net.options().direction_head) {
+      strength = SelectExpert(net, m.output.raw, view_category)
+                     .slice(1, 6, 8)
+                     .abs()
+                     .to(torch::kDouble)
+                     .contiguous();
+    }
+    direction_head = direction_head && strength.defined();
+    for (int64_t b = 0; b < batch; ++b) {
+      for (int v = 0; v < m.views; ++v) {
+        const int64_t row = b * m.views + v;
+        TrfeView view;
+        view.R_cloud_trf = m.R_cloud_input[row] * R_input[row];
+        for (int axis = 0; axis < 2 && strength.defined(); ++axis) {
+          view.direction_strength[axis] = strength[row][axis].item<double>();
+        }
+        cloud_views[b].push_back(view);
+      }
+    }
   }
   probabilities = probabilities.to(torch::kDouble).contiguous();
   std::vector<TrfePrediction> out(clouds.size());
@@ -92,17 +143,9 @@ std::vector<TrfePrediction> PredictBatch(TrfeNetImpl& net, const std::vector<Clo
       p.probabilities.push_back(probabilities[b][c].item<double>());
     }
     p.confidence = p.probabilities[p.category];
-    std::vector<TrfeView> cloud_views(views);
-    for (int v = 0; v < views; ++v) {
-      const int64_t row = b * views + v;
-      cloud_views[v].R_cloud_trf = R_cloud_input[row] * R_input[row];
-      for (int axis = 0; axis < 2 && strength.defined(); ++axis) {
-        cloud_views[v].direction_strength[axis] = strength[row][axis].item<double>();
-      }
-    }
-    const TrfeCombinedView combined = CombineViews(cloud_views, p.category);
+    const TrfeCombinedView combined = CombineViews(cloud_views[b], p.category);
     p.R_cloud_trf = combined.R_cloud_trf;
-    for (int axis = 0; axis < 2 && strength.defined(); ++axis) {
+    for (int axis = 0; axis < 2 && direction_head; ++axis) {
       if (DefinesDirection(p.category, axis)) {
         p.direction_confidence *= combined.direction_probability[axis];
       }

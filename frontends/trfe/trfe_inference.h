@@ -29,6 +29,15 @@ int DefaultViews(const TrfeNetOptions& options);
 std::vector<TrfePrediction> PredictBatch(TrfeNetImpl& net, const std::vector<CloudMatrix6f>& clouds,
                                          int views = 0);
 
+// PredictBatch over an ensemble of independently trained networks of the same categories: the
+// classifier's probabilities averaged over members and views, then every member's views of the
+// chosen category's expert combined by CombineViews. `views` applies to every member (0: each
+// member's default). Direction confidences are reported when every member has the direction
+// head. Throws std::invalid_argument for no network or members of different category counts.
+std::vector<TrfePrediction> PredictEnsemble(const std::vector<TrfeNetImpl*>& nets,
+                                            const std::vector<CloudMatrix6f>& clouds,
+                                            int views = 0);
+
 // (B, 3, 3) float tensor to Eigen matrices.
 std::vector<Eigen::Matrix3d> ToMatrices(const torch::Tensor& R);
 

@@ -50,20 +50,24 @@ CloudMatrix6f NormaliseCloud(const CloudMatrix6f& cloud, int num_points, std::ui
 }
 
 struct TrfePredictor::Impl {
-  TrfeNet net{nullptr};
+  std::vector<TrfeNet> nets;  // one, or the members of an ensemble file
+  std::vector<TrfeNetImpl*> members;
   std::filesystem::path path;
-  int views = 1;
+  int views = 0;  // 0: each member's default
 };
 
 TrfePredictor::TrfePredictor(const std::filesystem::path& weights, int views) : impl_(new Impl) {
-  impl_->net = LoadTrfeWeights(weights);
+  impl_->nets = LoadTrfeEnsemble(weights);
   impl_->path = weights;
-  impl_->views = views == 0 ? DefaultViews(impl_->net->options()) : views;
-  if (impl_->views < 1 || impl_->views > 4 ||
-      (impl_->views > 1 && !impl_->net->options().pca_input_frame)) {
-    throw std::invalid_argument(fmt::format(
-        "TRFE: {} views asked for {}: 1..4, and 1 without the principal-axes input frame",
-        impl_->views, weights.string()));
+  impl_->views = views;
+  for (TrfeNet& net : impl_->nets) {
+    impl_->members.push_back(net.get());
+    const int used = views == 0 ? DefaultViews(net->options()) : views;
+    if (used < 1 || used > 4 || (used > 1 && !net->options().pca_input_frame)) {
+      throw std::invalid_argument(fmt::format(
+          "TRFE: {} views asked for {}: 1..4, and 1 without the principal-axes input frame",
+          used, weights.string()));
+    }
   }
 }
 TrfePredictor::~TrfePredictor() = default;
@@ -76,7 +80,7 @@ TrfePrediction TrfePredictor::Predict(const CloudMatrix6f& cloud) const {
   double scale = 0.0;
   const CloudMatrix6f input =
       NormaliseCloud(cloud, kTrfeCloudPoints, /*seed=*/0, &centroid, &scale);
-  TrfePrediction prediction = PredictBatch(*impl_->net, {input}, impl_->views).front();
+  TrfePrediction prediction = PredictEnsemble(impl_->members, {input}, impl_->views).front();
   prediction.centroid = centroid;
   prediction.scale = scale;
   prediction.milliseconds =
@@ -85,12 +89,20 @@ TrfePrediction TrfePredictor::Predict(const CloudMatrix6f& cloud) const {
 }
 
 std::string TrfePredictor::Describe() const {
-  return fmt::format("{} ({}; {} view{})", impl_->path.string(),
-                     DescribeOptions(impl_->net->options()), impl_->views,
-                     impl_->views > 1 ? "s" : "");
+  std::string members;
+  for (const TrfeNet& net : impl_->nets) {
+    const int used = impl_->views == 0 ? DefaultViews(net->options()) : impl_->views;
+    members += fmt::format("{}{}; {} view{}", members.empty() ? "" : " | ",
+                           DescribeOptions(net->options()), used, used > 1 ? "s" : "");
+  }
+  if (impl_->nets.size() > 1) {
+    return fmt::format("{} (ensemble of {} networks: {})", impl_->path.string(), impl_->nets.size(),
+                       members);
+  }
+  return fmt::format("{} ({})", impl_->path.string(), members);
 }
 
-int TrfePredictor::views() const { return impl_->views; }
+int TrfePredictor::num_networks() const { return static_cast<int>(impl_->nets.size()); }
 
 std::filesystem::path DefaultTrfeWeights() {
 #ifdef NCSLAM_DEFAULT_TRFE_WEIGHTS

@@ -42,10 +42,10 @@ CloudMatrix6f NormaliseCloud(const CloudMatrix6f& cloud, int num_points, std::ui
 
 class TrfePredictor {
  public:
-  // Throws std::runtime_error naming the file (see trfe_weights.h). views: the principal-axes
-  // flips each cloud is predicted from and combined (1..4; 0: 4 for weights trained with flip
-  // views, else 1; see TrfeNetOptions::flip_views); std::invalid_argument for views the
-  // network cannot have.
+  // Throws std::runtime_error naming the file (see trfe_weights.h); an ensemble file's members
+  // are all used (PredictEnsemble). views: the principal-axes flips each cloud is predicted
+  // from and combined (1..4; 0: 4 for weights trained with flip views, else 1; see
+  // TrfeNetOptions::flip_views); std::invalid_argument for views a network cannot have.
   explicit TrfePredictor(const std::filesystem::path& weights, int views = 0);
   ~TrfePredictor();
   TrfePredictor(TrfePredictor&&) noexcept;
@@ -53,7 +53,7 @@ class TrfePredictor {
 
   TrfePrediction Predict(const CloudMatrix6f& cloud) const;
   std::string Describe() const;
-  int views() const;
+  int num_networks() const;  // 1, or the ensemble's members
 
  private:
   struct Impl;

@@ -146,6 +146,32 @@ TEST_F(TrfeCommandTest, PredictsOnACloudWithNormalsAndOnAMesh) {
   EXPECT_TRUE(Contains(two.stdout_only, "2 views")) << two.stdout_only;
 }
 
+// `trfe ensemble` writes one file of several networks; eval scores it as one row and predict
+// uses every member, as --ensemble does for separate files.
+TEST_F(TrfeCommandTest, EnsembleFilesAreScoredAndUsedAsOne) {
+  ASSERT_EQ(train_->exit_code, 0) << train_->output;
+  TempDir tmp;
+  const std::string ensemble = (tmp / "ens.pt").string();
+  CommandResult r = RunNcslam("trfe ensemble --out " + ensemble + " --weights " + Weights() +
+                              " --weights " + Weights());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(Contains(r.stdout_only, "Ensemble of 2 networks")) << r.stdout_only;
+  r = RunNcslam("trfe eval --shapes 1 --clouds 1 --weights " + ensemble);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(Contains(r.stdout_only, "ensemble of 2 networks")) << r.stdout_only;
+  r = RunNcslam("trfe eval --shapes 1 --clouds 1 --ensemble --weights " + ensemble + " --weights " +
+                Weights());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(Contains(r.stdout_only, "ensemble of 3 networks")) << r.stdout_only;
+  eval::WritePly(tmp / "cloud.ply", BoxCloud());
+  r = RunNcslam("trfe predict --weights " + ensemble + " --cloud " + (tmp / "cloud.ply").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(Contains(r.stdout_only, "ensemble of 2 networks")) << r.stdout_only;
+  r = RunNcslam("trfe ensemble --out " + ensemble + " --weights /nonexistent.pt");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(Contains(r.output, "/nonexistent.pt")) << r.output;
+}
+
 TEST_F(TrfeCommandTest, BadInputsAreClearErrors) {
   ASSERT_EQ(train_->exit_code, 0) << train_->output;
   TempDir tmp;

@@ -166,6 +166,34 @@ TEST(PredictBatch, FourViewsExposeANetworkThatCannotTellDirections) {
   EXPECT_TRUE(single.R_cloud_trf.isApprox(four[1].R_cloud_trf, 1e-5));
 }
 
+// An ensemble of one is PredictBatch; of two copies of a network, the same answer; of two
+// different networks, the classifier's probabilities are the members' mean.
+TEST(PredictEnsemble, AveragesTheMembersProbabilitiesAndCombinesTheirRotations) {
+  torch::manual_seed(12);
+  TrfeNet a(test::SmallNetOptions()), b(test::SmallNetOptions());
+  const auto clouds = Clouds(2, 120, 13);
+  const auto single = PredictBatch(*a, clouds);
+  const auto one = PredictEnsemble({a.get()}, clouds);
+  const auto twice = PredictEnsemble({a.get(), a.get()}, clouds);
+  const auto other = PredictBatch(*b, clouds);
+  const auto both = PredictEnsemble({a.get(), b.get()}, clouds);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_TRUE(one[i].R_cloud_trf.isApprox(single[i].R_cloud_trf, 1e-9));
+    EXPECT_TRUE(twice[i].R_cloud_trf.isApprox(single[i].R_cloud_trf, 1e-6));
+    EXPECT_NEAR(twice[i].confidence, single[i].confidence, 1e-9);
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(both[i].probabilities[c],
+                  0.5 * (single[i].probabilities[c] + other[i].probabilities[c]), 1e-6);
+    }
+    test::ExpectProperRotation(both[i].R_cloud_trf);
+  }
+  EXPECT_THROW(PredictEnsemble({}, clouds), std::invalid_argument);
+  TrfeNetOptions two_categories = test::SmallNetOptions();
+  two_categories.num_categories = 2;
+  TrfeNet c(two_categories);
+  EXPECT_THROW(PredictEnsemble({a.get(), c.get()}, clouds), std::invalid_argument);
+}
+
 TEST(PredictBatch, RejectsViewsTheNetworkCannotHave) {
   TrfeNet net(test::SmallNetOptions());
   const auto clouds = Clouds(1, 120, 10);

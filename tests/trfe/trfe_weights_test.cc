@@ -6,6 +6,7 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "tests/trfe/trfe_test_util.h"
 
@@ -69,6 +70,55 @@ TEST_F(TrfeWeights, SaveThenLoadGivesIdenticalOutputsInEvalMode) {
   TrfeNet fresh(options);
   fresh->eval();
   EXPECT_FALSE(torch::allclose(fresh->forward(cloud).raw, a.raw));
+}
+
+// An ensemble file keeps its members apart: each comes back with its own options and tensors;
+// a plain file loads as an ensemble of one, and LoadTrfeWeights refuses an ensemble of two.
+TEST_F(TrfeWeights, AnEnsembleFileRoundTripsEachMember) {
+  TrfeNetOptions other = test::SmallNetOptions();
+  other.direction_head = false;
+  std::vector<TrfeNet> nets = {TrainedLookingNet(test::SmallNetOptions()),
+                               TrainedLookingNet(other)};
+  {
+    torch::NoGradGuard no_grad;
+    for (auto& p : nets[1]->parameters()) p.mul_(0.5);  // not the first member's tensors
+  }
+  const fs::path path = dir_ / "ensemble.pt";
+  SaveTrfeEnsemble(nets, path);
+  std::vector<TrfeNet> loaded = LoadTrfeEnsemble(path);
+  ASSERT_EQ(loaded.size(), 2u);
+  torch::NoGradGuard no_grad;
+  auto cloud = torch::randn({2, 90, 6});
+  for (int i = 0; i < 2; ++i) {
+    nets[i]->eval();
+    EXPECT_FALSE(loaded[i]->is_training());
+    EXPECT_EQ(DescribeOptions(loaded[i]->options()), DescribeOptions(nets[i]->options()));
+    EXPECT_TRUE(torch::equal(loaded[i]->forward(cloud).raw, nets[i]->forward(cloud).raw)) << i;
+  }
+  ExpectLoadErrorNaming(path, "an ensemble of 2 networks");
+
+  const fs::path single = dir_ / "single.pt";
+  SaveTrfeWeights(nets[0], single);
+  ASSERT_EQ(LoadTrfeEnsemble(single).size(), 1u);
+  std::vector<TrfeNet> none;
+  EXPECT_THROW(SaveTrfeEnsemble(none, dir_ / "none.pt"), std::invalid_argument);
+}
+
+// A member without its options record is named.
+TEST_F(TrfeWeights, ABrokenEnsembleMemberIsNamed) {
+  torch::serialize::OutputArchive archive, member;
+  member.write("something", torch::zeros({2}));
+  archive.write("ncslam_trfe_members", torch::tensor(int64_t{1}));
+  archive.write("member0", member);
+  const fs::path path = dir_ / "broken.pt";
+  archive.save_to(path.string());
+  try {
+    LoadTrfeEnsemble(path);
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("member 0"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(TrfeWeights, AMissingFileNamesTheFile) {
