@@ -65,8 +65,8 @@ TrfePredictor::TrfePredictor(const std::filesystem::path& weights, int views) : 
     const int used = views == 0 ? DefaultViews(net->options()) : views;
     if (used < 1 || used > 4 || (used > 1 && !net->options().pca_input_frame)) {
       throw std::invalid_argument(fmt::format(
-          "TRFE: {} views asked for {}: 1..4, and 1 without the principal-axes input frame",
-          used, weights.string()));
+          "TRFE: {} views asked for {}: 1..4, and 1 without the principal-axes input frame", used,
+          weights.string()));
     }
   }
 }
