@@ -118,10 +118,8 @@ void RunEval(const EvalArgs& args) {
       if (k == 0 || file_of[i] != file_of[members[k - 1]]) {
         name += (name.empty() ? "" : " + ") + weights[file_of[i]];
       }
-      const int views = args.views > 0 ? args.views : trfe::DefaultViews(nets[i]->options());
-      description +=
-          fmt::format("{}{}; {} view{}", description.empty() ? "" : " | ",
-                      trfe::DescribeOptions(nets[i]->options()), views, views > 1 ? "s" : "");
+      description += (description.empty() ? "" : " | ") +
+                     trfe::DescribeWithViews(nets[i]->options(), args.views);
     }
     if (members.size() > 1) {
       description = fmt::format("ensemble of {} networks: {}", members.size(), description);

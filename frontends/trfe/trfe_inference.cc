@@ -46,6 +46,22 @@ std::vector<Eigen::Matrix3d> ToMatrices(const torch::Tensor& R) {
 
 int DefaultViews(const TrfeNetOptions& options) { return options.flip_views ? 4 : 1; }
 
+int ResolveViews(const TrfeNetOptions& options, int views) {
+  const int used = views == 0 ? DefaultViews(options) : views;
+  if (used < 1 || used > 4 || (used > 1 && !options.pca_input_frame)) {
+    throw std::invalid_argument(
+        "TRFE: " + std::to_string(views) +
+        " views asked for; views must be 1..4 (the principal-axes flips), and 1 for a network "
+        "without the principal-axes input frame");
+  }
+  return used;
+}
+
+std::string DescribeWithViews(const TrfeNetOptions& options, int views) {
+  const int used = ResolveViews(options, views);
+  return DescribeOptions(options) + "; " + std::to_string(used) + (used > 1 ? " views" : " view");
+}
+
 namespace {
 
 // One member network's outputs for a batch, each cloud seen in `views` inputs (row b * views + v:
@@ -59,12 +75,7 @@ struct MemberOutput {
 
 MemberOutput RunMember(TrfeNetImpl& net, const std::vector<CloudMatrix6f>& clouds, int views) {
   MemberOutput m;
-  m.views = views == 0 ? DefaultViews(net.options()) : views;
-  if (m.views < 1 || m.views > 4 || (m.views > 1 && !net.options().pca_input_frame)) {
-    throw std::invalid_argument(
-        "TRFE: views must be 1..4 (the principal-axes flips), and 1 for a network without the "
-        "principal-axes input frame");
-  }
+  m.views = ResolveViews(net.options(), views);
   net.eval();
   std::vector<CloudMatrix6f> inputs;
   std::vector<int> flips;

@@ -3,6 +3,7 @@
 // rotation back in the cloud's frame. Heavy header (Torch): frontends/trfe sources only.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "frontends/trfe/trfe_net.h"
@@ -20,6 +21,14 @@ torch::Tensor StackInput(const std::vector<CloudMatrix6f>& clouds, bool pca_inpu
 // The views inference uses by default: 4 (every principal-axes flip) for a network trained with
 // flip views, else 1.
 int DefaultViews(const TrfeNetOptions& options);
+
+// The views a network is run with when `views` are asked for (0: DefaultViews). Throws
+// std::invalid_argument for views outside 0..4, or above 1 for a network without the
+// principal-axes input frame.
+int ResolveViews(const TrfeNetOptions& options, int views);
+
+// DescribeOptions and the views it is run with: "...; 4 views".
+std::string DescribeWithViews(const TrfeNetOptions& options, int views);
 
 // Predictions in eval mode without gradients; `milliseconds` is the batch time / batch size.
 // Each cloud is predicted from `views` inputs, its principal axes turned by flips 0 .. views-1

@@ -62,11 +62,10 @@ TrfePredictor::TrfePredictor(const std::filesystem::path& weights, int views) : 
   impl_->views = views;
   for (TrfeNet& net : impl_->nets) {
     impl_->members.push_back(net.get());
-    const int used = views == 0 ? DefaultViews(net->options()) : views;
-    if (used < 1 || used > 4 || (used > 1 && !net->options().pca_input_frame)) {
-      throw std::invalid_argument(fmt::format(
-          "TRFE: {} views asked for {}: 1..4, and 1 without the principal-axes input frame", used,
-          weights.string()));
+    try {
+      ResolveViews(net->options(), views);  // fail here, not at the first prediction
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(weights.string() + ": " + e.what());
     }
   }
 }
@@ -91,9 +90,7 @@ TrfePrediction TrfePredictor::Predict(const CloudMatrix6f& cloud) const {
 std::string TrfePredictor::Describe() const {
   std::string members;
   for (const TrfeNet& net : impl_->nets) {
-    const int used = impl_->views == 0 ? DefaultViews(net->options()) : impl_->views;
-    members += fmt::format("{}{}; {} view{}", members.empty() ? "" : " | ",
-                           DescribeOptions(net->options()), used, used > 1 ? "s" : "");
+    members += (members.empty() ? "" : " | ") + DescribeWithViews(net->options(), impl_->views);
   }
   if (impl_->nets.size() > 1) {
     return fmt::format("{} (ensemble of {} networks: {})", impl_->path.string(), impl_->nets.size(),
