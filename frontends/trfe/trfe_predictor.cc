@@ -99,8 +99,6 @@ std::string TrfePredictor::Describe() const {
   return fmt::format("{} ({})", impl_->path.string(), members);
 }
 
-int TrfePredictor::num_networks() const { return static_cast<int>(impl_->nets.size()); }
-
 std::filesystem::path DefaultTrfeWeights() {
 #ifdef NCSLAM_DEFAULT_TRFE_WEIGHTS
   const std::filesystem::path path = NCSLAM_DEFAULT_TRFE_WEIGHTS;

@@ -53,7 +53,6 @@ class TrfePredictor {
 
   TrfePrediction Predict(const CloudMatrix6f& cloud) const;
   std::string Describe() const;
-  int num_networks() const;  // 1, or the ensemble's members
 
  private:
   struct Impl;
