@@ -111,19 +111,15 @@ void RunEval(const EvalArgs& args) {
   for (size_t i = 0; i < nets.size(); ++i) row_members[args.ensemble ? 0 : file_of[i]].push_back(i);
   for (const std::vector<size_t>& members : row_members) {
     std::vector<trfe::TrfeNetImpl*> row_nets;
-    std::string name, description;
+    std::string name;
     for (size_t k = 0; k < members.size(); ++k) {
       const size_t i = members[k];
       row_nets.push_back(nets[i].get());
       if (k == 0 || file_of[i] != file_of[members[k - 1]]) {
         name += (name.empty() ? "" : " + ") + weights[file_of[i]];
       }
-      description += (description.empty() ? "" : " | ") +
-                     trfe::DescribeWithViews(nets[i]->options(), args.views);
     }
-    if (members.size() > 1) {
-      description = fmt::format("ensemble of {} networks: {}", members.size(), description);
-    }
+    const std::string description = trfe::DescribeMembers(row_nets, args.views);
     ProgressBar bar("eval " + name);
     auto scores = trfe::EvaluateTrfeEnsemble(
         row_nets, clouds, 32, [&](int done, int total) { bar.Update(done, total); }, args.views);

@@ -62,6 +62,15 @@ std::string DescribeWithViews(const TrfeNetOptions& options, int views) {
   return DescribeOptions(options) + "; " + std::to_string(used) + (used > 1 ? " views" : " view");
 }
 
+std::string DescribeMembers(const std::vector<TrfeNetImpl*>& nets, int views) {
+  std::string members;
+  for (const TrfeNetImpl* net : nets) {
+    members += (members.empty() ? "" : " | ") + DescribeWithViews(net->options(), views);
+  }
+  if (nets.size() <= 1) return members;
+  return "ensemble of " + std::to_string(nets.size()) + " networks: " + members;
+}
+
 namespace {
 
 // One member network's outputs for a batch, each cloud seen in `views` inputs (row b * views + v:

@@ -29,6 +29,8 @@ int ResolveViews(const TrfeNetOptions& options, int views);
 
 // DescribeOptions and the views it is run with: "...; 4 views".
 std::string DescribeWithViews(const TrfeNetOptions& options, int views);
+// DescribeWithViews of one network, or "ensemble of N networks: A | B ..." for several.
+std::string DescribeMembers(const std::vector<TrfeNetImpl*>& nets, int views);
 
 // Predictions in eval mode without gradients; `milliseconds` is the batch time / batch size.
 // Each cloud is predicted from `views` inputs, its principal axes turned by flips 0 .. views-1

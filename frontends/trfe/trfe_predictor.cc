@@ -88,15 +88,8 @@ TrfePrediction TrfePredictor::Predict(const CloudMatrix6f& cloud) const {
 }
 
 std::string TrfePredictor::Describe() const {
-  std::string members;
-  for (const TrfeNet& net : impl_->nets) {
-    members += (members.empty() ? "" : " | ") + DescribeWithViews(net->options(), impl_->views);
-  }
-  if (impl_->nets.size() > 1) {
-    return fmt::format("{} (ensemble of {} networks: {})", impl_->path.string(), impl_->nets.size(),
-                       members);
-  }
-  return fmt::format("{} ({})", impl_->path.string(), members);
+  return fmt::format("{} ({})", impl_->path.string(),
+                     DescribeMembers(impl_->members, impl_->views));
 }
 
 std::filesystem::path DefaultTrfeWeights() {
