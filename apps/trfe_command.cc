@@ -212,6 +212,13 @@ void AddTrfeCommand(CLI::App& app) {
                   "Ablation: score only the generated frame, not every accepted answer");
   train->add_flag("--raw-frame", train_args->raw_frame,
                   "Ablation: feed the cloud as it is, not in its principal-axes frame");
+  train
+      ->add_option("--keypoints", o.net.keypoints,
+                   "Keypoint pooling: learned attention maps that each pool the centres' "
+                   "positions into one point, for the decisions of which way X and Y point "
+                   "(0: none; docs/TRFE.md)")
+      ->check(CLI::Range(0, 64))
+      ->capture_default_str();
   train->add_flag("--flip-views", train_args->flip_views,
                   "Variant: turn each training cloud's principal-axes frame by a random one of "
                   "its four sign flips, and combine all four at inference (measured worse than "

@@ -82,7 +82,7 @@ TrfeNetImpl::TrfeNetImpl(const TrfeNetOptions& o) : options_(o) {
   if (o.num_categories < 1 || o.embed_dim < 1 || o.group2_dim % 4 != 0 ||
       o.group2_centres > o.group1_centres || o.attention_layers < 1 ||
       (o.direction_head && o.rotation_output != RotationOutput::kAxes) ||
-      (o.flip_views && !o.pca_input_frame)) {
+      (o.flip_views && !o.pca_input_frame) || o.keypoints < 0) {
     throw std::invalid_argument("TrfeNet: invalid options: " + DescribeOptions(o));
   }
   embedding_ = register_module("embedding", PointMlp(6, o.embed_dim));
@@ -98,8 +98,12 @@ TrfeNetImpl::TrfeNetImpl(const TrfeNetOptions& o) : options_(o) {
           nn::Conv1d(
               nn::Conv1dOptions(o.attention_layers * o.group2_dim, o.fused_dim, 1).bias(false)),
           nn::BatchNorm1d(o.fused_dim), nn::LeakyReLU(nn::LeakyReLUOptions().negative_slope(0.2))));
+  if (o.keypoints > 0) {
+    keypoint_scores_ =
+        register_module("keypoints", nn::Conv1d(nn::Conv1dOptions(o.fused_dim, o.keypoints, 1)));
+  }
   auto head = [&](int64_t out) {
-    return nn::Sequential(nn::Linear(nn::LinearOptions(2 * o.fused_dim, o.head_hidden).bias(false)),
+    return nn::Sequential(nn::Linear(nn::LinearOptions(FeatureWidth(), o.head_hidden).bias(false)),
                           nn::BatchNorm1d(o.head_hidden), nn::ReLU(), nn::Dropout(o.dropout),
                           nn::Linear(o.head_hidden, out));
   };
@@ -132,7 +136,11 @@ torch::Tensor TrfeNetImpl::Encode(const torch::Tensor& cloud) {
     layers.push_back(x);
   }
   auto fused = fuse_->forward(torch::cat(layers, 1));  // (B, F, S)
-  return torch::cat({std::get<0>(fused.max(-1)), fused.mean(-1)}, 1);
+  auto pooled = torch::cat({std::get<0>(fused.max(-1)), fused.mean(-1)}, 1);
+  if (options_.keypoints == 0) return pooled;
+  auto weights = torch::softmax(keypoint_scores_->forward(fused), -1);  // (B, H, S)
+  auto keypoints = torch::bmm(weights, xyz2 - xyz2.mean(1, /*keepdim=*/true));  // (B, H, 3)
+  return torch::cat({pooled, keypoints.flatten(1)}, 1);
 }
 
 TrfeNetOutput TrfeNetImpl::forward(const torch::Tensor& cloud) {
@@ -215,19 +223,19 @@ torch::Tensor ExpertRotations(const TrfeNetImpl& net, const torch::Tensor& raw,
 
 torch::Tensor EncodeOptions(const TrfeNetOptions& o) {
   return torch::tensor(std::vector<int64_t>{
-      3, o.num_categories, o.embed_dim, o.group1_dim, o.group2_dim, o.group1_centres,
+      4, o.num_categories, o.embed_dim, o.group1_dim, o.group2_dim, o.group1_centres,
       o.group2_centres, o.neighbours, o.attention_layers, o.fused_dim, o.head_hidden,
       static_cast<int64_t>(std::lround(o.dropout * 1000)), o.two_stage ? 1 : 0,
       o.rotation_output == RotationOutput::kAxes ? 0 : 1, o.pca_input_frame ? 1 : 0,
-      o.direction_head ? 1 : 0, o.flip_views ? 1 : 0});
+      o.direction_head ? 1 : 0, o.flip_views ? 1 : 0, o.keypoints});
 }
 
 TrfeNetOptions DecodeOptions(const torch::Tensor& encoded) {
   // Version 1 (15 fields) predates the direction head; version 2 adds it as field 15, version 3
-  // the flip views as field 16.
+  // the flip views as field 16, version 4 the keypoints as field 17.
   auto v = encoded.to(torch::kLong).contiguous();
   const int64_t version = v.dim() == 1 && v.size(0) > 0 ? v[0].item<int64_t>() : 0;
-  if (!(version >= 1 && version <= 3 && v.size(0) == 14 + version)) {
+  if (!(version >= 1 && version <= 4 && v.size(0) == 14 + version)) {
     throw std::runtime_error("TRFE weights: unknown options record (version or size)");
   }
   auto at = [&](int i) { return v[i].item<int64_t>(); };
@@ -248,19 +256,21 @@ TrfeNetOptions DecodeOptions(const torch::Tensor& encoded) {
   o.pca_input_frame = at(14) != 0;
   o.direction_head = version >= 2 && at(15) != 0;
   o.flip_views = version >= 3 && at(16) != 0;
+  o.keypoints = version >= 4 ? at(17) : 0;
   return o;
 }
 
 std::string DescribeOptions(const TrfeNetOptions& o) {
   return fmt::format(
       "categories {}, embed {}, group {}x{} -> {}x{}, k {}, attention {}x{}, fused {}, head {}, "
-      "{}, {} output{}, {} input frame{}",
+      "{}, {} output{}, {} input frame{}{}",
       o.num_categories, o.embed_dim, o.group1_centres, o.group1_dim, o.group2_centres, o.group2_dim,
       o.neighbours, o.attention_layers, o.group2_dim, o.fused_dim, o.head_hidden,
       o.two_stage ? "one expert per category" : "one shared regressor",
       o.rotation_output == RotationOutput::kAxes ? "X/Y" : "quaternion",
       o.direction_head ? " with direction head" : "", o.pca_input_frame ? "principal-axes" : "raw",
-      o.flip_views ? " with flip views" : "");
+      o.flip_views ? " with flip views" : "",
+      o.keypoints > 0 ? fmt::format(", {} keypoints", o.keypoints) : "");
 }
 
 }  // namespace ncslam::trfe

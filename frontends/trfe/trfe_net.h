@@ -7,6 +7,13 @@
 //   attention   4 stacked self-attention layers on the 256 centres, no positional embedding
 //               (offset attention: x + act(BN(W (x - attention(x))))), outputs concatenated
 //               and fused by a 1x1 conv (eq. 10-13); global feature = [max ; mean] pooling
+//   keypoints   (our addition, off in weights made before it) H learned attention maps over
+//               the 256 centres, each pooling the centres' positions into one point: where
+//               the feature it looks for lies, relative to the centres' mean. Max and mean
+//               pooling keep what the cloud has, not where; which way X and Y point is a
+//               question of where (the payload is at +X, the larger wing at +Y), and a
+//               keypoint's coordinate along an axis answers it directly. The 3H numbers are
+//               appended to the global feature.
 //   heads       a classifier over the categories, and one expert regressor per category
 //               (or one shared regressor, the "no two-stage" ablation) that outputs X and Y
 //               (6 numbers, made orthonormal by Gram-Schmidt) or a quaternion (ablation)
@@ -58,6 +65,9 @@ struct TrfeNetOptions {
   // (CombineViews in trfe_inference.h), so the answer no longer hangs on the heuristic.
   // Needs pca_input_frame. Off for weights made before it (options record v1, v2).
   bool flip_views = false;
+  // Keypoint pooling: the number of attention maps (0: none, as in weights made before it,
+  // options record v1-v3).
+  int64_t keypoints = 0;
 };
 
 // Writes/reads the options as one int64 tensor (stored in the weights file).
@@ -78,8 +88,10 @@ class TrfeNetImpl : public torch::nn::Module {
 
   // cloud: (B, N, 6) float, x y z nx ny nz. N >= group1_centres.
   TrfeNetOutput forward(const torch::Tensor& cloud);
-  // The encoder's global feature (B, 2 * fused_dim).
+  // The encoder's global feature (B, FeatureWidth()): max and mean pooling, then the keypoints'
+  // x y z when the net has keypoint pooling.
   torch::Tensor Encode(const torch::Tensor& cloud);
+  int64_t FeatureWidth() const { return 2 * options_.fused_dim + 3 * options_.keypoints; }
 
   const TrfeNetOptions& options() const { return options_; }
   int64_t NumExperts() const { return options_.two_stage ? options_.num_categories : 1; }
@@ -91,6 +103,7 @@ class TrfeNetImpl : public torch::nn::Module {
   torch::nn::Sequential group1_mlp_{nullptr}, group2_mlp_{nullptr};
   torch::nn::ModuleList attention_{nullptr};
   torch::nn::Sequential fuse_{nullptr};
+  torch::nn::Conv1d keypoint_scores_{nullptr};
   torch::nn::Sequential classifier_{nullptr};
   torch::nn::ModuleList experts_{nullptr};
 };

@@ -53,6 +53,7 @@ TEST_P(TrfeNetShapes, OutputsLogitsPerCategoryAndOneRawRowPerExpert) {
   EXPECT_EQ(out.raw.sizes(), (Shape{2, GetParam().experts, GetParam().width}));
   EXPECT_TRUE(torch::isfinite(out.raw).all().item<bool>());
   EXPECT_EQ(net->Encode(cloud).sizes(), (Shape{2, 2 * options.fused_dim}));
+  EXPECT_EQ(net->FeatureWidth(), 2 * options.fused_dim);
 
   auto R = ExpertRotations(*net, out.raw, torch::tensor({2L, 0L}));
   ASSERT_EQ(R.sizes(), (Shape{2, 3, 3}));
@@ -82,6 +83,31 @@ INSTANTIATE_TEST_SUITE_P(
              (c.output == RotationOutput::kAxes ? "Axes" : "Quaternion") +
              (c.direction_head ? "WithDirectionHead" : "");
     });
+
+TEST(TrfeNet, KeypointsAreWeightedMeansOfTheCentresAndLearnable) {
+  torch::manual_seed(2);
+  TrfeNetOptions options = test::SmallNetOptions();
+  options.keypoints = 4;
+  TrfeNet net(options);
+  EXPECT_EQ(net->FeatureWidth(), 2 * options.fused_dim + 12);
+  // A cloud stretched along x: every keypoint is a convex combination of centres minus their
+  // mean, so |x| stays within the cloud's extent and y, z within theirs.
+  auto cloud = torch::rand({2, 100, 6}) - 0.5;
+  cloud.select(2, 0).mul_(8.0);
+  auto feature = net->Encode(cloud);
+  ASSERT_EQ(feature.sizes(), (Shape{2, 2 * options.fused_dim + 12}));
+  auto keypoints = feature.slice(1, 2 * options.fused_dim).view({2, 4, 3});
+  EXPECT_LE(keypoints.select(2, 0).abs().max().item<double>(), 8.0);
+  EXPECT_LE(keypoints.slice(2, 1).abs().max().item<double>(), 1.0);
+  // The maps depend on the points: another cloud gives other keypoints.
+  auto other = net->Encode(torch::rand({2, 100, 6}) - 0.5).slice(1, 2 * options.fused_dim);
+  EXPECT_GT((other - keypoints.flatten(1)).abs().max().item<double>(), 1e-3);
+  TrfeNetOutput out = net->forward(cloud);
+  (out.logits.sum() + out.raw.sum()).backward();
+  EXPECT_GT(net->named_parameters()["keypoints.weight"].grad().abs().sum().item<double>(), 0);
+  options.keypoints = -1;
+  EXPECT_THROW(TrfeNet{options}, std::invalid_argument);
+}
 
 TEST(TrfeNet, ADirectionHeadNeedsTheAxesOutput) {
   TrfeNetOptions o = test::SmallNetOptions();
@@ -215,6 +241,7 @@ TEST(TrfeNetOptions, EncodeDecodeRoundTripsEveryField) {
   o.pca_input_frame = false;
   o.direction_head = false;
   o.flip_views = true;
+  o.keypoints = 5;
   const TrfeNetOptions d = DecodeOptions(EncodeOptions(o));
   EXPECT_EQ(d.num_categories, 5);
   EXPECT_EQ(d.embed_dim, 7);
@@ -232,6 +259,7 @@ TEST(TrfeNetOptions, EncodeDecodeRoundTripsEveryField) {
   EXPECT_FALSE(d.pca_input_frame);
   EXPECT_FALSE(d.direction_head);
   EXPECT_TRUE(d.flip_views);
+  EXPECT_EQ(d.keypoints, 5);
   EXPECT_EQ(DescribeOptions(d), DescribeOptions(o));
 
   const TrfeNetOptions defaults = DecodeOptions(EncodeOptions(TrfeNetOptions()));
@@ -240,6 +268,7 @@ TEST(TrfeNetOptions, EncodeDecodeRoundTripsEveryField) {
   EXPECT_TRUE(defaults.pca_input_frame);
   EXPECT_TRUE(defaults.direction_head);
   EXPECT_FALSE(defaults.flip_views);
+  EXPECT_EQ(defaults.keypoints, TrfeNetOptions().keypoints);
 }
 
 TEST(TrfeNetOptions, AVersion1RecordDecodesWithoutTheDirectionHead) {
@@ -263,12 +292,24 @@ TEST(TrfeNetOptions, AVersion2RecordDecodesWithoutFlipViews) {
   EXPECT_FALSE(d.flip_views);
 }
 
+TEST(TrfeNetOptions, AVersion3RecordDecodesWithoutKeypoints) {
+  // Weights written before keypoint pooling: version 3, 17 fields.
+  TrfeNetOptions o;
+  o.flip_views = true;
+  o.keypoints = 8;
+  auto record = EncodeOptions(o).slice(0, 0, 17).clone();
+  record[0] = 3;
+  const TrfeNetOptions d = DecodeOptions(record);
+  EXPECT_TRUE(d.flip_views);
+  EXPECT_EQ(d.keypoints, 0);
+}
+
 TEST(TrfeNetOptions, DecodeRejectsAnUnknownRecord) {
   auto record = EncodeOptions(TrfeNetOptions());
   auto wrong_version = record.clone();
-  wrong_version[0] = 4;
+  wrong_version[0] = 5;
   EXPECT_THROW(DecodeOptions(wrong_version), std::runtime_error);
-  EXPECT_THROW(DecodeOptions(record.slice(0, 0, 16)), std::runtime_error);  // v3 needs 17
+  EXPECT_THROW(DecodeOptions(record.slice(0, 0, 17)), std::runtime_error);  // v4 needs 18
   EXPECT_THROW(DecodeOptions(record.reshape({4, 4})), std::runtime_error);
   EXPECT_THROW(DecodeOptions(torch::zeros({0}, torch::kLong)), std::runtime_error);
 }
