@@ -83,6 +83,7 @@ struct EvalArgs {
   int threads = 2;
   int views = 0;
   bool ensemble = false;
+  std::string per_cloud;
 };
 
 void RunEval(const EvalArgs& args) {
@@ -129,6 +130,10 @@ void RunEval(const EvalArgs& args) {
   rows.push_back({"PCA baseline", "principal axes, Y = largest spread, skewness signs",
                   trfe::EvaluatePcaBaseline(clouds)});
   PrintTrfeTable(std::cout, rows);
+  if (!args.per_cloud.empty()) {
+    WriteTrfeCloudCsv(args.per_cloud, rows);
+    std::cout << "Per-cloud results written to " << args.per_cloud << "\n";
+  }
 }
 
 struct EnsembleArgs {
@@ -243,6 +248,9 @@ void AddTrfeCommand(CLI::App& app) {
                    "trained with flip views, else 1)")
       ->check(CLI::Range(0, 4))
       ->capture_default_str();
+  eval->add_option("--per-cloud", eval_args->per_cloud,
+                   "Also write every cloud's result, row by row, to this CSV file (shape, "
+                   "category, E_R, line error, confidences)");
   eval->add_flag("--ensemble", eval_args->ensemble,
                  "Score all the --weights files together as one ensemble (probabilities "
                  "averaged, rotations combined) instead of one row each");

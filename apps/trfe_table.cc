@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 
+#include <fstream>
 #include <stdexcept>
 
 #include "eval/generator/trfe_shape.h"
@@ -35,6 +36,22 @@ void PrintTrfeTable(std::ostream& out, const std::vector<TrfeTableRow>& rows) {
       << " test clouds; >90 deg = an axis reversed or swapped; lines = mean E_R up to the "
          "directions of X and Y, as if every direction were right; class = classifier "
          "accuracy)\n";
+}
+
+void WriteTrfeCloudCsv(const std::filesystem::path& path, const std::vector<TrfeTableRow>& rows) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write per-cloud results to " + path.string());
+  out << "method,shape,category,correct_category,error_deg,line_error_deg,confidence,"
+         "direction_confidence\n";
+  for (const TrfeTableRow& row : rows) {
+    for (const trfe::TrfeCloudScore& c : row.scores.per_cloud) {
+      // Quoted: a method may be several files joined by " + ".
+      out << fmt::format("\"{}\",{},{},{},{:.3f},{:.3f},{:.4f},{:.4f}\n", row.method, c.shape,
+                         trfe::CategoryName(c.category), c.correct ? 1 : 0, c.error_deg,
+                         c.line_error_deg, c.confidence, c.direction_confidence);
+    }
+  }
+  if (!out.flush()) throw std::runtime_error("cannot write per-cloud results to " + path.string());
 }
 
 void PrintTrfePrediction(std::ostream& out, const std::string& source,

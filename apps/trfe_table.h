@@ -20,6 +20,10 @@ struct TrfeTableRow {
 };
 
 void PrintTrfeTable(std::ostream& out, const std::vector<TrfeTableRow>& rows);
+// Every row's per-cloud results as CSV (method, shape, category, correct_category, error_deg,
+// line_error_deg, confidence, direction_confidence), for a spreadsheet. Throws
+// std::runtime_error naming the file when it cannot be written.
+void WriteTrfeCloudCsv(const std::filesystem::path& path, const std::vector<TrfeTableRow>& rows);
 void PrintTrfePrediction(std::ostream& out, const std::string& source,
                          const trfe::TrfePrediction& prediction);
 

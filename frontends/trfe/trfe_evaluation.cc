@@ -78,6 +78,15 @@ TrfeScores Summarise(const std::vector<gen::TrfeCloud>& clouds, const std::vecto
     return s;
   };
   TrfeScores scores;
+  for (size_t i = 0; i < clouds.size(); ++i) {
+    TrfeCloudScore c;
+    c.shape = clouds[i].shape_name;
+    c.category = static_cast<int>(clouds[i].category);
+    c.correct = correct[i];
+    c.error_deg = errors[i] * 180.0 / M_PI;
+    c.line_error_deg = line_errors[i] * 180.0 / M_PI;
+    scores.per_cloud.push_back(c);
+  }
   for (int c = 0; c < kNumCategories; ++c) scores.per_category[c] = score(c);
   scores.all = score(-1);
   scores.milliseconds_per_cloud = milliseconds_per_cloud;
@@ -95,6 +104,7 @@ TrfeScores EvaluateTrfeEnsemble(const std::vector<TrfeNetImpl*>& nets,
                                 const std::function<void(int, int)>& progress, int views) {
   std::vector<double> errors(clouds.size()), line_errors(clouds.size());
   std::vector<bool> correct(clouds.size());
+  std::vector<double> confidence(clouds.size()), direction_confidence(clouds.size());
   double milliseconds = 0.0;
   for (size_t begin = 0; begin < clouds.size(); begin += batch_size) {
     const size_t end = std::min(clouds.size(), begin + batch_size);
@@ -107,12 +117,19 @@ TrfeScores EvaluateTrfeEnsemble(const std::vector<TrfeNetImpl*>& nets,
       errors[i] = CategoryRotationError(p.R_cloud_trf, clouds[i].R_cloud_trf, truth);
       line_errors[i] = LineRotationError(p.R_cloud_trf, clouds[i].R_cloud_trf, truth);
       correct[i] = p.category == truth;
+      confidence[i] = p.confidence;
+      direction_confidence[i] = p.direction_confidence;
       milliseconds += p.milliseconds;
     }
     if (progress) progress(static_cast<int>(end), static_cast<int>(clouds.size()));
   }
-  return Summarise(clouds, errors, line_errors, correct,
-                   milliseconds / std::max<size_t>(1, clouds.size()));
+  TrfeScores scores = Summarise(clouds, errors, line_errors, correct,
+                                milliseconds / std::max<size_t>(1, clouds.size()));
+  for (size_t i = 0; i < clouds.size(); ++i) {
+    scores.per_cloud[i].confidence = confidence[i];
+    scores.per_cloud[i].direction_confidence = direction_confidence[i];
+  }
+  return scores;
 }
 
 TrfeScores EvaluatePcaBaseline(const std::vector<gen::TrfeCloud>& clouds) {

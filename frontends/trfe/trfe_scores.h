@@ -2,6 +2,8 @@
 #pragma once
 
 #include <array>
+#include <string>
+#include <vector>
 
 namespace ncslam::trfe {
 
@@ -15,9 +17,21 @@ struct TrfeScore {
   double accuracy = 0.0;             // classifier (1 for the baseline, which does not classify)
 };
 
+// One cloud's result, for a per-cloud listing (`trfe eval --per-cloud`).
+struct TrfeCloudScore {
+  std::string shape;    // the shape instance the cloud was drawn from
+  int category = 0;     // the truth (trfe_categories.h)
+  bool correct = true;  // the classifier chose it
+  double error_deg = 0.0, line_error_deg = 0.0;
+  // The classifier's probability of its choice and the direction confidence (TrfePrediction);
+  // -1 for the baseline, which has neither.
+  double confidence = -1.0, direction_confidence = -1.0;
+};
+
 struct TrfeScores {
   std::array<TrfeScore, 3> per_category;
   TrfeScore all;
+  std::vector<TrfeCloudScore> per_cloud;  // in the clouds' order
   double milliseconds_per_cloud = 0.0;
 };
 

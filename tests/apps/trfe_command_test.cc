@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "eval/mesh.h"
 #include "eval/ply_writer.h"
@@ -93,6 +96,9 @@ TEST_F(TrfeCommandTest, AblationFlagsChangeTheTrainedNetwork) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(Contains(r.stdout_only, "raw input frame")) << r.stdout_only;
   EXPECT_FALSE(Contains(r.stdout_only, "flip views")) << r.stdout_only;
+  r = RunNcslam(tiny + " --keypoints 4");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(Contains(r.stdout_only, ", 4 keypoints")) << r.stdout_only;
   r = RunNcslam(tiny + " --quaternion");  // a quaternion has no axes to give directions to
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(Contains(r.stdout_only, "quaternion output,")) << r.stdout_only;
@@ -118,6 +124,24 @@ TEST_F(TrfeCommandTest, EvalPrintsTheTableWithThePcaBaseline) {
   ASSERT_FALSE(net_row.empty()) << r.stdout_only;
   ASSERT_FALSE(pca_row.empty()) << r.stdout_only;
   EXPECT_NE(net_row, pca_row) << r.stdout_only;
+  // --per-cloud lists every cloud of every row.
+  TempDir tmp;
+  const fs::path csv = tmp / "clouds.csv";
+  const CommandResult listed = RunNcslam("trfe eval --shapes 2 --clouds 1 --per-cloud " +
+                                         csv.string() + " --weights " + Weights());
+  ASSERT_EQ(listed.exit_code, 0) << listed.output;
+  std::ifstream in(csv);
+  std::vector<std::string> csv_lines;
+  for (std::string line; std::getline(in, line);) csv_lines.push_back(line);
+  ASSERT_EQ(csv_lines.size(), 1u + 2 * 6) << listed.output;  // header, network's, baseline's
+  EXPECT_TRUE(Contains(csv_lines[0], "shape,category,correct_category,error_deg")) << csv_lines[0];
+  EXPECT_TRUE(Contains(csv_lines[1], "w.pt\",random_nosym_")) << csv_lines[1];
+  EXPECT_TRUE(Contains(csv_lines[12], "\"PCA baseline\",random_axial_")) << csv_lines[12];
+  EXPECT_TRUE(Contains(csv_lines[12], ",-1.0000,-1.0000")) << csv_lines[12];
+  const CommandResult unwritable = RunNcslam(
+      "trfe eval --shapes 1 --clouds 1 --per-cloud /nonexistent/dir/c.csv --weights " + Weights());
+  EXPECT_NE(unwritable.exit_code, 0);
+  EXPECT_TRUE(Contains(unwritable.output, "/nonexistent/dir/c.csv")) << unwritable.output;
   // --views overrides the weights' default.
   const CommandResult two =
       RunNcslam("trfe eval --shapes 1 --clouds 1 --views 2 --weights " + Weights());

@@ -35,6 +35,12 @@ TEST(Summarise, GivesMeanMedianWithin10DegAndAccuracyPerCategory) {
   const std::vector<bool> correct = {true, true, false, false, true, false, true, true};
   const auto line_errors = Radians({10.0, 2.0, 4.0, 9.9, 8.0, 30.0, 10.0, 6.0});
   const TrfeScores s = Summarise(clouds, errors, line_errors, correct, 12.5);
+  ASSERT_EQ(s.per_cloud.size(), clouds.size());
+  EXPECT_EQ(s.per_cloud[5].category, kTwoFold);
+  EXPECT_FALSE(s.per_cloud[5].correct);
+  EXPECT_NEAR(s.per_cloud[5].error_deg, 150.0, 1e-9);
+  EXPECT_NEAR(s.per_cloud[5].line_error_deg, 30.0, 1e-9);
+  EXPECT_EQ(s.per_cloud[5].confidence, -1.0);  // Summarise knows no prediction
 
   const TrfeScore& nosym = s.per_category[kNoSymmetry];  // 30, 4, 8
   EXPECT_EQ(nosym.count, 3);
@@ -173,6 +179,14 @@ TEST(EvaluateTrfeNet, ScoresThePredictionsAgainstTheAcceptedAnswers) {
   EXPECT_NEAR(s.all.mean_error_deg, mean_deg, 1e-3);
   EXPECT_NEAR(s.all.accuracy, right / 5.0, 1e-12);
   EXPECT_GT(s.milliseconds_per_cloud, 0.0);
+  ASSERT_EQ(s.per_cloud.size(), clouds.size());
+  for (size_t i = 0; i < clouds.size(); ++i) {
+    const int truth = static_cast<int>(clouds[i].category);
+    EXPECT_EQ(s.per_cloud[i].category, truth);
+    EXPECT_EQ(s.per_cloud[i].correct, predictions[i].category == truth);
+    EXPECT_NEAR(s.per_cloud[i].confidence, predictions[i].confidence, 1e-6);
+    EXPECT_NEAR(s.per_cloud[i].direction_confidence, predictions[i].direction_confidence, 1e-6);
+  }
 }
 
 TEST(MakeTrfeClouds, OrdersCategoryThenShapeThenCloud) {
