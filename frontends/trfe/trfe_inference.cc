@@ -130,15 +130,23 @@ std::vector<TrfePrediction> PredictEnsemble(const std::vector<TrfeNetImpl*>& net
   for (size_t i = 0; i < members.size(); ++i) {
     const TrfeNetImpl& net = *nets[i];
     const MemberOutput& m = members[i];
+    // Each view's answer from the chosen category's expert, and the nosym expert's answer for
+    // what that category leaves open (trfe_views.h).
     auto view_category = category.repeat_interleave(m.views);
+    auto open_expert = torch::full_like(view_category, kNoSymmetry);
     const auto R_input = ToMatrices(ExpertRotations(net, m.output.raw, view_category));
-    torch::Tensor strength;  // |direction logit| per view and axis
+    const auto R_open = ToMatrices(ExpertRotations(net, m.output.raw, open_expert));
+    torch::Tensor strength, open_strength;  // |direction logit| per view and axis
     if (net.options().direction_head) {
-      strength = SelectExpert(net, m.output.raw, view_category)
-                     .slice(1, 6, 8)
-                     .abs()
-                     .to(torch::kDouble)
-                     .contiguous();
+      auto magnitude = [&](const torch::Tensor& expert) {
+        return SelectExpert(net, m.output.raw, expert)
+            .slice(1, 6, 8)
+            .abs()
+            .to(torch::kDouble)
+            .contiguous();
+      };
+      strength = magnitude(view_category);
+      open_strength = magnitude(open_expert);
     }
     direction_head = direction_head && strength.defined();
     for (int64_t b = 0; b < batch; ++b) {
@@ -146,8 +154,10 @@ std::vector<TrfePrediction> PredictEnsemble(const std::vector<TrfeNetImpl*>& net
         const int64_t row = b * m.views + v;
         TrfeView view;
         view.R_cloud_trf = m.R_cloud_input[row] * R_input[row];
+        view.R_open = m.R_cloud_input[row] * R_open[row];
         for (int axis = 0; axis < 2 && strength.defined(); ++axis) {
           view.direction_strength[axis] = strength[row][axis].item<double>();
+          view.open_strength[axis] = open_strength[row][axis].item<double>();
         }
         cloud_views[b].push_back(view);
       }

@@ -1,6 +1,7 @@
 #include "frontends/trfe/trfe_views.h"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <stdexcept>
 
@@ -14,16 +15,32 @@ Eigen::Vector3d DominantDirection(const Eigen::Matrix3d& scatter) {
   return solver.eigenvectors().col(2);  // eigenvalues ascend
 }
 
+// The sum of side * strength over the views, side = which way the answer's axis points along
+// `line`.
+double Vote(const std::vector<TrfeView>& views, int axis, const Eigen::Vector3d& line, bool open) {
+  double vote = 0.0;
+  for (const TrfeView& v : views) {
+    const Eigen::Matrix3d& R = open ? *v.R_open : v.R_cloud_trf;
+    const double side = R.col(axis).dot(line) < 0 ? -1.0 : 1.0;
+    vote += side * (open ? v.open_strength[axis] : v.direction_strength[axis]);
+  }
+  return vote;
+}
+
 }  // namespace
 
 TrfeCombinedView CombineViews(const std::vector<TrfeView>& views, int category) {
   if (views.empty()) throw std::invalid_argument("CombineViews: no views");
+  bool open_answers = true;
+  for (const TrfeView& v : views) open_answers = open_answers && v.R_open.has_value();
   TrfeCombinedView out;
   Eigen::Matrix3d axes;
   for (int axis = 0; axis < 2; ++axis) {
+    // An axial category leaves Y's line open too.
+    const bool open_line = open_answers && axis == 1 && IsAxial(category);
     Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
     for (const TrfeView& v : views) {
-      const Eigen::Vector3d a = v.R_cloud_trf.col(axis);
+      const Eigen::Vector3d a = (open_line ? *v.R_open : v.R_cloud_trf).col(axis);
       scatter += a * a.transpose();
     }
     if (axis == 1) {  // Y's line orthogonal to the chosen X
@@ -31,15 +48,17 @@ TrfeCombinedView CombineViews(const std::vector<TrfeView>& views, int category) 
       scatter = P * scatter * P;
     }
     Eigen::Vector3d line = DominantDirection(scatter);
-    if (axis == 1) line = (line - line.dot(axes.col(0)) * axes.col(0)).normalized();
-    double vote = 0.0;
-    for (const TrfeView& v : views) {
-      const double side = v.R_cloud_trf.col(axis).dot(line) < 0 ? -1.0 : 1.0;
-      vote += side * v.direction_strength[axis];
+    if (axis == 1) {
+      line -= line.dot(axes.col(0)) * axes.col(0);
+      // Every Y along X (degenerate answers): any line orthogonal to X.
+      line = line.norm() > 1e-9 ? line.normalized() : Eigen::Vector3d(axes.col(0).unitOrthogonal());
     }
-    const double first_side = views.front().R_cloud_trf.col(axis).dot(line) < 0 ? -1.0 : 1.0;
-    const double side =
-        DefinesDirection(category, axis) && vote != 0.0 ? (vote < 0 ? -1.0 : 1.0) : first_side;
+    const double vote = Vote(views, axis, line, false);
+    const bool defined = DefinesDirection(category, axis);
+    const double open_vote = !defined && open_answers ? Vote(views, axis, line, true) : 0.0;
+    double side = views.front().R_cloud_trf.col(axis).dot(line) < 0 ? -1.0 : 1.0;
+    if (defined && vote != 0.0) side = vote < 0 ? -1.0 : 1.0;
+    if (!defined && open_vote != 0.0) side = open_vote < 0 ? -1.0 : 1.0;
     axes.col(axis) = side * line;
     out.direction_probability[axis] =
         1.0 / (1.0 + std::exp(-std::abs(vote) / double(views.size())));

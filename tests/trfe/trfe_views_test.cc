@@ -81,6 +81,40 @@ TEST(CombineViews, OpenDirectionsFollowTheFirstView) {
   EXPECT_TRUE(axial.R_cloud_trf.col(1).isApprox(R.col(1), 1e-9));   // first view's
 }
 
+// With open answers (the nosym expert's), what the category leaves open is voted by them; what
+// it defines is not touched.
+TEST(CombineViews, OpenChoicesComeFromTheOpenAnswers) {
+  std::mt19937 rng(5);
+  const Eigen::Matrix3d R = test::RandomRotation(rng);
+  std::vector<TrfeView> views(3);
+  for (TrfeView& v : views) {
+    v.R_cloud_trf = R;
+    v.R_open = Reversed(R, false, false);
+  }
+  views[0].R_open = Reversed(R, true, true);
+  views[0].open_strength = Eigen::Vector2d(3.0, 1.5);  // X: 3 against 2; Y: 1.5 against 2
+  const TrfeCombinedView twofold = CombineViews(views, kTwoFold);
+  EXPECT_TRUE(twofold.R_cloud_trf.isApprox(Reversed(R, true, false), 1e-9)) << twofold.R_cloud_trf;
+  // nosym defines both ways: the open answers do not count.
+  EXPECT_TRUE(CombineViews(views, kNoSymmetry).R_cloud_trf.isApprox(R, 1e-9));
+  // axial leaves Y's line open too: it comes from the open answers (turned about X), X does not.
+  const Eigen::Matrix3d turned = R * test::AngleAxis(0.7, Eigen::Vector3d::UnitX());
+  for (TrfeView& v : views) v.R_open = turned, v.open_strength.setOnes();
+  views[0].R_open = Reversed(turned, true, false);  // X reversed: ignored, X is defined
+  const TrfeCombinedView axial = CombineViews(views, kAxial);
+  EXPECT_TRUE(axial.R_cloud_trf.isApprox(turned, 1e-9)) << axial.R_cloud_trf;
+  // One view without an open answer: the first view's way, as before.
+  views[1].R_open.reset();
+  EXPECT_TRUE(CombineViews(views, kAxial).R_cloud_trf.isApprox(R, 1e-9));
+  // Open Y answers along X: still a proper frame, Y orthogonal to X.
+  Eigen::Matrix3d along = R;
+  along.col(1) = R.col(0);
+  for (TrfeView& v : views) v.R_open = along;
+  const TrfeCombinedView degenerate = CombineViews(views, kAxial);
+  test::ExpectProperRotation(degenerate.R_cloud_trf);
+  EXPECT_TRUE(degenerate.R_cloud_trf.col(0).isApprox(R.col(0), 1e-9));
+}
+
 // Views that disagree on Y's line by 90 degrees about X still give a proper frame with Y
 // orthogonal to the combined X.
 TEST(CombineViews, KeepsYOrthogonalToTheCombinedX) {
