@@ -22,7 +22,7 @@ struct TrainArgs {
   std::string out;
   trfe::TrfeTrainOptions options;
   bool no_two_stage = false, quaternion = false, no_expanded_space = false, raw_frame = false;
-  bool no_direction_head = false, flip_views = false;
+  bool no_direction_head = false, flip_views = false, z_direction = false;
 };
 
 void RunTrain(TrainArgs args) {
@@ -33,6 +33,7 @@ void RunTrain(TrainArgs args) {
   o.net.pca_input_frame = !args.raw_frame;
   // A quaternion has no separate axes to give directions to.
   o.net.direction_head = !args.no_direction_head && !args.quaternion;
+  o.net.z_direction = args.z_direction && o.net.direction_head;
   // The flips only exist in the principal-axes frame.
   o.net.flip_views = args.flip_views && !args.raw_frame;
   o.loss.expanded_solution_space = !args.no_expanded_space;
@@ -224,6 +225,9 @@ void AddTrfeCommand(CLI::App& app) {
                    "(0: none; docs/TRFE.md)")
       ->check(CLI::Range(0, 64))
       ->capture_default_str();
+  train->add_flag("--z-direction", train_args->z_direction,
+                  "Variant: a third direction decision, for Z, and the ways of X and Y chosen "
+                  "with it (Z = X x Y), so an axis with a weak cue follows the other two");
   train->add_flag("--flip-views", train_args->flip_views,
                   "Variant: turn each training cloud's principal-axes frame by a random one of "
                   "its four sign flips, and combine all four at inference (measured worse than "

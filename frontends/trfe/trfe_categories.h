@@ -23,8 +23,8 @@ std::string CategoryName(int category);
 std::vector<Eigen::Quaterniond> CategorySymmetries(int category);
 inline bool IsAxial(int category) { return category == kAxial; }
 
-// Whether the category defines which way body axis `axis` (0: X, 1: Y) points: nosym both,
-// axial X only, twofold neither (X or -X, Y or -Y are accepted). The direction head is trained
+// Whether the category defines which way body axis `axis` (0: X, 1: Y, 2: Z) points: nosym
+// all, axial X only, twofold none (X or -X, Y or -Y are accepted). The direction head is trained
 // and scored on these axes only.
 inline bool DefinesDirection(int category, int axis) {
   return category == kNoSymmetry || (category == kAxial && axis == 0);

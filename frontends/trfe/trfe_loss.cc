@@ -47,8 +47,14 @@ torch::Tensor DirectionLoss(const torch::Tensor& R_lines, const torch::Tensor& d
   namespace F = torch::nn::functional;
   const auto none = F::BinaryCrossEntropyWithLogitsFuncOptions().reduction(torch::kNone);
   auto logits = direction_logits.to(torch::kFloat);
-  return use_x * F::binary_cross_entropy_with_logits(logits.select(1, 0), label_x, none) +
-         use_y * F::binary_cross_entropy_with_logits(logits.select(1, 1), label_y, none);
+  auto loss = use_x * F::binary_cross_entropy_with_logits(logits.select(1, 0), label_x, none) +
+              use_y * F::binary_cross_entropy_with_logits(logits.select(1, 1), label_y, none);
+  if (logits.size(1) < 3) return loss;
+  // Z's logit: does the true Z point along the canonical sign of the lines' Z = X x Y?
+  auto z_line = CanonicalAxisZ(lines);
+  auto true_z = torch::cross(targets.x_axis, targets.y_axis, 1);
+  auto label_z = ((z_line * true_z).sum(1) > 0).to(torch::kFloat);
+  return loss + use(2) * F::binary_cross_entropy_with_logits(logits.select(1, 2), label_z, none);
 }
 
 TrfeLoss ComputeTrfeLoss(const TrfeNetImpl& net, const TrfeNetOutput& output,
@@ -60,8 +66,8 @@ TrfeLoss ComputeTrfeLoss(const TrfeNetImpl& net, const TrfeNetOutput& output,
   loss.per_sample =
       RegressionLoss(R_lines, targets, options.expanded_solution_space, /*up_to_sign=*/directions);
   loss.regression = loss.per_sample.mean();
-  loss.direction = directions ? DirectionLoss(R_lines, chosen.slice(1, 6, 8), targets,
-                                              options.expanded_solution_space)
+  loss.direction = directions ? DirectionLoss(R_lines, chosen.slice(1, 6, net.ExpertWidth()),
+                                              targets, options.expanded_solution_space)
                                     .mean()
                               : torch::zeros({}, loss.regression.options());
   loss.classification = torch::nn::functional::cross_entropy(output.logits, targets.category);

@@ -55,7 +55,8 @@ torch::Tensor RegressionLoss(const torch::Tensor& R_pred, const TrfeTargets& tar
                              bool expanded_solution_space, bool up_to_sign = false);
 
 // L_d per sample (B): R_lines are the expert's axes with canonical signs (ExpertAxes),
-// direction_logits (B, 2) its logits for X and Y.
+// direction_logits (B, 2) its logits for X and Y, or (B, 3) with Z's (z_direction; scored on
+// the nosym category only, the one that defines Z's way).
 torch::Tensor DirectionLoss(const torch::Tensor& R_lines, const torch::Tensor& direction_logits,
                             const TrfeTargets& targets, bool expanded_solution_space);
 

@@ -82,7 +82,8 @@ TrfeNetImpl::TrfeNetImpl(const TrfeNetOptions& o) : options_(o) {
   if (o.num_categories < 1 || o.embed_dim < 1 || o.group2_dim % 4 != 0 ||
       o.group2_centres > o.group1_centres || o.attention_layers < 1 ||
       (o.direction_head && o.rotation_output != RotationOutput::kAxes) ||
-      (o.flip_views && !o.pca_input_frame) || o.keypoints < 0) {
+      (o.flip_views && !o.pca_input_frame) || o.keypoints < 0 ||
+      (o.z_direction && !o.direction_head)) {
     throw std::invalid_argument("TrfeNet: invalid options: " + DescribeOptions(o));
   }
   embedding_ = register_module("embedding", PointMlp(6, o.embed_dim));
@@ -114,7 +115,8 @@ TrfeNetImpl::TrfeNetImpl(const TrfeNetOptions& o) : options_(o) {
 
 int64_t TrfeNetImpl::ExpertWidth() const {
   if (options_.rotation_output == RotationOutput::kQuaternion) return 4;
-  return options_.direction_head ? 8 : 6;
+  if (!options_.direction_head) return 6;
+  return options_.z_direction ? 9 : 8;
 }
 
 torch::Tensor TrfeNetImpl::Encode(const torch::Tensor& cloud) {
@@ -138,7 +140,7 @@ torch::Tensor TrfeNetImpl::Encode(const torch::Tensor& cloud) {
   auto fused = fuse_->forward(torch::cat(layers, 1));  // (B, F, S)
   auto pooled = torch::cat({std::get<0>(fused.max(-1)), fused.mean(-1)}, 1);
   if (options_.keypoints == 0) return pooled;
-  auto weights = torch::softmax(keypoint_scores_->forward(fused), -1);  // (B, H, S)
+  auto weights = torch::softmax(keypoint_scores_->forward(fused), -1);          // (B, H, S)
   auto keypoints = torch::bmm(weights, xyz2 - xyz2.mean(1, /*keepdim=*/true));  // (B, H, 3)
   return torch::cat({pooled, keypoints.flatten(1)}, 1);
 }
@@ -194,9 +196,33 @@ torch::Tensor CanonicalAxisSigns(const torch::Tensor& R) {
   return WithZ(x * CanonicalSign(x), y * CanonicalSign(y));
 }
 
+torch::Tensor CanonicalAxisZ(const torch::Tensor& R) {
+  auto z = torch::cross(R.select(2, 0), R.select(2, 1), 1);
+  return z * CanonicalSign(z);
+}
+
 torch::Tensor ApplyDirections(const torch::Tensor& R, const torch::Tensor& direction_logits) {
-  auto sign = SignOrOne(direction_logits);  // (B, 2)
-  return WithZ(R.select(2, 0) * sign.slice(1, 0, 1), R.select(2, 1) * sign.slice(1, 1, 2));
+  auto x = R.select(2, 0), y = R.select(2, 1);
+  if (direction_logits.size(1) == 2) {
+    auto sign = SignOrOne(direction_logits);  // (B, 2)
+    return WithZ(x * sign.slice(1, 0, 1), y * sign.slice(1, 1, 2));
+  }
+  // Z's logit made relative to R's own Z (= X x Y): positive where Z should stay as it is.
+  auto l = direction_logits;
+  auto lx = l.select(1, 0), ly = l.select(1, 1);
+  auto lz = l.select(1, 2) * CanonicalSign(torch::cross(x, y, 1)).squeeze(1);
+  namespace F = torch::nn::functional;
+  const double sx[4] = {1, -1, 1, -1}, sy[4] = {1, 1, -1, -1};
+  std::vector<torch::Tensor> scores;
+  for (int k = 0; k < 4; ++k) {
+    scores.push_back(F::logsigmoid(sx[k] * lx) + F::logsigmoid(sy[k] * ly) +
+                     F::logsigmoid(sx[k] * sy[k] * lz));
+  }
+  auto best = torch::stack(scores, 1).argmax(1);  // (B)
+  auto signs = torch::tensor({1.0, -1.0, 1.0, -1.0, 1.0, 1.0, -1.0, -1.0}, R.options())
+                   .view({2, 4})
+                   .index_select(1, best);  // (2, B)
+  return WithZ(x * signs[0].unsqueeze(1), y * signs[1].unsqueeze(1));
 }
 
 torch::Tensor SelectExpert(const TrfeNetImpl& net, const torch::Tensor& raw,
@@ -218,24 +244,26 @@ torch::Tensor ExpertRotations(const TrfeNetImpl& net, const torch::Tensor& raw,
                               const torch::Tensor& expert) {
   auto chosen = SelectExpert(net, raw, expert);
   auto R = ExpertAxes(net, chosen);
-  return net.options().direction_head ? ApplyDirections(R, chosen.slice(1, 6, 8)) : R;
+  return net.options().direction_head ? ApplyDirections(R, chosen.slice(1, 6, net.ExpertWidth()))
+                                      : R;
 }
 
 torch::Tensor EncodeOptions(const TrfeNetOptions& o) {
   return torch::tensor(std::vector<int64_t>{
-      4, o.num_categories, o.embed_dim, o.group1_dim, o.group2_dim, o.group1_centres,
+      5, o.num_categories, o.embed_dim, o.group1_dim, o.group2_dim, o.group1_centres,
       o.group2_centres, o.neighbours, o.attention_layers, o.fused_dim, o.head_hidden,
       static_cast<int64_t>(std::lround(o.dropout * 1000)), o.two_stage ? 1 : 0,
       o.rotation_output == RotationOutput::kAxes ? 0 : 1, o.pca_input_frame ? 1 : 0,
-      o.direction_head ? 1 : 0, o.flip_views ? 1 : 0, o.keypoints});
+      o.direction_head ? 1 : 0, o.flip_views ? 1 : 0, o.keypoints, o.z_direction ? 1 : 0});
 }
 
 TrfeNetOptions DecodeOptions(const torch::Tensor& encoded) {
   // Version 1 (15 fields) predates the direction head; version 2 adds it as field 15, version 3
-  // the flip views as field 16, version 4 the keypoints as field 17.
+  // the flip views as field 16, version 4 the keypoints as field 17, version 5 the Z direction as
+  // field 18.
   auto v = encoded.to(torch::kLong).contiguous();
   const int64_t version = v.dim() == 1 && v.size(0) > 0 ? v[0].item<int64_t>() : 0;
-  if (!(version >= 1 && version <= 4 && v.size(0) == 14 + version)) {
+  if (!(version >= 1 && version <= 5 && v.size(0) == 14 + version)) {
     throw std::runtime_error("TRFE weights: unknown options record (version or size)");
   }
   auto at = [&](int i) { return v[i].item<int64_t>(); };
@@ -257,6 +285,7 @@ TrfeNetOptions DecodeOptions(const torch::Tensor& encoded) {
   o.direction_head = version >= 2 && at(15) != 0;
   o.flip_views = version >= 3 && at(16) != 0;
   o.keypoints = version >= 4 ? at(17) : 0;
+  o.z_direction = version >= 5 && at(18) != 0;
   return o;
 }
 
@@ -268,8 +297,9 @@ std::string DescribeOptions(const TrfeNetOptions& o) {
       o.neighbours, o.attention_layers, o.group2_dim, o.fused_dim, o.head_hidden,
       o.two_stage ? "one expert per category" : "one shared regressor",
       o.rotation_output == RotationOutput::kAxes ? "X/Y" : "quaternion",
-      o.direction_head ? " with direction head" : "", o.pca_input_frame ? "principal-axes" : "raw",
-      o.flip_views ? " with flip views" : "",
+      o.direction_head ? (o.z_direction ? " with direction head (X, Y, Z)" : " with direction head")
+                       : "",
+      o.pca_input_frame ? "principal-axes" : "raw", o.flip_views ? " with flip views" : "",
       o.keypoints > 0 ? fmt::format(", {} keypoints", o.keypoints) : "");
 }
 

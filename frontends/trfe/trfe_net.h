@@ -68,6 +68,12 @@ struct TrfeNetOptions {
   // Keypoint pooling: the number of attention maps (0: none, as in weights made before it,
   // options record v1-v3).
   int64_t keypoints = 0;
+  // A third direction logit, for Z ("Z points along its canonical sign"), and the ways of X and
+  // Y chosen together: the pair that makes the three decisions likeliest, Z's way being set by
+  // X's and Y's (Z = X x Y). An axis whose own cue is weak (two equal wings: which way is +Y?)
+  // then follows from the other two (the payload at +X, the dish at -Z). Needs the direction
+  // head. Off in weights made before it (options record v1-v4).
+  bool z_direction = false;
 };
 
 // Writes/reads the options as one int64 tensor (stored in the weights file).
@@ -78,7 +84,7 @@ std::string DescribeOptions(const TrfeNetOptions& options);
 struct TrfeNetOutput {
   torch::Tensor logits;  // (B, categories)
   // (B, experts, width): unnormalised X, Y (6), then the direction logits of X and Y (2) with
-  // the direction head; or a quaternion x y z w (4).
+  // the direction head, and of Z (1) with z_direction; or a quaternion x y z w (4).
   torch::Tensor raw;
 };
 
@@ -127,7 +133,13 @@ torch::Tensor ExpertAxes(const TrfeNetImpl& net, const torch::Tensor& chosen);
 // Rotations (B, 3, 3) with X and Y each negated where needed so that its component of largest
 // magnitude is positive, and Z = X x Y. A sign flip only: the lines stay, and so does Z's line.
 torch::Tensor CanonicalAxisSigns(const torch::Tensor& R);
+// The line of R's Z (X x Y) with its canonical sign (largest component positive), (B, 3): what
+// a positive Z direction logit says the true Z points along.
+torch::Tensor CanonicalAxisZ(const torch::Tensor& R);
 // X negated where direction_logits[:, 0] < 0, Y where direction_logits[:, 1] < 0, Z = X x Y.
+// With three logits (B, 3; TrfeNetOptions::z_direction), the third one is Z's (positive: Z
+// along the canonical sign of R's Z line) and the signs of X and Y are chosen together: of the
+// four pairs, the one with the largest sum of log sigmoid(+-logit) over X, Y and the Z it gives.
 torch::Tensor ApplyDirections(const torch::Tensor& R, const torch::Tensor& direction_logits);
 
 // Gram-Schmidt of raw (B, 6) = [x ; y] into (B, 3, 3) with columns X, Y, X x Y.

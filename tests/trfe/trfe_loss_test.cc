@@ -281,6 +281,26 @@ TEST(ComputeTrfeLoss, WithTheDirectionHeadScoresLinesAndTheDirectionsApart) {
   }
 }
 
+// With a Z logit (z_direction), nosym samples get a third BCE term, against whether the true Z
+// points along the canonical sign of the lines' Z; the other categories do not.
+TEST(DirectionLoss, ScoresTheZLogitOnNosymOnly) {
+  const auto R = RandomRotations(3, 21);
+  auto R_true = ToTensor(R).to(torch::kFloat);
+  auto lines = CanonicalAxisSigns(R_true);
+  auto logits = torch::full({3, 3}, 5.0f);
+  TrfeTargets targets{torch::tensor({0L, 1L, 2L}), R_true.select(2, 0), R_true.select(2, 1)};
+  auto with_z = DirectionLoss(lines, logits, targets, /*expanded_solution_space=*/true);
+  auto without = DirectionLoss(lines, logits.slice(1, 0, 2), targets, true);
+  const Eigen::Vector3d z_true = R[0].col(2);
+  Eigen::Index largest;
+  z_true.cwiseAbs().maxCoeff(&largest);
+  const bool along = z_true[largest] > 0;  // the true Z has the canonical sign
+  const double bce = along ? std::log1p(std::exp(-5.0)) : std::log1p(std::exp(5.0));
+  EXPECT_NEAR((with_z - without)[0].item<double>(), bce, 1e-4);
+  EXPECT_NEAR((with_z - without)[1].item<double>(), 0.0, 1e-9);  // twofold
+  EXPECT_NEAR((with_z - without)[2].item<double>(), 0.0, 1e-9);  // axial: Z free about X
+}
+
 TEST(RegressionLoss, UpToSignIgnoresTheAxesDirectionsButNotTheirLines) {
   const auto R = RandomRotations(3, 17);
   auto R_true = ToTensor(R).to(torch::kFloat);

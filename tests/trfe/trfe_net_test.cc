@@ -111,6 +111,13 @@ TEST(TrfeNet, KeypointsAreWeightedMeansOfTheCentresAndLearnable) {
 
 TEST(TrfeNet, ADirectionHeadNeedsTheAxesOutput) {
   TrfeNetOptions o = test::SmallNetOptions();
+  o.z_direction = true;
+  EXPECT_EQ(
+      TrfeNet { o } -> ExpertWidth(), 9);
+  o.direction_head = false;
+  EXPECT_THROW(TrfeNet{o}, std::invalid_argument);  // a Z direction needs the head
+  o.direction_head = true;
+  o.z_direction = false;
   o.rotation_output = RotationOutput::kQuaternion;
   EXPECT_THROW(TrfeNet{o}, std::invalid_argument);
   o.direction_head = false;
@@ -166,6 +173,38 @@ TEST(ApplyDirections, NegatesTheAxesWhoseLogitIsNegative) {
     EXPECT_TRUE(r.col(0).isApprox(sx[b] * Eigen::Vector3d::UnitX())) << b;
     EXPECT_TRUE(r.col(1).isApprox(sy[b] * Eigen::Vector3d::UnitY())) << b;
   }
+}
+
+// With Z's logit the ways of X and Y are chosen together: a weak cue is overruled by two
+// strong ones through Z = X x Y, and three agreeing logits give their own signs.
+TEST(ApplyDirections, WithAZLogitChoosesTheLikeliestConsistentPair) {
+  auto I = torch::eye(3, torch::kDouble).unsqueeze(0).repeat({5, 1, 1});
+  auto logits = torch::tensor({3.0, -0.2, 3.0,    // Y weakly reversed, X and Z sure: Y kept
+                               3.0, 3.0, -0.1,    // Z weakly reversed: X, Y win, Z stays
+                               -3.0, 2.0, 2.5,    // X reversed, Z sure: Y reversed against its cue
+                               -3.0, 0.1, 2.5,    // the same with a weak cue
+                               -2.0, -2.0, 4.0},  // all three agree: X, Y reversed, Z kept
+                              torch::kDouble)
+                    .reshape({5, 3});
+  auto R = ApplyDirections(I, logits);
+  // Case 2: (-,+), Z reversed, scores ls(3) + ls(2) + ls(-2.5) = -2.75; (-,-), Z kept,
+  // ls(3) + ls(-2) + ls(2.5) = -2.25.
+  const double sx[5] = {1, 1, -1, -1, -1}, sy[5] = {1, 1, -1, -1, -1};
+  for (int64_t b = 0; b < 5; ++b) {
+    const Eigen::Matrix3d r = ToEigen(R[b]);
+    test::ExpectProperRotation(r, 1e-12);
+    EXPECT_TRUE(r.col(0).isApprox(sx[b] * Eigen::Vector3d::UnitX())) << b << "\n" << r;
+    EXPECT_TRUE(r.col(1).isApprox(sy[b] * Eigen::Vector3d::UnitY())) << b << "\n" << r;
+  }
+  // Z's logit is relative to the canonical sign of R's Z line: for a frame whose Z = X x Y is
+  // -e_z (canonical +e_z), a positive Z logit asks for Z = +e_z.
+  auto F = torch::tensor({0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, -1.0}, torch::kDouble)
+               .reshape({1, 3, 3});  // X = e_y, Y = e_x, Z = -e_z
+  EXPECT_TRUE(torch::allclose(CanonicalAxisZ(F), torch::tensor({{0.0, 0.0, 1.0}}).to(F.dtype())));
+  auto G = ApplyDirections(F, torch::tensor({{4.0, 0.1, 4.0}}, torch::kDouble));
+  EXPECT_TRUE(ToEigen(G[0]).col(0).isApprox(Eigen::Vector3d::UnitY()));
+  EXPECT_TRUE(ToEigen(G[0]).col(1).isApprox(-Eigen::Vector3d::UnitX()));  // Y reversed
+  EXPECT_TRUE(ToEigen(G[0]).col(2).isApprox(Eigen::Vector3d::UnitZ()));
 }
 
 TEST(TrfeNet, ExpertRotationsApplyTheDirectionHeadsDecisionsToTheCanonicalAxes) {
@@ -242,6 +281,8 @@ TEST(TrfeNetOptions, EncodeDecodeRoundTripsEveryField) {
   o.direction_head = false;
   o.flip_views = true;
   o.keypoints = 5;
+  o.z_direction = true;
+  o.direction_head = true;  // z_direction needs it
   const TrfeNetOptions d = DecodeOptions(EncodeOptions(o));
   EXPECT_EQ(d.num_categories, 5);
   EXPECT_EQ(d.embed_dim, 7);
@@ -257,7 +298,8 @@ TEST(TrfeNetOptions, EncodeDecodeRoundTripsEveryField) {
   EXPECT_FALSE(d.two_stage);
   EXPECT_EQ(d.rotation_output, RotationOutput::kQuaternion);
   EXPECT_FALSE(d.pca_input_frame);
-  EXPECT_FALSE(d.direction_head);
+  EXPECT_TRUE(d.direction_head);
+  EXPECT_TRUE(d.z_direction);
   EXPECT_TRUE(d.flip_views);
   EXPECT_EQ(d.keypoints, 5);
   EXPECT_EQ(DescribeOptions(d), DescribeOptions(o));
@@ -269,6 +311,7 @@ TEST(TrfeNetOptions, EncodeDecodeRoundTripsEveryField) {
   EXPECT_TRUE(defaults.direction_head);
   EXPECT_FALSE(defaults.flip_views);
   EXPECT_EQ(defaults.keypoints, TrfeNetOptions().keypoints);
+  EXPECT_EQ(defaults.z_direction, TrfeNetOptions().z_direction);
 }
 
 TEST(TrfeNetOptions, AVersion1RecordDecodesWithoutTheDirectionHead) {
@@ -304,12 +347,23 @@ TEST(TrfeNetOptions, AVersion3RecordDecodesWithoutKeypoints) {
   EXPECT_EQ(d.keypoints, 0);
 }
 
+TEST(TrfeNetOptions, AVersion4RecordDecodesWithoutTheZDirection) {
+  TrfeNetOptions o;
+  o.keypoints = 8;
+  o.z_direction = true;
+  auto record = EncodeOptions(o).slice(0, 0, 18).clone();
+  record[0] = 4;
+  const TrfeNetOptions d = DecodeOptions(record);
+  EXPECT_EQ(d.keypoints, 8);
+  EXPECT_FALSE(d.z_direction);
+}
+
 TEST(TrfeNetOptions, DecodeRejectsAnUnknownRecord) {
   auto record = EncodeOptions(TrfeNetOptions());
   auto wrong_version = record.clone();
-  wrong_version[0] = 5;
+  wrong_version[0] = 6;
   EXPECT_THROW(DecodeOptions(wrong_version), std::runtime_error);
-  EXPECT_THROW(DecodeOptions(record.slice(0, 0, 17)), std::runtime_error);  // v4 needs 18
+  EXPECT_THROW(DecodeOptions(record.slice(0, 0, 18)), std::runtime_error);  // v5 needs 19
   EXPECT_THROW(DecodeOptions(record.reshape({4, 4})), std::runtime_error);
   EXPECT_THROW(DecodeOptions(torch::zeros({0}, torch::kLong)), std::runtime_error);
 }
