@@ -126,6 +126,45 @@ TEST(PredictBatch, ReportsTheChosenDirectionsProbabilityForTheAxesTheCategoryDef
   }
 }
 
+// What the chosen category leaves open comes from the nosym expert: a twofold answer's
+// directions, an axial answer's Y (line and way). What it defines stays its own expert's.
+TEST(PredictBatch, TakesWhatTheCategoryLeavesOpenFromTheNosymExpert) {
+  torch::manual_seed(8);
+  TrfeNet net(test::SmallNetOptions());
+  auto params = net->named_parameters();
+  // Per expert, in the input frame: X raw, Y raw, logits of X and Y.
+  const std::vector<std::vector<float>> outputs = {
+      {0, 0, -2, 0, 3, 0, -2, -1},  // nosym: X = -e_z, Y = -e_y
+      {0, 0, -2, 0, 3, 0, 1, 1},    // twofold: the same lines, X = +e_z, Y = +e_y
+      {0, 0, -2, 3, 0, 0, 1, 1}};   // axial: X = +e_z, Y = +e_x
+  {
+    torch::NoGradGuard no_grad;
+    for (int e = 0; e < 3; ++e) {
+      params["experts." + std::to_string(e) + ".4.weight"].zero_();
+      params["experts." + std::to_string(e) + ".4.bias"].copy_(torch::tensor(outputs[e]));
+    }
+    params["classifier.4.weight"].zero_();
+  }
+  const auto clouds = Clouds(1, 120, 9);
+  const Eigen::Matrix3d R_cloud_input = PrincipalAxes(clouds[0]);
+  const Eigen::Vector3d ey = Eigen::Vector3d::UnitY(), ez = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d expected_x[3] = {-ez, -ez, ez}, expected_y[3] = {-ey, -ey, -ey};
+  for (int category = 0; category < 3; ++category) {
+    {
+      torch::NoGradGuard no_grad;
+      auto bias = torch::full({3}, -5.0);
+      bias[category] = 5.0;
+      params["classifier.4.bias"].copy_(bias);
+    }
+    const TrfePrediction p = PredictBatch(*net, clouds).front();
+    ASSERT_EQ(p.category, category);
+    const Eigen::Matrix3d R_input = R_cloud_input.transpose() * p.R_cloud_trf;
+    test::ExpectProperRotation(R_input, 1e-5);
+    EXPECT_TRUE(R_input.col(0).isApprox(expected_x[category], 1e-5)) << category << "\n" << R_input;
+    EXPECT_TRUE(R_input.col(1).isApprox(expected_y[category], 1e-5)) << category << "\n" << R_input;
+  }
+}
+
 // With flip views a cloud is seen in its principal axes turned by each of the four flips. A
 // network whose heads ignore their input answers the same in each view's input frame, so its
 // answers in the cloud frame differ by the flips: the same lines, but two views each way for
