@@ -22,6 +22,26 @@ std::vector<CloudMatrix6f> Clouds(int count, int rows, unsigned seed) {
   return clouds;
 }
 
+// Makes the heads ignore their input: expert e outputs outputs[e] (its last layer's bias), the
+// classifier the bias ForceCategory sets.
+void FixHeads(TrfeNet& net, const std::vector<std::vector<float>>& outputs) {
+  torch::NoGradGuard no_grad;
+  auto params = net->named_parameters();
+  for (size_t e = 0; e < outputs.size(); ++e) {
+    params["experts." + std::to_string(e) + ".4.weight"].zero_();
+    params["experts." + std::to_string(e) + ".4.bias"].copy_(torch::tensor(outputs[e]));
+  }
+  params["classifier.4.weight"].zero_();
+}
+
+// The classifier of a FixHeads network then chooses `category`.
+void ForceCategory(TrfeNet& net, int category) {
+  torch::NoGradGuard no_grad;
+  auto bias = torch::full({3}, -5.0);
+  bias[category] = 5.0;
+  net->named_parameters()["classifier.4.bias"].copy_(bias);
+}
+
 TEST(StackInput, StacksTheCloudsInTheirPrincipalAxesOrAsTheyAre) {
   const auto clouds = Clouds(3, 100, 1);
   for (bool pca : {false, true}) {
@@ -94,29 +114,16 @@ TEST(PredictBatch, APredictionDoesNotDependOnTheRestOfTheBatch) {
 TEST(PredictBatch, ReportsTheChosenDirectionsProbabilityForTheAxesTheCategoryDefines) {
   torch::manual_seed(6);
   TrfeNet net(test::SmallNetOptions());
-  auto params = net->named_parameters();
-  const double logit_x = -1.5, logit_y = 0.7;
-  {
-    torch::NoGradGuard no_grad;
-    for (int e = 0; e < 3; ++e) {
-      params["experts." + std::to_string(e) + ".4.weight"].zero_();
-      // X along -e_z (canonical +e_z, then reversed by logit_x < 0), Y along +e_x.
-      params["experts." + std::to_string(e) + ".4.bias"].copy_(
-          torch::tensor({0.0, 0.0, -2.0, 3.0, 0.0, 0.0, logit_x, logit_y}));
-    }
-    params["classifier.4.weight"].zero_();
-  }
+  const float logit_x = -1.5f, logit_y = 0.7f;
+  // Every expert: X along -e_z (canonical +e_z, then reversed by logit_x < 0), Y along +e_x.
+  const std::vector<float> output = {0, 0, -2, 3, 0, 0, logit_x, logit_y};
+  FixHeads(net, {output, output, output});
   const auto clouds = Clouds(1, 120, 7);
   const Eigen::Matrix3d R_cloud_input = PrincipalAxes(clouds[0]);
   auto sigmoid = [](double v) { return 1.0 / (1.0 + std::exp(-v)); };
   const double expected[3] = {sigmoid(1.5) * sigmoid(0.7), 1.0, sigmoid(1.5)};
   for (int category = 0; category < 3; ++category) {
-    {
-      torch::NoGradGuard no_grad;
-      auto bias = torch::full({3}, -5.0);
-      bias[category] = 5.0;
-      params["classifier.4.bias"].copy_(bias);
-    }
+    ForceCategory(net, category);
     const TrfePrediction p = PredictBatch(*net, clouds).front();
     ASSERT_EQ(p.category, category);
     EXPECT_NEAR(p.direction_confidence, expected[category], 1e-6) << category;
@@ -131,31 +138,16 @@ TEST(PredictBatch, ReportsTheChosenDirectionsProbabilityForTheAxesTheCategoryDef
 TEST(PredictBatch, TakesWhatTheCategoryLeavesOpenFromTheNosymExpert) {
   torch::manual_seed(8);
   TrfeNet net(test::SmallNetOptions());
-  auto params = net->named_parameters();
   // Per expert, in the input frame: X raw, Y raw, logits of X and Y.
-  const std::vector<std::vector<float>> outputs = {
-      {0, 0, -2, 0, 3, 0, -2, -1},  // nosym: X = -e_z, Y = -e_y
-      {0, 0, -2, 0, 3, 0, 1, 1},    // twofold: the same lines, X = +e_z, Y = +e_y
-      {0, 0, -2, 3, 0, 0, 1, 1}};   // axial: X = +e_z, Y = +e_x
-  {
-    torch::NoGradGuard no_grad;
-    for (int e = 0; e < 3; ++e) {
-      params["experts." + std::to_string(e) + ".4.weight"].zero_();
-      params["experts." + std::to_string(e) + ".4.bias"].copy_(torch::tensor(outputs[e]));
-    }
-    params["classifier.4.weight"].zero_();
-  }
+  FixHeads(net, {{0, 0, -2, 0, 3, 0, -2, -1},  // nosym: X = -e_z, Y = -e_y
+                 {0, 0, -2, 0, 3, 0, 1, 1},    // twofold: the same lines, X = +e_z, Y = +e_y
+                 {0, 0, -2, 3, 0, 0, 1, 1}});  // axial: X = +e_z, Y = +e_x
   const auto clouds = Clouds(1, 120, 9);
   const Eigen::Matrix3d R_cloud_input = PrincipalAxes(clouds[0]);
   const Eigen::Vector3d ey = Eigen::Vector3d::UnitY(), ez = Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d expected_x[3] = {-ez, -ez, ez}, expected_y[3] = {-ey, -ey, -ey};
   for (int category = 0; category < 3; ++category) {
-    {
-      torch::NoGradGuard no_grad;
-      auto bias = torch::full({3}, -5.0);
-      bias[category] = 5.0;
-      params["classifier.4.bias"].copy_(bias);
-    }
+    ForceCategory(net, category);
     const TrfePrediction p = PredictBatch(*net, clouds).front();
     ASSERT_EQ(p.category, category);
     const Eigen::Matrix3d R_input = R_cloud_input.transpose() * p.R_cloud_trf;
