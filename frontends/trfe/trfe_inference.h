@@ -38,8 +38,8 @@ std::string DescribeMembers(const std::vector<TrfeNetImpl*>& nets, int views);
 // the classifier's probabilities averaged over the views. What the chosen category leaves open
 // (which way a twofold X and Y point, an axial Y) is taken from the nosym expert's answer
 // (TrfeView::R_open): free when the category is right, right more often when it is not. Throws
-// std::invalid_argument for
-// views outside 0..4, or above 1 for a network without the principal-axes input frame.
+// std::invalid_argument for views outside 0..4, or above 1 for a network without the
+// principal-axes input frame.
 std::vector<TrfePrediction> PredictBatch(TrfeNetImpl& net, const std::vector<CloudMatrix6f>& clouds,
                                          int views = 0);
 
