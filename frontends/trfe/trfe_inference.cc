@@ -139,11 +139,7 @@ std::vector<TrfePrediction> PredictEnsemble(const std::vector<TrfeNetImpl*>& net
     torch::Tensor strength, open_strength;  // |direction logit| per view and axis
     if (net.options().direction_head) {
       auto magnitude = [&](const torch::Tensor& expert) {
-        return SelectExpert(net, m.output.raw, expert)
-            .slice(1, 6, 8)
-            .abs()
-            .to(torch::kDouble)
-            .contiguous();
+        return DirectionStrengths(net, m.output.raw, expert).to(torch::kDouble).contiguous();
       };
       strength = magnitude(view_category);
       open_strength = magnitude(open_expert);

@@ -201,14 +201,13 @@ torch::Tensor CanonicalAxisZ(const torch::Tensor& R) {
   return z * CanonicalSign(z);
 }
 
-torch::Tensor ApplyDirections(const torch::Tensor& R, const torch::Tensor& direction_logits) {
+namespace {
+
+// The joint scores of the four sign pairs of X and Y, (B, 4) in the order (+,+), (-,+), (+,-),
+// (-,-): sum of log sigmoid(+-logit) over X, Y and the Z = X x Y the pair gives, Z's logit made
+// relative to R's own Z (positive where Z should stay as it is).
+torch::Tensor PairScores(const torch::Tensor& R, const torch::Tensor& l) {
   auto x = R.select(2, 0), y = R.select(2, 1);
-  if (direction_logits.size(1) == 2) {
-    auto sign = SignOrOne(direction_logits);  // (B, 2)
-    return WithZ(x * sign.slice(1, 0, 1), y * sign.slice(1, 1, 2));
-  }
-  // Z's logit made relative to R's own Z (= X x Y): positive where Z should stay as it is.
-  auto l = direction_logits;
   auto lx = l.select(1, 0), ly = l.select(1, 1);
   auto lz = l.select(1, 2) * CanonicalSign(torch::cross(x, y, 1)).squeeze(1);
   namespace F = torch::nn::functional;
@@ -218,11 +217,33 @@ torch::Tensor ApplyDirections(const torch::Tensor& R, const torch::Tensor& direc
     scores.push_back(F::logsigmoid(sx[k] * lx) + F::logsigmoid(sy[k] * ly) +
                      F::logsigmoid(sx[k] * sy[k] * lz));
   }
-  auto best = torch::stack(scores, 1).argmax(1);  // (B)
+  return torch::stack(scores, 1);
+}
+
+}  // namespace
+
+torch::Tensor ApplyDirections(const torch::Tensor& R, const torch::Tensor& direction_logits) {
+  auto x = R.select(2, 0), y = R.select(2, 1);
+  if (direction_logits.size(1) == 2) {
+    auto sign = SignOrOne(direction_logits);  // (B, 2)
+    return WithZ(x * sign.slice(1, 0, 1), y * sign.slice(1, 1, 2));
+  }
+  auto best = PairScores(R, direction_logits).argmax(1);  // (B)
   auto signs = torch::tensor({1.0, -1.0, 1.0, -1.0, 1.0, 1.0, -1.0, -1.0}, R.options())
                    .view({2, 4})
                    .index_select(1, best);  // (2, B)
   return WithZ(x * signs[0].unsqueeze(1), y * signs[1].unsqueeze(1));
+}
+
+torch::Tensor DirectionLogOdds(const torch::Tensor& R, const torch::Tensor& direction_logits) {
+  if (direction_logits.size(1) == 2) return direction_logits;
+  // Normalising the pair scores gives the joint posterior; an axis's marginal log-odds is the
+  // log-sum-exp over the pairs where it is positive minus the one over those where it is not.
+  auto s = PairScores(R, direction_logits);
+  auto pick = [&](int64_t a, int64_t b) {
+    return torch::logsumexp(s.index_select(1, torch::tensor({a, b}, torch::kLong)), 1);
+  };
+  return torch::stack({pick(0, 2) - pick(1, 3), pick(0, 1) - pick(2, 3)}, 1);
 }
 
 torch::Tensor SelectExpert(const TrfeNetImpl& net, const torch::Tensor& raw,
@@ -246,6 +267,12 @@ torch::Tensor ExpertRotations(const TrfeNetImpl& net, const torch::Tensor& raw,
   auto R = ExpertAxes(net, chosen);
   return net.options().direction_head ? ApplyDirections(R, chosen.slice(1, 6, net.ExpertWidth()))
                                       : R;
+}
+
+torch::Tensor DirectionStrengths(const TrfeNetImpl& net, const torch::Tensor& raw,
+                                 const torch::Tensor& expert) {
+  auto chosen = SelectExpert(net, raw, expert);
+  return DirectionLogOdds(ExpertAxes(net, chosen), chosen.slice(1, 6, net.ExpertWidth())).abs();
 }
 
 torch::Tensor EncodeOptions(const TrfeNetOptions& o) {

@@ -124,6 +124,10 @@ torch::Tensor SelectExpert(const TrfeNetImpl& net, const torch::Tensor& raw,
 // direction head's decisions applied when the network has one.
 torch::Tensor ExpertRotations(const TrfeNetImpl& net, const torch::Tensor& raw,
                               const torch::Tensor& expert);
+// |DirectionLogOdds| of each sample's expert (B, 2): how sure the direction head is of the way it
+// chose for X and for Y (a sigmoid of it is the probability). Needs the direction head.
+torch::Tensor DirectionStrengths(const TrfeNetImpl& net, const torch::Tensor& raw,
+                                 const torch::Tensor& expert);
 
 // The rotation from one expert output (B, width) before the direction decisions: Gram-Schmidt
 // of the first 6 numbers, with X and Y given their canonical signs when the net has a direction
@@ -141,6 +145,11 @@ torch::Tensor CanonicalAxisZ(const torch::Tensor& R);
 // along the canonical sign of R's Z line) and the signs of X and Y are chosen together: of the
 // four pairs, the one with the largest sum of log sigmoid(+-logit) over X, Y and the Z it gives.
 torch::Tensor ApplyDirections(const torch::Tensor& R, const torch::Tensor& direction_logits);
+// The log-odds of "positive" for X's and for Y's direction (B, 2), as ApplyDirections decides
+// them: the logits themselves with two; with three, the marginals of the joint posterior over
+// the four sign pairs (the softmax of ApplyDirections' pair scores), so that an axis the Z cue
+// overrules, or one whose way only Z settles, gets the probability the whole decision gives it.
+torch::Tensor DirectionLogOdds(const torch::Tensor& R, const torch::Tensor& direction_logits);
 
 // Gram-Schmidt of raw (B, 6) = [x ; y] into (B, 3, 3) with columns X, Y, X x Y.
 torch::Tensor GramSchmidt(const torch::Tensor& raw);

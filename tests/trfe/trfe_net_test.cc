@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -205,6 +206,43 @@ TEST(ApplyDirections, WithAZLogitChoosesTheLikeliestConsistentPair) {
   EXPECT_TRUE(ToEigen(G[0]).col(0).isApprox(Eigen::Vector3d::UnitY()));
   EXPECT_TRUE(ToEigen(G[0]).col(1).isApprox(-Eigen::Vector3d::UnitX()));  // Y reversed
   EXPECT_TRUE(ToEigen(G[0]).col(2).isApprox(Eigen::Vector3d::UnitZ()));
+}
+
+// The joint posterior's marginals, checked against the four pair probabilities written out:
+// with two logits they are the logits; with three, Z's cue moves X's and Y's odds, and an axis
+// ApplyDirections turns against its own logit has odds that agree with the turn.
+TEST(DirectionLogOdds, AreTheMarginalsOfTheJointPosteriorOverTheSignPairs) {
+  auto I = torch::eye(3, torch::kDouble).unsqueeze(0).repeat({3, 1, 1});
+  auto two = torch::tensor({{2.0, -0.5}, {0.1, 3.0}, {-4.0, 0.0}}, torch::kDouble);
+  EXPECT_TRUE(torch::allclose(DirectionLogOdds(I, two), two));
+
+  auto three = torch::tensor({{3.0, -0.2, 3.0}, {-3.0, 2.0, 2.5}, {0.0, 0.0, 0.0}}, torch::kDouble);
+  auto odds = DirectionLogOdds(I, three);
+  auto R = ApplyDirections(I, three);
+  auto ls = [](double v) { return -std::log1p(std::exp(-v)); };  // log sigmoid
+  const double sx[4] = {1, -1, 1, -1}, sy[4] = {1, 1, -1, -1};
+  for (int64_t b = 0; b < 3; ++b) {
+    double p[4], total = 0;
+    for (int k = 0; k < 4; ++k) {
+      const double lx = three[b][0].item<double>(), ly = three[b][1].item<double>();
+      const double lz = three[b][2].item<double>();  // R = I: canonical Z already
+      p[k] = std::exp(ls(sx[k] * lx) + ls(sy[k] * ly) + ls(sx[k] * sy[k] * lz));
+      total += p[k];
+    }
+    const double px = (p[0] + p[2]) / total, py = (p[0] + p[1]) / total;
+    EXPECT_NEAR(odds[b][0].item<double>(), std::log(px / (1 - px)), 1e-9) << b;
+    EXPECT_NEAR(odds[b][1].item<double>(), std::log(py / (1 - py)), 1e-9) << b;
+  }
+  // Row 0: Y's logit says -0.2 but X and Z outvote it: ApplyDirections keeps Y, and so do its
+  // odds (positive), which the Z cue made larger than the logit's own 0.2.
+  EXPECT_GT(R[0][1][1].item<double>(), 0.0);
+  EXPECT_GT(odds[0][1].item<double>(), 0.2);
+  // Row 1: Y is reversed against its +2 logit, and its odds are negative too.
+  EXPECT_LT(R[1][1][1].item<double>(), 0.0);
+  EXPECT_LT(odds[1][1].item<double>(), 0.0);
+  // Row 2: no cue at all, even odds.
+  EXPECT_NEAR(odds[2][0].item<double>(), 0.0, 1e-12);
+  EXPECT_NEAR(odds[2][1].item<double>(), 0.0, 1e-12);
 }
 
 TEST(TrfeNet, ExpertRotationsApplyTheDirectionHeadsDecisionsToTheCanonicalAxes) {
