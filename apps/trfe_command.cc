@@ -23,6 +23,7 @@ struct TrainArgs {
   trfe::TrfeTrainOptions options;
   bool no_two_stage = false, quaternion = false, no_expanded_space = false, raw_frame = false;
   bool no_direction_head = false, flip_views = false, z_direction = false;
+  bool face_aligned_frame = false;
 };
 
 void RunTrain(TrainArgs args) {
@@ -34,6 +35,7 @@ void RunTrain(TrainArgs args) {
   // A quaternion has no separate axes to give directions to.
   o.net.direction_head = !args.no_direction_head && !args.quaternion;
   o.net.z_direction = args.z_direction && o.net.direction_head;
+  o.net.face_aligned_frame = args.face_aligned_frame;
   // The flips only exist in the principal-axes frame.
   o.net.flip_views = args.flip_views && !args.raw_frame;
   o.loss.expanded_solution_space = !args.no_expanded_space;
@@ -216,8 +218,15 @@ void AddTrfeCommand(CLI::App& app) {
                   "decision of which way each points");
   train->add_flag("--no-expanded-space", train_args->no_expanded_space,
                   "Ablation: score only the generated frame, not every accepted answer");
-  train->add_flag("--raw-frame", train_args->raw_frame,
-                  "Ablation: feed the cloud as it is, not in its principal-axes frame");
+  auto* raw_frame = train->add_flag("--raw-frame", train_args->raw_frame,
+                                    "Ablation: feed the cloud as it is, not in its principal-axes "
+                                    "frame");
+  train
+      ->add_flag("--face-aligned-frame", train_args->face_aligned_frame,
+                 "Variant: turn the principal-axes input frame onto the cloud's dominant surface "
+                 "normals (a box bus's faces), so that it is not arbitrary in a plane of equal "
+                 "spread (docs/TRFE.md)")
+      ->excludes(raw_frame);
   train
       ->add_option("--keypoints", o.net.keypoints,
                    "Keypoint pooling: learned attention maps that each pool the centres' "

@@ -1,6 +1,8 @@
 #include "frontends/trfe/pca_frame.h"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -25,6 +27,44 @@ Eigen::Matrix3d PrincipalAxes(const CloudMatrix6f& cloud) {
   }
   axes.col(2) = axes.col(0).cross(axes.col(1));
   return axes;
+}
+
+Eigen::Matrix3d FaceAlignedAxes(const CloudMatrix6f& cloud, int iterations) {
+  const Eigen::Matrix3d pca = PrincipalAxes(cloud);
+  const Eigen::MatrixXd normals = cloud.rightCols<3>().cast<double>();
+  Eigen::Matrix3d R = pca;
+  for (int it = 0; it < iterations; ++it) {
+    // Column k of A: the objective's gradient in r_k (up to the factor 4).
+    const Eigen::MatrixXd d = normals * R;  // (N, 3): r_k . n_i
+    const Eigen::MatrixXd d3 = d.array().cube().matrix();
+    const Eigen::Matrix3d A = normals.transpose() * d3;
+    if (A.norm() < 1e-12) return pca;  // no normals to align with
+    // The rotation maximising trace(R^T A) (orthogonal Procrustes, kept proper).
+    Eigen::JacobiSVD<Eigen::Matrix3d> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d U = svd.matrixU();
+    if ((U * svd.matrixV().transpose()).determinant() < 0) U.col(2) = -U.col(2);
+    const Eigen::Matrix3d next = U * svd.matrixV().transpose();
+    const double moved = (next - R).norm();
+    R = next;
+    if (moved < 1e-9) break;
+  }
+  // Each principal axis, largest first, takes the closest of the aligned axes not yet taken,
+  // with its sign; the third completes a right-handed frame.
+  Eigen::Matrix3d out;
+  bool taken[3] = {false, false, false};
+  for (int j = 0; j < 2; ++j) {
+    int best = -1;
+    for (int k = 0; k < 3; ++k) {
+      if (!taken[k] && (best < 0 || std::abs(R.col(k).dot(pca.col(j))) >
+                                        std::abs(R.col(best).dot(pca.col(j))))) {
+        best = k;
+      }
+    }
+    taken[best] = true;
+    out.col(j) = (R.col(best).dot(pca.col(j)) < 0 ? -1.0 : 1.0) * R.col(best);
+  }
+  out.col(2) = out.col(0).cross(out.col(1));
+  return out;
 }
 
 Eigen::Matrix3d PrincipalAxesFlip(int k) {

@@ -9,7 +9,12 @@
 
 namespace ncslam::trfe {
 
-torch::Tensor StackInput(const std::vector<CloudMatrix6f>& clouds, bool pca_input_frame,
+InputFrame InputFrameOf(const TrfeNetOptions& options) {
+  if (!options.pca_input_frame) return InputFrame::kRaw;
+  return options.face_aligned_frame ? InputFrame::kFaceAligned : InputFrame::kPrincipalAxes;
+}
+
+torch::Tensor StackInput(const std::vector<CloudMatrix6f>& clouds, InputFrame frame,
                          std::vector<Eigen::Matrix3d>* R_cloud_input,
                          const std::vector<int>& flips) {
   if (clouds.empty()) throw std::invalid_argument("TRFE: empty batch");
@@ -22,8 +27,9 @@ torch::Tensor StackInput(const std::vector<CloudMatrix6f>& clouds, bool pca_inpu
   for (size_t b = 0; b < clouds.size(); ++b) {
     if (clouds[b].rows() != n) throw std::invalid_argument("TRFE: clouds of different sizes");
     CloudMatrix6f input = clouds[b];
-    if (pca_input_frame) {
-      (*R_cloud_input)[b] = PrincipalAxes(clouds[b]);
+    if (frame != InputFrame::kRaw) {
+      (*R_cloud_input)[b] =
+          frame == InputFrame::kFaceAligned ? FaceAlignedAxes(clouds[b]) : PrincipalAxes(clouds[b]);
       if (!flips.empty()) (*R_cloud_input)[b] *= PrincipalAxesFlip(flips[b]);
       input = RotateCloud(clouds[b], (*R_cloud_input)[b]);
     }
@@ -91,7 +97,7 @@ MemberOutput RunMember(TrfeNetImpl& net, const std::vector<CloudMatrix6f>& cloud
   for (const CloudMatrix6f& cloud : clouds) {
     for (int v = 0; v < m.views; ++v) inputs.push_back(cloud), flips.push_back(v);
   }
-  auto input = StackInput(inputs, net.options().pca_input_frame, &m.R_cloud_input,
+  auto input = StackInput(inputs, InputFrameOf(net.options()), &m.R_cloud_input,
                           m.views > 1 ? flips : std::vector<int>{});
   m.output = net.forward(input);
   const int64_t batch = static_cast<int64_t>(clouds.size());

@@ -11,10 +11,15 @@
 
 namespace ncslam::trfe {
 
-// The clouds (each N x 6, all the same N) stacked into (B, N, 6), each rotated into its
-// principal axes when pca_input_frame, turned further by PrincipalAxesFlip(flips[b]) when flips
-// is not empty (one per cloud); R_cloud_input receives the rotation used per cloud.
-torch::Tensor StackInput(const std::vector<CloudMatrix6f>& clouds, bool pca_input_frame,
+// The frame a network's input cloud is rotated into (TrfeNetOptions::pca_input_frame,
+// face_aligned_frame): none, PrincipalAxes or FaceAlignedAxes (pca_frame.h).
+enum class InputFrame { kRaw, kPrincipalAxes, kFaceAligned };
+InputFrame InputFrameOf(const TrfeNetOptions& options);
+
+// The clouds (each N x 6, all the same N) stacked into (B, N, 6), each rotated into its input
+// frame, turned further by PrincipalAxesFlip(flips[b]) when flips is not empty (one per cloud;
+// not with InputFrame::kRaw); R_cloud_input receives the rotation used per cloud.
+torch::Tensor StackInput(const std::vector<CloudMatrix6f>& clouds, InputFrame frame,
                          std::vector<Eigen::Matrix3d>* R_cloud_input,
                          const std::vector<int>& flips = {});
 

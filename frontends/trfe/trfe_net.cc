@@ -83,7 +83,7 @@ TrfeNetImpl::TrfeNetImpl(const TrfeNetOptions& o) : options_(o) {
       o.group2_centres > o.group1_centres || o.attention_layers < 1 ||
       (o.direction_head && o.rotation_output != RotationOutput::kAxes) ||
       (o.flip_views && !o.pca_input_frame) || o.keypoints < 0 ||
-      (o.z_direction && !o.direction_head)) {
+      (o.z_direction && !o.direction_head) || (o.face_aligned_frame && !o.pca_input_frame)) {
     throw std::invalid_argument("TrfeNet: invalid options: " + DescribeOptions(o));
   }
   embedding_ = register_module("embedding", PointMlp(6, o.embed_dim));
@@ -276,21 +276,35 @@ torch::Tensor DirectionStrengths(const TrfeNetImpl& net, const torch::Tensor& ra
 }
 
 torch::Tensor EncodeOptions(const TrfeNetOptions& o) {
-  return torch::tensor(std::vector<int64_t>{
-      5, o.num_categories, o.embed_dim, o.group1_dim, o.group2_dim, o.group1_centres,
-      o.group2_centres, o.neighbours, o.attention_layers, o.fused_dim, o.head_hidden,
-      static_cast<int64_t>(std::lround(o.dropout * 1000)), o.two_stage ? 1 : 0,
-      o.rotation_output == RotationOutput::kAxes ? 0 : 1, o.pca_input_frame ? 1 : 0,
-      o.direction_head ? 1 : 0, o.flip_views ? 1 : 0, o.keypoints, o.z_direction ? 1 : 0});
+  return torch::tensor(std::vector<int64_t>{6,
+                                            o.num_categories,
+                                            o.embed_dim,
+                                            o.group1_dim,
+                                            o.group2_dim,
+                                            o.group1_centres,
+                                            o.group2_centres,
+                                            o.neighbours,
+                                            o.attention_layers,
+                                            o.fused_dim,
+                                            o.head_hidden,
+                                            static_cast<int64_t>(std::lround(o.dropout * 1000)),
+                                            o.two_stage ? 1 : 0,
+                                            o.rotation_output == RotationOutput::kAxes ? 0 : 1,
+                                            o.pca_input_frame ? 1 : 0,
+                                            o.direction_head ? 1 : 0,
+                                            o.flip_views ? 1 : 0,
+                                            o.keypoints,
+                                            o.z_direction ? 1 : 0,
+                                            o.face_aligned_frame ? 1 : 0});
 }
 
 TrfeNetOptions DecodeOptions(const torch::Tensor& encoded) {
   // Version 1 (15 fields) predates the direction head; version 2 adds it as field 15, version 3
   // the flip views as field 16, version 4 the keypoints as field 17, version 5 the Z direction as
-  // field 18.
+  // field 18, version 6 the face-aligned input frame as field 19.
   auto v = encoded.to(torch::kLong).contiguous();
   const int64_t version = v.dim() == 1 && v.size(0) > 0 ? v[0].item<int64_t>() : 0;
-  if (!(version >= 1 && version <= 5 && v.size(0) == 14 + version)) {
+  if (!(version >= 1 && version <= 6 && v.size(0) == 14 + version)) {
     throw std::runtime_error("TRFE weights: unknown options record (version or size)");
   }
   auto at = [&](int i) { return v[i].item<int64_t>(); };
@@ -313,6 +327,7 @@ TrfeNetOptions DecodeOptions(const torch::Tensor& encoded) {
   o.flip_views = version >= 3 && at(16) != 0;
   o.keypoints = version >= 4 ? at(17) : 0;
   o.z_direction = version >= 5 && at(18) != 0;
+  o.face_aligned_frame = version >= 6 && at(19) != 0;
   return o;
 }
 
@@ -326,7 +341,9 @@ std::string DescribeOptions(const TrfeNetOptions& o) {
       o.rotation_output == RotationOutput::kAxes ? "X/Y" : "quaternion",
       o.direction_head ? (o.z_direction ? " with direction head (X, Y, Z)" : " with direction head")
                        : "",
-      o.pca_input_frame ? "principal-axes" : "raw", o.flip_views ? " with flip views" : "",
+      o.pca_input_frame ? (o.face_aligned_frame ? "face-aligned principal-axes" : "principal-axes")
+                        : "raw",
+      o.flip_views ? " with flip views" : "",
       o.keypoints > 0 ? fmt::format(", {} keypoints", o.keypoints) : "");
 }
 

@@ -74,6 +74,11 @@ struct TrfeNetOptions {
   // then follows from the other two (the payload at +X, the dish at -Z). Needs the direction
   // head. Off in weights made before it (options record v1-v4).
   bool z_direction = false;
+  // The input frame is FaceAlignedAxes (pca_frame.h) instead of PrincipalAxes: the principal
+  // axes turned onto the cloud's dominant surface normals, so that a frame the spread leaves
+  // arbitrary in a plane (a winged bus seen down its wing axis) is set by the bus's faces. Needs
+  // pca_input_frame. Off in weights made before it (options record v1-v5).
+  bool face_aligned_frame = false;
 };
 
 // Writes/reads the options as one int64 tensor (stored in the weights file).

@@ -113,7 +113,7 @@ TrfeNet TrainTrfeNet(const TrfeTrainOptions& o, const TrfeTrainCallbacks& callba
         flips.push_back(static_cast<int>(rng() % 4));
       }
       std::vector<Eigen::Matrix3d> R_cloud_input;
-      auto input = StackInput(clouds, net_options.pca_input_frame, &R_cloud_input, flips);
+      auto input = StackInput(clouds, InputFrameOf(net_options), &R_cloud_input, flips);
       const TrfeTargets targets = MakeTargets(batch, R_cloud_input);
       auto output = net->forward(input);
       TrfeLoss loss = ComputeTrfeLoss(*net, output, targets, o.loss);

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -85,6 +87,64 @@ TEST(PrincipalAxes, RejectsTooFewPointsAndNonFiniteValues) {
   EXPECT_THROW(PrincipalAxes(cloud), std::invalid_argument);
 }
 
+// Points on the surface of a box with edges `edges` along its local axes, with the faces'
+// normals, turned by R: the face normals are R's columns.
+CloudMatrix6f BoxSurface(int n, const Eigen::Vector3d& edges, const Eigen::Matrix3d& R,
+                         std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  std::uniform_int_distribution<int> face(0, 5);
+  CloudMatrix6f cloud(n, 6);
+  for (int i = 0; i < n; ++i) {
+    const int f = face(rng), axis = f / 2;
+    Eigen::Vector3d p(u(rng), u(rng), u(rng)), normal = Eigen::Vector3d::Zero();
+    p[axis] = f % 2 == 0 ? 0.5 : -0.5;
+    normal[axis] = p[axis] * 2.0;
+    cloud.row(i) << (R * p.cwiseProduct(edges)).transpose().cast<float>(),
+        (R * normal).transpose().cast<float>();
+  }
+  return cloud;
+}
+
+// The largest |cosine| between v and any column of R.
+double BestAlignment(const Eigen::Vector3d& v, const Eigen::Matrix3d& R) {
+  return (R.transpose() * v).cwiseAbs().maxCoeff();
+}
+
+TEST(FaceAlignedAxes, LinesUpWithTheFacesWherePrincipalAxesAreArbitrary) {
+  std::mt19937 rng(6);
+  for (int trial = 0; trial < 5; ++trial) {
+    const Eigen::Matrix3d R = test::RandomRotation(rng);
+    // A square section: the spread is the same along any line of the section's plane.
+    const CloudMatrix6f cloud = BoxSurface(3000, Eigen::Vector3d(3.0, 1.0, 1.0), R, rng);
+    const Eigen::Matrix3d pca = PrincipalAxes(cloud), axes = FaceAlignedAxes(cloud);
+    test::ExpectProperRotation(axes, 1e-9);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_GT(BestAlignment(axes.col(i), R), 1.0 - 1e-9) << trial << " axis " << i;
+      EXPECT_GT(axes.col(i).dot(pca.col(i)), 0.0) << trial << " axis " << i;  // PCA's signs
+    }
+    EXPECT_GT(std::abs(axes.col(0).dot(R.col(0))), 1.0 - 1e-9);  // the long axis stays first
+  }
+}
+
+TEST(FaceAlignedAxes, IsThePrincipalFrameWhereTheNormalsAgreeWithItAndEquivariant) {
+  std::mt19937 rng(7);
+  const Eigen::Matrix3d R = test::RandomRotation(rng);
+  const CloudMatrix6f cloud = BoxSurface(3000, Eigen::Vector3d(3.0, 2.0, 1.0), R, rng);
+  const Eigen::Matrix3d pca = PrincipalAxes(cloud), axes = FaceAlignedAxes(cloud);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_LT(test::Angle(axes.col(i), pca.col(i)), 0.02) << i;  // sampling noise in PCA only
+    EXPECT_GT(BestAlignment(axes.col(i), R), 1.0 - 1e-9) << i;
+  }
+  const Eigen::Matrix3d T = test::RandomRotation(rng);
+  EXPECT_TRUE(FaceAlignedAxes(RotateCloud(cloud, T.transpose())).isApprox(T * axes, 1e-4));
+  // Without normals there is nothing to align with.
+  CloudMatrix6f bare = cloud;
+  bare.rightCols<3>().setZero();
+  EXPECT_TRUE(FaceAlignedAxes(bare).isApprox(PrincipalAxes(bare), 1e-12));
+  bare(0, 0) = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW(FaceAlignedAxes(bare), std::invalid_argument);
+}
+
 TEST(PcaBaselineRotation, PutsYOnTheLargestSpreadAndXOnTheSecond) {
   std::mt19937 rng(4);
   for (int trial = 0; trial < 5; ++trial) {
@@ -117,7 +177,9 @@ TEST(PrincipalAxesFlip, GivesTheFourProperSignChangesOfTheAxesIdentityFirst) {
     EXPECT_TRUE(F.cwiseAbs().isIdentity(0.0)) << k;
     EXPECT_DOUBLE_EQ(F.determinant(), 1.0) << k;
     const int axis[4] = {-1, 2, 0, 1};  // flip 1 reverses the two largest axes
-    if (k > 0) EXPECT_EQ(F(axis[k], axis[k]), 1.0) << "a half turn about axis " << axis[k];
+    if (k > 0) {
+      EXPECT_EQ(F(axis[k], axis[k]), 1.0) << "a half turn about axis " << axis[k];
+    }
     for (const Eigen::Matrix3d& other : seen) EXPECT_FALSE(F.isApprox(other)) << k;
     seen.push_back(F);
   }

@@ -42,15 +42,18 @@ void ForceCategory(TrfeNet& net, int category) {
   net->named_parameters()["classifier.4.bias"].copy_(bias);
 }
 
-TEST(StackInput, StacksTheCloudsInTheirPrincipalAxesOrAsTheyAre) {
+TEST(StackInput, StacksTheCloudsInTheirInputFrameOrAsTheyAre) {
   const auto clouds = Clouds(3, 100, 1);
-  for (bool pca : {false, true}) {
+  for (InputFrame frame :
+       {InputFrame::kRaw, InputFrame::kPrincipalAxes, InputFrame::kFaceAligned}) {
     std::vector<Eigen::Matrix3d> R_cloud_input;
-    auto input = StackInput(clouds, pca, &R_cloud_input);
+    auto input = StackInput(clouds, frame, &R_cloud_input);
     ASSERT_EQ(input.sizes(), (std::vector<int64_t>{3, 100, 6}));
     ASSERT_EQ(R_cloud_input.size(), 3u);
     for (int b = 0; b < 3; ++b) {
-      const Eigen::Matrix3d R = pca ? PrincipalAxes(clouds[b]) : Eigen::Matrix3d::Identity();
+      const Eigen::Matrix3d R = frame == InputFrame::kRaw             ? Eigen::Matrix3d::Identity()
+                                : frame == InputFrame::kPrincipalAxes ? PrincipalAxes(clouds[b])
+                                                                      : FaceAlignedAxes(clouds[b]);
       EXPECT_TRUE(R_cloud_input[b].isApprox(R, 1e-12));
       const CloudMatrix6f expected = RotateCloud(clouds[b], R);
       auto row = input[b].contiguous();
@@ -61,16 +64,16 @@ TEST(StackInput, StacksTheCloudsInTheirPrincipalAxesOrAsTheyAre) {
 
 TEST(StackInput, RejectsAnEmptyBatchAndCloudsOfDifferentSizes) {
   std::vector<Eigen::Matrix3d> R;
-  EXPECT_THROW(StackInput({}, true, &R), std::invalid_argument);
+  EXPECT_THROW(StackInput({}, InputFrame::kPrincipalAxes, &R), std::invalid_argument);
   auto clouds = Clouds(2, 80, 2);
   clouds.push_back(Clouds(1, 81, 3).front());
-  EXPECT_THROW(StackInput(clouds, false, &R), std::invalid_argument);
+  EXPECT_THROW(StackInput(clouds, InputFrame::kRaw, &R), std::invalid_argument);
 }
 
 TEST(StackInput, TurnsEachCloudByItsPrincipalAxesFlip) {
   const auto clouds = Clouds(4, 100, 11);
   std::vector<Eigen::Matrix3d> R_cloud_input;
-  auto input = StackInput(clouds, true, &R_cloud_input, {0, 1, 2, 3});
+  auto input = StackInput(clouds, InputFrame::kPrincipalAxes, &R_cloud_input, {0, 1, 2, 3});
   for (int b = 0; b < 4; ++b) {
     const Eigen::Matrix3d R = PrincipalAxes(clouds[b]) * PrincipalAxesFlip(b);
     EXPECT_TRUE(R_cloud_input[b].isApprox(R, 1e-12)) << b;
@@ -78,7 +81,8 @@ TEST(StackInput, TurnsEachCloudByItsPrincipalAxesFlip) {
     EXPECT_EQ(Eigen::Map<const CloudMatrix6f>(row.data_ptr<float>(), 100, 6),
               RotateCloud(clouds[b], R));
   }
-  EXPECT_THROW(StackInput(clouds, true, &R_cloud_input, {0, 1}), std::invalid_argument);
+  EXPECT_THROW(StackInput(clouds, InputFrame::kPrincipalAxes, &R_cloud_input, {0, 1}),
+               std::invalid_argument);
 }
 
 TEST(ToMatrices, CopiesEachMatrixRowMajor) {

@@ -321,6 +321,7 @@ TEST(TrfeNetOptions, EncodeDecodeRoundTripsEveryField) {
   o.keypoints = 5;
   o.z_direction = true;
   o.direction_head = true;  // z_direction needs it
+  o.face_aligned_frame = true;
   const TrfeNetOptions d = DecodeOptions(EncodeOptions(o));
   EXPECT_EQ(d.num_categories, 5);
   EXPECT_EQ(d.embed_dim, 7);
@@ -340,6 +341,7 @@ TEST(TrfeNetOptions, EncodeDecodeRoundTripsEveryField) {
   EXPECT_TRUE(d.z_direction);
   EXPECT_TRUE(d.flip_views);
   EXPECT_EQ(d.keypoints, 5);
+  EXPECT_TRUE(d.face_aligned_frame);
   EXPECT_EQ(DescribeOptions(d), DescribeOptions(o));
 
   const TrfeNetOptions defaults = DecodeOptions(EncodeOptions(TrfeNetOptions()));
@@ -350,6 +352,7 @@ TEST(TrfeNetOptions, EncodeDecodeRoundTripsEveryField) {
   EXPECT_FALSE(defaults.flip_views);
   EXPECT_EQ(defaults.keypoints, TrfeNetOptions().keypoints);
   EXPECT_EQ(defaults.z_direction, TrfeNetOptions().z_direction);
+  EXPECT_FALSE(defaults.face_aligned_frame);
 }
 
 TEST(TrfeNetOptions, AVersion1RecordDecodesWithoutTheDirectionHead) {
@@ -396,12 +399,23 @@ TEST(TrfeNetOptions, AVersion4RecordDecodesWithoutTheZDirection) {
   EXPECT_FALSE(d.z_direction);
 }
 
+TEST(TrfeNetOptions, AVersion5RecordDecodesWithoutTheFaceAlignedFrame) {
+  TrfeNetOptions o;
+  o.z_direction = true;
+  o.face_aligned_frame = true;
+  auto record = EncodeOptions(o).slice(0, 0, 19).clone();
+  record[0] = 5;
+  const TrfeNetOptions d = DecodeOptions(record);
+  EXPECT_TRUE(d.z_direction);
+  EXPECT_FALSE(d.face_aligned_frame);
+}
+
 TEST(TrfeNetOptions, DecodeRejectsAnUnknownRecord) {
   auto record = EncodeOptions(TrfeNetOptions());
   auto wrong_version = record.clone();
-  wrong_version[0] = 6;
+  wrong_version[0] = 7;
   EXPECT_THROW(DecodeOptions(wrong_version), std::runtime_error);
-  EXPECT_THROW(DecodeOptions(record.slice(0, 0, 18)), std::runtime_error);  // v5 needs 19
+  EXPECT_THROW(DecodeOptions(record.slice(0, 0, 19)), std::runtime_error);  // v6 needs 20
   EXPECT_THROW(DecodeOptions(record.reshape({4, 4})), std::runtime_error);
   EXPECT_THROW(DecodeOptions(torch::zeros({0}, torch::kLong)), std::runtime_error);
 }
@@ -432,6 +446,10 @@ TEST(TrfeNet, RejectsInvalidOptions) {
   o = test::SmallNetOptions();
   o.flip_views = true;
   o.pca_input_frame = false;  // the flips are of the principal axes
+  EXPECT_THROW(TrfeNet{o}, std::invalid_argument);
+  o = test::SmallNetOptions();
+  o.face_aligned_frame = true;
+  o.pca_input_frame = false;  // it turns the principal axes
   EXPECT_THROW(TrfeNet{o}, std::invalid_argument);
 }
 

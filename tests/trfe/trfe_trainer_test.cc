@@ -202,7 +202,7 @@ TEST(TrfeTraining, OverfitsAFixedBatch) {
   net_options.dropout = 0.0;
   TrfeNet net(net_options);
   std::vector<Eigen::Matrix3d> R_cloud_input;
-  auto input = StackInput(points, net_options.pca_input_frame, &R_cloud_input);
+  auto input = StackInput(points, InputFrameOf(net_options), &R_cloud_input);
   const TrfeTargets targets = MakeTargets(clouds, R_cloud_input);
   torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(1e-2));
   net->train();
