@@ -96,6 +96,12 @@ TEST_F(TrfeCommandTest, AblationFlagsChangeTheTrainedNetwork) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(Contains(r.stdout_only, "raw input frame")) << r.stdout_only;
   EXPECT_FALSE(Contains(r.stdout_only, "flip views")) << r.stdout_only;
+  r = RunNcslam(tiny + " --face-aligned-frame");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(Contains(r.stdout_only, "face-aligned principal-axes input frame")) << r.stdout_only;
+  r = RunNcslam(tiny + " --face-aligned-frame --raw-frame");  // it turns the principal axes
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(Contains(r.output, "--raw-frame excludes --face-aligned-frame")) << r.output;
   r = RunNcslam(tiny + " --keypoints 4");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(Contains(r.stdout_only, ", 4 keypoints")) << r.stdout_only;
