@@ -3,6 +3,8 @@
 // PCA baseline, within bounds measured on them with margin (docs/TRFE.md has the full table).
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include "frontends/trfe/trfe_evaluation.h"
 #include "frontends/trfe/trfe_predictor.h"
 #include "frontends/trfe/trfe_weights.h"
@@ -10,23 +12,27 @@
 namespace ncslam::trfe {
 namespace {
 
-// Measured on these 36 clouds with the committed weights: accuracy 0.86, median 6.3 deg,
-// mean 35.0 deg (PCA baseline: mean 54.2 deg).
-constexpr double kMinAccuracy = 0.7;
-constexpr double kMaxMedianErrorDeg = 15.0;
+// Measured on these 36 clouds with the committed weights (an ensemble of two networks):
+// accuracy 1.00, median 0.39 deg, mean 8.2 deg (PCA baseline: mean 47.5 deg).
+constexpr double kMinAccuracy = 0.85;
+constexpr double kMaxMedianErrorDeg = 3.0;
+constexpr double kMaxMeanErrorDeg = 20.0;
 
 TEST(CommittedWeights, BeatThePcaBaselineOnHeldOutShapes) {
   const std::filesystem::path weights = DefaultTrfeWeights();
   ASSERT_FALSE(weights.empty()) << "models/trfe_net.pt is part of the source tree";
   torch::set_num_threads(1);
-  TrfeNet net = LoadTrfeWeights(weights);
+  std::vector<TrfeNet> members = LoadTrfeEnsemble(weights);
+  std::vector<TrfeNetImpl*> nets;
+  for (TrfeNet& member : members) nets.push_back(member.get());
   gen::TrfeCloudOptions options;
   options.augment = false;
   const auto clouds = MakeTrfeClouds(gen::TrfeSplit::kTest, 12, 1, options, /*seed=*/5);
-  const TrfeScores network = EvaluateTrfeNet(*net, clouds);
+  const TrfeScores network = EvaluateTrfeEnsemble(nets, clouds);
   const TrfeScores pca = EvaluatePcaBaseline(clouds);
   EXPECT_GT(network.all.accuracy, kMinAccuracy);
   EXPECT_LT(network.all.median_error_deg, kMaxMedianErrorDeg);
+  EXPECT_LT(network.all.mean_error_deg, kMaxMeanErrorDeg);
   EXPECT_LT(network.all.mean_error_deg, pca.all.mean_error_deg);
 }
 
