@@ -355,11 +355,16 @@ TEST(TrfeNetOptions, EncodeDecodeRoundTripsEveryField) {
   EXPECT_FALSE(defaults.face_aligned_frame);
 }
 
+// A record as weights of an older version wrote it: version, then its first 13 + version fields.
+torch::Tensor RecordOfVersion(const TrfeNetOptions& o, int version) {
+  auto record = EncodeOptions(o).slice(0, 0, 14 + version).clone();
+  record[0] = version;
+  return record;
+}
+
 TEST(TrfeNetOptions, AVersion1RecordDecodesWithoutTheDirectionHead) {
   // Weights written before the direction head: version 1, 15 fields.
-  auto record = EncodeOptions(TrfeNetOptions()).slice(0, 0, 15).clone();
-  record[0] = 1;
-  const TrfeNetOptions d = DecodeOptions(record);
+  const TrfeNetOptions d = DecodeOptions(RecordOfVersion(TrfeNetOptions(), 1));
   EXPECT_FALSE(d.direction_head);
   EXPECT_TRUE(d.two_stage);
   EXPECT_EQ(d.group1_centres, TrfeNetOptions().group1_centres);
@@ -369,9 +374,7 @@ TEST(TrfeNetOptions, AVersion2RecordDecodesWithoutFlipViews) {
   // Weights written before the flip views: version 2, 16 fields.
   TrfeNetOptions o;
   o.flip_views = true;
-  auto record = EncodeOptions(o).slice(0, 0, 16).clone();
-  record[0] = 2;
-  const TrfeNetOptions d = DecodeOptions(record);
+  const TrfeNetOptions d = DecodeOptions(RecordOfVersion(o, 2));
   EXPECT_TRUE(d.direction_head);
   EXPECT_FALSE(d.flip_views);
 }
@@ -381,9 +384,7 @@ TEST(TrfeNetOptions, AVersion3RecordDecodesWithoutKeypoints) {
   TrfeNetOptions o;
   o.flip_views = true;
   o.keypoints = 8;
-  auto record = EncodeOptions(o).slice(0, 0, 17).clone();
-  record[0] = 3;
-  const TrfeNetOptions d = DecodeOptions(record);
+  const TrfeNetOptions d = DecodeOptions(RecordOfVersion(o, 3));
   EXPECT_TRUE(d.flip_views);
   EXPECT_EQ(d.keypoints, 0);
 }
@@ -392,9 +393,7 @@ TEST(TrfeNetOptions, AVersion4RecordDecodesWithoutTheZDirection) {
   TrfeNetOptions o;
   o.keypoints = 8;
   o.z_direction = true;
-  auto record = EncodeOptions(o).slice(0, 0, 18).clone();
-  record[0] = 4;
-  const TrfeNetOptions d = DecodeOptions(record);
+  const TrfeNetOptions d = DecodeOptions(RecordOfVersion(o, 4));
   EXPECT_EQ(d.keypoints, 8);
   EXPECT_FALSE(d.z_direction);
 }
@@ -403,9 +402,7 @@ TEST(TrfeNetOptions, AVersion5RecordDecodesWithoutTheFaceAlignedFrame) {
   TrfeNetOptions o;
   o.z_direction = true;
   o.face_aligned_frame = true;
-  auto record = EncodeOptions(o).slice(0, 0, 19).clone();
-  record[0] = 5;
-  const TrfeNetOptions d = DecodeOptions(record);
+  const TrfeNetOptions d = DecodeOptions(RecordOfVersion(o, 5));
   EXPECT_TRUE(d.z_direction);
   EXPECT_FALSE(d.face_aligned_frame);
 }
