@@ -34,14 +34,30 @@ find_package(Torch REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# Headers are included as "ncslam/<folder>/<file>.h" (cmake/NcslamLibrary.cmake): in the build
+# tree through a link named ncslam to the source root, once installed from include/ncslam/.
+set(NCSLAM_BUILD_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
+file(MAKE_DIRECTORY ${NCSLAM_BUILD_INCLUDE_DIR})
+if(NOT EXISTS ${NCSLAM_BUILD_INCLUDE_DIR}/ncslam)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR} ${NCSLAM_BUILD_INCLUDE_DIR}/ncslam SYMBOLIC)
+endif()
+include(cmake/NcslamLibrary.cmake)
+
+# The libraries, in dependency order (docs/ARCHITECTURE.md):
+#   core <- factors <- backends <- frontends <- pipeline <- apps
+#   io (files), eval (metrics) <- io, sim (generator) <- io, training (TRFE) <- frontends/trfe, sim
 add_subdirectory(core)
 add_subdirectory(factors)
 add_subdirectory(backends)
+add_subdirectory(io)
 add_subdirectory(eval)
-add_subdirectory(eval/generator)
+add_subdirectory(sim)
 add_subdirectory(frontends)
 add_subdirectory(frontends/trfe)
+add_subdirectory(training)
+add_subdirectory(pipeline)
 add_subdirectory(apps)
+include(cmake/NcslamInstall.cmake)
 
 if(NCSLAM_BUILD_TESTS)
   enable_testing()

@@ -1,14 +1,14 @@
 # ncslam — top-level entry points. Every target installs missing Debian packages first
 # (scripts/install-deps.sh), configures with CMake (Release, ccache when present) and builds.
-#   make demo    run the built-in demo (`ncslam demo`)
-#   make test    build and run the whole test suite (ctest)
+#   make demo    build only the `ncslam` program and run the built-in demo (`ncslam demo`)
+#   make test    build everything (libraries, program, tests, benchmarks) and run the tests
 #   make bench   build and run the benchmarks (not part of the tests)
 BUILD_DIR ?= build
 BUILD_TYPE ?= Release
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 NCSLAM := $(BUILD_DIR)/apps/ncslam
 
-.PHONY: all deps configure build test demo bench format clean
+.PHONY: all deps configure build build-app test demo bench format clean
 
 all: build
 
@@ -23,10 +23,14 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
+# Only what `ncslam` links (no tests, no benchmarks).
+build-app: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target ncslam
+
 test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
-demo: build
+demo: build-app
 	@$(NCSLAM) demo
 
 bench: build

@@ -8,5 +8,5 @@ add_executable(ncslam
   trfe_table.cc
 )
 target_include_directories(ncslam PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(ncslam PRIVATE ncslam_eval ncslam_generator ncslam_frontends ncslam_trfe_train
+target_link_libraries(ncslam PRIVATE ncslam_eval ncslam_sim ncslam_pipeline ncslam_training
                                      CLI11::CLI11 fmt::fmt)

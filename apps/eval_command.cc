@@ -8,8 +8,8 @@
 #include <string>
 
 #include "apps/commands.h"
-#include "eval/evaluation_report.h"
-#include "eval/run_evaluation.h"
+#include "ncslam/eval/evaluation_report.h"
+#include "ncslam/eval/run_evaluation.h"
 
 namespace ncslam::apps {
 namespace {

@@ -6,9 +6,9 @@
 
 #include "apps/commands.h"
 #include "apps/progress_bar.h"
-#include "eval/generator/generate_sequence.h"
-#include "eval/generator/presets.h"
-#include "eval/generator/procedural_spacecraft.h"
+#include "ncslam/sim/generate_sequence.h"
+#include "ncslam/sim/presets.h"
+#include "ncslam/sim/procedural_spacecraft.h"
 
 namespace ncslam::apps {
 namespace {
@@ -29,12 +29,12 @@ struct GenerateArgs {
 
 void ListPresets() {
   std::cout << "Presets (ncslam generate --preset NAME):\n";
-  for (const gen::Preset& p : gen::Presets()) {
+  for (const sim::Preset& p : sim::Presets()) {
     std::cout << fmt::format("  {:<20} {} [{} frames, {}x{}, model {}]\n", p.name, p.description,
                              p.trajectory.frames, p.width, p.height, p.model);
   }
   std::cout << "\nProcedural models used by the presets:";
-  for (const std::string& m : gen::ProceduralModelNames()) std::cout << ' ' << m;
+  for (const std::string& m : sim::ProceduralModelNames()) std::cout << ' ' << m;
   std::cout << "\nUse --mesh FILE [--mesh-scale S] to render any mesh file instead.\n";
 }
 
@@ -44,7 +44,7 @@ void Run(const GenerateArgs& args) {
     return;
   }
   if (args.out.empty()) throw std::invalid_argument("--out DIR is required (or --list-presets)");
-  gen::GenerateOptions options;
+  sim::GenerateOptions options;
   options.preset = args.preset;
   options.out = args.out;
   if (args.frames != 0) options.frames = args.frames;
@@ -53,11 +53,11 @@ void Run(const GenerateArgs& args) {
   options.seed = args.seed;
   if (!args.mesh.empty()) options.mesh = args.mesh;
   options.mesh_scale = args.mesh_scale;
-  if (!args.sensor.empty()) options.sensor = gen::ParseSensorKind(args.sensor);
+  if (!args.sensor.empty()) options.sensor = sim::ParseSensorKind(args.sensor);
   options.samples_per_pixel = args.anti_aliasing ? 4 : 1;
   ProgressBar bar("generate " + args.preset);
   options.progress = [&bar](int done, int total) { bar.Update(done, total); };
-  const gen::GenerateSummary s = gen::GenerateSequence(options);
+  const sim::GenerateSummary s = sim::GenerateSequence(options);
   bar.Finish();
   std::cout << fmt::format(
       "Wrote {} frames of '{}' (model {}) to {}\n  rendering {:.1f} frames/s, total {:.1f} s; "

@@ -6,7 +6,7 @@
 #include <iostream>
 
 #include "apps/commands.h"
-#include "frontends/heap_tuning.h"
+#include "ncslam/pipeline/heap_tuning.h"
 
 int main(int argc, char** argv) {
   // Per-frame image buffers stay in the heap instead of costing page faults every frame.

@@ -7,9 +7,9 @@
 
 #include "apps/commands.h"
 #include "apps/progress_bar.h"
-#include "eval/evaluation_report.h"
-#include "eval/generator/generate_sequence.h"
-#include "frontends/track_sequence.h"
+#include "ncslam/eval/evaluation_report.h"
+#include "ncslam/sim/generate_sequence.h"
+#include "ncslam/pipeline/track_sequence.h"
 
 namespace ncslam::apps {
 namespace {
@@ -144,12 +144,12 @@ void AddDemoCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->callback([out] {
     const std::string sequence = *out + "/sequence", run = *out + "/run";
-    gen::GenerateOptions generate;
+    sim::GenerateOptions generate;
     generate.preset = "demo";
     generate.out = sequence;
     ProgressBar bar("generate demo");
     generate.progress = [&bar](int done, int total) { bar.Update(done, total); };
-    const gen::GenerateSummary g = gen::GenerateSequence(generate);
+    const sim::GenerateSummary g = sim::GenerateSequence(generate);
     bar.Finish();
     std::cout << fmt::format("Generated {} frames of the demo sequence in {:.1f} s: {}\n", g.frames,
                              g.seconds, sequence);

@@ -9,11 +9,11 @@
 #include "apps/commands.h"
 #include "apps/progress_bar.h"
 #include "apps/trfe_table.h"
-#include "frontends/trfe/trfe_evaluation.h"
-#include "frontends/trfe/trfe_inference.h"
-#include "frontends/trfe/trfe_predictor.h"
-#include "frontends/trfe/trfe_trainer.h"
-#include "frontends/trfe/trfe_weights.h"
+#include "ncslam/training/trfe_evaluation.h"
+#include "ncslam/frontends/trfe/trfe_inference.h"
+#include "ncslam/frontends/trfe/trfe_predictor.h"
+#include "ncslam/training/trfe_trainer.h"
+#include "ncslam/frontends/trfe/trfe_weights.h"
 
 namespace ncslam::apps {
 namespace {
@@ -93,13 +93,13 @@ void RunEval(const EvalArgs& args) {
   torch::set_num_threads(args.threads);
   std::vector<std::string> weights = args.weights;
   if (weights.empty()) weights.push_back(WeightsOrDefault(""));
-  gen::TrfeCloudOptions cloud;
+  sim::TrfeCloudOptions cloud;
   cloud.augment = args.augment;
   std::cout << fmt::format(
       "Test clouds: {} held-out shapes per category x {} clouds each, {} augmentation\n",
       args.shapes, args.clouds, args.augment ? "with" : "without");
   const auto clouds =
-      trfe::MakeTrfeClouds(gen::TrfeSplit::kTest, args.shapes, args.clouds, cloud, args.seed);
+      trfe::MakeTrfeClouds(sim::TrfeSplit::kTest, args.shapes, args.clouds, cloud, args.seed);
   std::vector<TrfeTableRow> rows;
   // Every network of every file (an ensemble file holds several), and the file of each.
   std::vector<trfe::TrfeNet> nets;

@@ -5,9 +5,9 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "eval/generator/trfe_shape.h"
-#include "eval/mesh_io.h"
-#include "frontends/trfe/trfe_categories.h"
+#include "ncslam/sim/trfe_shape.h"
+#include "ncslam/io/mesh_io.h"
+#include "ncslam/frontends/trfe/trfe_categories.h"
 
 namespace ncslam::apps {
 
@@ -80,18 +80,18 @@ void PrintTrfePrediction(std::ostream& out, const std::string& source,
 }
 
 trfe::CloudMatrix6f ReadCloudWithNormals(const std::filesystem::path& path) {
-  const eval::Mesh mesh = eval::ReadMesh(path);
+  const io::Mesh mesh = io::ReadMesh(path);
   if (!mesh.IsPointCloud()) {
     // A mesh: sample its outward, visible surface as the training clouds are sampled.
-    gen::SpacecraftModel model;
+    sim::SpacecraftModel model;
     model.name = path.filename().string();
     model.mesh = mesh;
     model.mesh.colors.resize(0, 3);
-    model.materials = {gen::Material::Of(gen::SurfaceKind::kPlain)};
+    model.materials = {sim::Material::Of(sim::SurfaceKind::kPlain)};
     model.triangle_material.assign(mesh.NumTriangles(), 0);
     model.symmetries = {SE3()};
-    const gen::TrfeShape shape =
-        gen::MakeTrfeShape(model, gen::ShapeCategory::kNoSymmetry, gen::TrfeShapeOptions{});
+    const sim::TrfeShape shape =
+        sim::MakeTrfeShape(model, sim::ShapeCategory::kNoSymmetry, sim::TrfeShapeOptions{});
     trfe::CloudMatrix6f cloud(shape.samples.size(), 6);
     cloud.leftCols<3>() = shape.samples.points.cast<float>();
     cloud.rightCols<3>() = shape.samples.normals.cast<float>();

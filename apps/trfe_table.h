@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "frontends/trfe/pca_frame.h"
-#include "frontends/trfe/trfe_predictor.h"
-#include "frontends/trfe/trfe_scores.h"
+#include "ncslam/frontends/trfe/pca_frame.h"
+#include "ncslam/frontends/trfe/trfe_predictor.h"
+#include "ncslam/training/trfe_scores.h"
 
 namespace ncslam::apps {
 

@@ -1,4 +1,4 @@
-#include "backends/ceres_backend.h"
+#include "ncslam/backends/ceres_backend.h"
 
 #include <ceres/ceres.h>
 

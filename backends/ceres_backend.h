@@ -7,7 +7,7 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "core/factor_graph.h"
+#include "ncslam/core/factor_graph.h"
 
 namespace ncslam {
 

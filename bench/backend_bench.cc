@@ -13,7 +13,7 @@
 // Gauss-Newton model, the same iterations, from 7 rows per pair.
 #include <benchmark/benchmark.h>
 
-#include "backends/ceres_backend.h"
+#include "ncslam/backends/ceres_backend.h"
 #include "tests/synthetic_window.h"
 
 namespace ncslam {

@@ -12,13 +12,13 @@
 #include <Eigen/Geometry>
 #include <utility>
 
-#include "eval/generator/renderer.h"
-#include "eval/primitive_meshes.h"
+#include "ncslam/sim/renderer.h"
+#include "ncslam/eval/primitive_meshes.h"
 
 namespace ncslam::gen {
 namespace {
 
-void Append(const eval::Mesh& part, const Eigen::Vector3d& offset, eval::Mesh* mesh) {
+void Append(const io::Mesh& part, const Eigen::Vector3d& offset, io::Mesh* mesh) {
   const int nv = mesh->NumVertices(), nt = mesh->NumTriangles();
   mesh->vertices.conservativeResize(nv + part.NumVertices(), 3);
   mesh->vertices.bottomRows(part.NumVertices()) = part.vertices.rowwise() + offset.transpose();
@@ -33,7 +33,7 @@ SpacecraftModel MakeBenchModel() {
   std::vector<int> materials(model.mesh.NumTriangles(), 0);
   // Each wing: 10 x 20 cells of 0.14 x 0.09 x 0.02 m, spaced 0.15 x 0.1 m, along +-Y from
   // y = 1.0.
-  const eval::Mesh cell = eval::MakeBox({0.14, 0.09, 0.02});
+  const io::Mesh cell = eval::MakeBox({0.14, 0.09, 0.02});
   for (double side : {-1.0, 1.0}) {
     for (int i = 0; i < 10; ++i) {
       for (int j = 0; j < 20; ++j) {

@@ -16,10 +16,10 @@
 #include <string>
 #include <vector>
 
-#include "eval/generator/generate_sequence.h"
-#include "frontends/heap_tuning.h"
-#include "frontends/sequence_reader.h"
-#include "frontends/tracker.h"
+#include "ncslam/sim/generate_sequence.h"
+#include "ncslam/pipeline/heap_tuning.h"
+#include "ncslam/frontends/sequence_reader.h"
+#include "ncslam/frontends/tracker.h"
 
 namespace ncslam {
 namespace {
@@ -34,10 +34,10 @@ const std::vector<RgbdFrame>& Frames(int preset) {
   if (it != cache.end()) return it->second;
   const fs::path dir = fs::temp_directory_path() /
                        ("ncslam_bench_tracker_" + std::to_string(std::random_device{}()));
-  gen::GenerateOptions options;
+  sim::GenerateOptions options;
   options.preset = kPresets[preset];
   options.out = dir;
-  gen::GenerateSequence(options);
+  sim::GenerateSequence(options);
   const SequenceReader reader(dir);
   std::vector<RgbdFrame> frames;
   for (int k = 0; k < reader.NumFrames(); ++k) frames.push_back(reader.Read(k));

@@ -9,9 +9,9 @@
 
 #include <filesystem>
 
-#include "eval/generator/trfe_dataset.h"
-#include "frontends/trfe/trfe_predictor.h"
-#include "frontends/trfe/trfe_weights.h"
+#include "ncslam/sim/trfe_dataset.h"
+#include "ncslam/frontends/trfe/trfe_predictor.h"
+#include "ncslam/frontends/trfe/trfe_weights.h"
 
 namespace {
 
@@ -28,11 +28,11 @@ std::filesystem::path Weights() {
 void BM_TrfePredict(benchmark::State& state) {
   torch::set_num_threads(static_cast<int>(state.range(0)));
   const ncslam::trfe::TrfePredictor predictor(Weights(), static_cast<int>(state.range(1)));
-  const auto shape = ncslam::gen::MakeTrfeShape(ncslam::gen::ShapeCategory::kNoSymmetry, 900001,
-                                                ncslam::gen::TrfeShapeOptions{});
-  ncslam::gen::TrfeCloudOptions options;
+  const auto shape = ncslam::sim::MakeTrfeShape(ncslam::sim::ShapeCategory::kNoSymmetry, 900001,
+                                                ncslam::sim::TrfeShapeOptions{});
+  ncslam::sim::TrfeCloudOptions options;
   options.augment = false;
-  const auto cloud = ncslam::gen::MakeTrfeCloud(shape, options, 1);
+  const auto cloud = ncslam::sim::MakeTrfeCloud(shape, options, 1);
   for (auto _ : state) {
     benchmark::DoNotOptimize(predictor.Predict(cloud.points_normals));
   }

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "core/key.h"
-#include "core/robust_kernel.h"
+#include "ncslam/core/key.h"
+#include "ncslam/core/robust_kernel.h"
 
 namespace ncslam {
 

@@ -1,4 +1,4 @@
-#include "core/factor_graph.h"
+#include "ncslam/core/factor_graph.h"
 
 #include <algorithm>
 

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "core/factor.h"
-#include "core/key.h"
-#include "core/variable.h"
+#include "ncslam/core/factor.h"
+#include "ncslam/core/key.h"
+#include "ncslam/core/variable.h"
 
 namespace ncslam {
 

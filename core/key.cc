@@ -1,4 +1,4 @@
-#include "core/key.h"
+#include "ncslam/core/key.h"
 
 #include <cctype>
 

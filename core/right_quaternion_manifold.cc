@@ -1,10 +1,10 @@
-#include "core/right_quaternion_manifold.h"
+#include "ncslam/core/right_quaternion_manifold.h"
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "core/se3.h"
+#include "ncslam/core/se3.h"
 
 namespace ncslam {
 namespace {

@@ -1,5 +1,5 @@
 // The rotation manifold used for every pose in ncslam: a unit quaternion stored (x, y, z, w),
-// with right-multiplied increments in the Lie algebra (DESIGN.md section 3):
+// with right-multiplied increments in the Lie algebra (docs/ARCHITECTURE.md section 5):
 //
 //   Plus(q, d)  = q * Exp(d)         d: rotation vector in the body frame, radians
 //   Minus(y, x) = Log(x^-1 * y)     (sign of the quaternion kept: angles up to 2 pi)

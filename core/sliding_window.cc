@@ -1,9 +1,9 @@
-#include "core/sliding_window.h"
+#include "ncslam/core/sliding_window.h"
 
 #include <algorithm>
 #include <stdexcept>
 
-#include "core/factor_graph.h"
+#include "ncslam/core/factor_graph.h"
 
 namespace ncslam {
 

@@ -8,7 +8,7 @@
 #include <set>
 #include <vector>
 
-#include "core/key.h"
+#include "ncslam/core/key.h"
 
 namespace ncslam {
 

@@ -1,9 +1,9 @@
-#include "core/variable.h"
+#include "ncslam/core/variable.h"
 
 #include <numeric>
 #include <stdexcept>
 
-#include "core/right_quaternion_manifold.h"
+#include "ncslam/core/right_quaternion_manifold.h"
 
 namespace ncslam {
 

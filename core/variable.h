@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "core/se3.h"
+#include "ncslam/core/se3.h"
 
 namespace ncslam {
 

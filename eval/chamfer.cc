@@ -1,19 +1,19 @@
-#include "eval/chamfer.h"
+#include "ncslam/eval/chamfer.h"
 
 #include <stdexcept>
 #include <utility>
 
-#include "eval/nearest_neighbour_index.h"
+#include "ncslam/eval/nearest_neighbour_index.h"
 
 namespace ncslam::eval {
 
-ChamferResult ComputeChamfer(const Mesh& estimate, const Mesh& reference,
+ChamferResult ComputeChamfer(const io::Mesh& estimate, const io::Mesh& reference,
                              const ChamferOptions& options) {
   if (estimate.NumVertices() == 0 || reference.NumVertices() == 0) {
     throw std::invalid_argument("chamfer: a mesh has no vertices");
   }
   ChamferResult result;
-  result.reference_diagonal = BoundingBoxDiagonal(reference);
+  result.reference_diagonal = io::BoundingBoxDiagonal(reference);
   if (!(result.reference_diagonal > 0.0)) {
     throw std::invalid_argument("chamfer: the reference mesh has a zero-size bounding box");
   }

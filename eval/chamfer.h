@@ -10,8 +10,8 @@
 // triangulated; identical meshes sampled with the same seed give exactly 0 (docs/METRICS.md).
 #pragma once
 
-#include "eval/mesh.h"
-#include "eval/surface_sampling.h"
+#include "ncslam/io/mesh.h"
+#include "ncslam/eval/surface_sampling.h"
 
 namespace ncslam::eval {
 
@@ -32,7 +32,7 @@ struct ChamferResult {
 
 // Throws std::invalid_argument when a mesh is empty or has zero area (see SampleSurface), or
 // the reference's bounding box has zero size.
-ChamferResult ComputeChamfer(const Mesh& estimate, const Mesh& reference,
+ChamferResult ComputeChamfer(const io::Mesh& estimate, const io::Mesh& reference,
                              const ChamferOptions& options);
 
 }  // namespace ncslam::eval

@@ -1,4 +1,4 @@
-#include "eval/evaluation_report.h"
+#include "ncslam/eval/evaluation_report.h"
 
 #include <fmt/format.h>
 

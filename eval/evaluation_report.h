@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "eval/run_evaluation.h"
+#include "ncslam/eval/run_evaluation.h"
 
 namespace ncslam::eval {
 

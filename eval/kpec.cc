@@ -1,4 +1,4 @@
-#include "eval/kpec.h"
+#include "ncslam/eval/kpec.h"
 
 #include <fmt/format.h>
 
@@ -29,7 +29,7 @@ double RotationError(const Eigen::Quaterniond& q, const Eigen::Quaterniond& q_gt
   return RotationGeodesicDistance(q_gt, q);
 }
 
-KpecResult ScoreKpec(const PoseMap& T_cam_obj_gt, const PoseMap& T_cam_est,
+KpecResult ScoreKpec(const io::PoseMap& T_cam_obj_gt, const io::PoseMap& T_cam_est,
                      const KpecOptions& options) {
   if (T_cam_obj_gt.empty()) throw std::runtime_error("KPEC: no ground-truth poses");
   KpecResult result;

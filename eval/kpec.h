@@ -2,8 +2,7 @@
 //   E_T = ||t - t_gt|| / ||t_gt||            (eq. 17; t = translation of T_cam_obj)
 //   E_R = 2 acos(|<q, q_gt>|)                 (eq. 18; radians, q and -q score the same)
 //   E_P = mean over frames of (E_R + E_T)     (eq. 19)
-// under one of two alignments of the estimate's frame to the true object frame (DESIGN.md
-// section 5, docs/METRICS.md):
+// under one of two alignments of the estimate's frame to the true object frame (docs/METRICS.md):
 //   first-frame: the estimate is in its own frame (e.g. the SRF); the constant offset
 //     T_srf_obj = T_cam_srf(f0)^-1 * T_cam_obj_gt(f0) is fixed at the first ground-truth frame
 //     f0 that has an estimate, and frame k is scored as T_cam_srf(k) * T_srf_obj vs ground truth.
@@ -15,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "core/se3.h"
-#include "eval/pose_io.h"
+#include "ncslam/core/se3.h"
+#include "ncslam/io/pose_io.h"
 
 namespace ncslam::eval {
 
@@ -65,7 +64,7 @@ double RotationError(const Eigen::Quaterniond& q, const Eigen::Quaterniond& q_gt
 // Scores estimates T_cam_est (est = SRF or TRF) against ground truth T_cam_obj_gt, frame by frame.
 // Throws std::runtime_error when there is no ground truth, no ground-truth frame has an estimate,
 // or a ground-truth translation is zero.
-KpecResult ScoreKpec(const PoseMap& T_cam_obj_gt, const PoseMap& T_cam_est,
+KpecResult ScoreKpec(const io::PoseMap& T_cam_obj_gt, const io::PoseMap& T_cam_est,
                      const KpecOptions& options);
 
 }  // namespace ncslam::eval

@@ -1,4 +1,4 @@
-#include "eval/nearest_neighbour_index.h"
+#include "ncslam/eval/nearest_neighbour_index.h"
 
 #include <nanoflann.hpp>
 
@@ -18,7 +18,7 @@ constexpr size_t kLeafSize = 16;              // nanoflann's max points per leaf
 
 // nanoflann's dataset interface over the row-major point matrix.
 struct PointAdaptor {
-  const PointMatrix* points;
+  const io::PointMatrix* points;
   size_t kdtree_get_point_count() const { return static_cast<size_t>(points->rows()); }
   double kdtree_get_pt(size_t index, size_t dim) const {
     return (*points)(static_cast<Eigen::Index>(index), static_cast<Eigen::Index>(dim));
@@ -36,16 +36,16 @@ using KdTree =
 }  // namespace
 
 struct NearestNeighbourIndex::Impl {
-  explicit Impl(PointMatrix p)
+  explicit Impl(io::PointMatrix p)
       : points(std::move(p)),
         adaptor{&points},
         tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize)) {}
-  PointMatrix points;
+  io::PointMatrix points;
   PointAdaptor adaptor;
   KdTree tree;
 };
 
-NearestNeighbourIndex::NearestNeighbourIndex(PointMatrix points) {
+NearestNeighbourIndex::NearestNeighbourIndex(io::PointMatrix points) {
   if (points.rows() == 0) throw std::invalid_argument("NearestNeighbourIndex: no points");
   if (points.rows() > static_cast<Eigen::Index>(UINT32_MAX)) {
     throw std::invalid_argument("NearestNeighbourIndex: too many points");
@@ -69,9 +69,9 @@ double NearestNeighbourIndex::Distance(const Eigen::Vector3d& query) const {
   return std::sqrt(distance_sq);
 }
 
-const PointMatrix& NearestNeighbourIndex::points() const { return impl_->points; }
+const io::PointMatrix& NearestNeighbourIndex::points() const { return impl_->points; }
 
-double NearestNeighbourIndex::MeanDistance(const PointMatrix& queries, int num_threads) const {
+double NearestNeighbourIndex::MeanDistance(const io::PointMatrix& queries, int num_threads) const {
   const Eigen::Index n = queries.rows();
   if (n == 0) throw std::invalid_argument("NearestNeighbourIndex::MeanDistance: no queries");
   const Eigen::Index num_chunks = (n + kChunkSize - 1) / kChunkSize;

@@ -4,14 +4,14 @@
 #include <Eigen/Core>
 #include <memory>
 
-#include "eval/mesh.h"
+#include "ncslam/io/mesh.h"
 
 namespace ncslam::eval {
 
 class NearestNeighbourIndex {
  public:
   // Takes the points (N x 3); builds the tree. Throws std::invalid_argument when empty.
-  explicit NearestNeighbourIndex(PointMatrix points);
+  explicit NearestNeighbourIndex(io::PointMatrix points);
   ~NearestNeighbourIndex();
   NearestNeighbourIndex(const NearestNeighbourIndex&) = delete;
   NearestNeighbourIndex& operator=(const NearestNeighbourIndex&) = delete;
@@ -20,12 +20,12 @@ class NearestNeighbourIndex {
   int Nearest(const Eigen::Vector3d& query, double* squared_distance) const;
   double Distance(const Eigen::Vector3d& query) const;
 
-  const PointMatrix& points() const;
+  const io::PointMatrix& points() const;
 
   // Mean distance from each row of `queries` to its nearest point, over `num_threads` threads
   // (0: all cores). The sum is taken in fixed-size chunks in a fixed order, so the result does
   // not depend on the thread count.
-  double MeanDistance(const PointMatrix& queries, int num_threads = 0) const;
+  double MeanDistance(const io::PointMatrix& queries, int num_threads = 0) const;
 
  private:
   struct Impl;

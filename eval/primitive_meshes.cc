@@ -1,4 +1,4 @@
-#include "eval/primitive_meshes.h"
+#include "ncslam/eval/primitive_meshes.h"
 
 #include <cmath>
 #include <map>
@@ -8,12 +8,12 @@
 
 namespace ncslam::eval {
 
-Mesh MakeBox(const Eigen::Vector3d& size) {
+io::Mesh MakeBox(const Eigen::Vector3d& size) {
   if (!(size.minCoeff() > 0.0) || !size.allFinite()) {
     throw std::invalid_argument("MakeBox: edge lengths must be positive and finite");
   }
   const Eigen::Vector3d h = 0.5 * size;
-  Mesh box;
+  io::Mesh box;
   box.vertices.resize(8, 3);
   for (int i = 0; i < 8; ++i) {  // bit 0: x, bit 1: y, bit 2: z (set = positive side)
     box.vertices.row(i) << ((i & 1) ? h.x() : -h.x()), ((i & 2) ? h.y() : -h.y()),
@@ -29,7 +29,7 @@ Mesh MakeBox(const Eigen::Vector3d& size) {
   return box;
 }
 
-Mesh MakeIcosphere(double radius, int subdivisions) {
+io::Mesh MakeIcosphere(double radius, int subdivisions) {
   if (!(radius > 0.0) || !std::isfinite(radius) || subdivisions < 0 || subdivisions > 8) {
     throw std::invalid_argument("MakeIcosphere: radius must be positive, subdivisions in [0, 8]");
   }
@@ -68,7 +68,7 @@ Mesh MakeIcosphere(double radius, int subdivisions) {
     triangles = std::move(finer);
   }
 
-  Mesh sphere;
+  io::Mesh sphere;
   sphere.vertices.resize(static_cast<Eigen::Index>(vertices.size()), 3);
   for (size_t i = 0; i < vertices.size(); ++i) sphere.vertices.row(i) = radius * vertices[i];
   sphere.triangles.resize(static_cast<Eigen::Index>(triangles.size()), 3);

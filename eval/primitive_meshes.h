@@ -4,15 +4,15 @@
 
 #include <Eigen/Core>
 
-#include "eval/mesh.h"
+#include "ncslam/io/mesh.h"
 
 namespace ncslam::eval {
 
 // An axis-aligned box with edge lengths `size` (8 vertices, 12 triangles).
-Mesh MakeBox(const Eigen::Vector3d& size);
+io::Mesh MakeBox(const Eigen::Vector3d& size);
 
 // An icosphere: the icosahedron with each triangle split in 4 `subdivisions` times and the
 // vertices pushed onto the sphere of radius `radius` (20 * 4^subdivisions triangles).
-Mesh MakeIcosphere(double radius, int subdivisions);
+io::Mesh MakeIcosphere(double radius, int subdivisions);
 
 }  // namespace ncslam::eval

@@ -1,19 +1,19 @@
-#include "eval/run_evaluation.h"
+#include "ncslam/eval/run_evaluation.h"
 
 #include <fmt/format.h>
 
 #include <stdexcept>
 
-#include "eval/dataset_layout.h"
-#include "eval/mesh_io.h"
-#include "eval/pose_io.h"
-#include "eval/symmetry_io.h"
+#include "ncslam/io/dataset_layout.h"
+#include "ncslam/io/mesh_io.h"
+#include "ncslam/io/pose_io.h"
+#include "ncslam/io/symmetry_io.h"
 
 namespace ncslam::eval {
 namespace {
 
-PoseMap ReadPoses(const std::filesystem::path& dir, const char* role) {
-  const std::filesystem::path pose_dir = dir / kPoseDir;
+io::PoseMap ReadPoses(const std::filesystem::path& dir, const char* role) {
+  const std::filesystem::path pose_dir = dir / io::kPoseDir;
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) {
     throw std::runtime_error(fmt::format("{}: {} directory not found", dir.string(), role));
@@ -21,9 +21,9 @@ PoseMap ReadPoses(const std::filesystem::path& dir, const char* role) {
   if (!std::filesystem::is_directory(pose_dir, ec)) {
     throw std::runtime_error(fmt::format(
         "{}: no {}/ directory in the {} directory (expected one 4x4 T_cam_obj file per frame)",
-        pose_dir.string(), kPoseDir, role));
+        pose_dir.string(), io::kPoseDir, role));
   }
-  PoseMap poses = ReadPoseDirectory(pose_dir);
+  io::PoseMap poses = io::ReadPoseDirectory(pose_dir);
   if (poses.empty()) {
     throw std::runtime_error(fmt::format("{}: no pose files (000000.txt, ...)", pose_dir.string()));
   }
@@ -31,9 +31,9 @@ PoseMap ReadPoses(const std::filesystem::path& dir, const char* role) {
 }
 
 ChamferResult ScoreMeshes(const RunEvaluationOptions& options, const SE3& T_est_obj) {
-  const Mesh gt_mesh_obj = ReadMesh(*options.gt_mesh);
-  const Mesh est_mesh_est = ReadMesh(*options.est_mesh);
-  const Mesh est_mesh_obj = TransformMesh(T_est_obj.Inverse(), est_mesh_est);
+  const io::Mesh gt_mesh_obj = io::ReadMesh(*options.gt_mesh);
+  const io::Mesh est_mesh_est = io::ReadMesh(*options.est_mesh);
+  const io::Mesh est_mesh_obj = io::TransformMesh(T_est_obj.Inverse(), est_mesh_est);
   try {
     return ComputeChamfer(est_mesh_obj, gt_mesh_obj, options.chamfer);
   } catch (const std::invalid_argument& e) {
@@ -50,12 +50,12 @@ RunEvaluation EvaluateRun(const RunEvaluationOptions& options) {
   }
   RunEvaluation evaluation;
   evaluation.options = options;
-  const PoseMap T_cam_obj_gt = ReadPoses(options.sequence_dir, "sequence (ground truth)");
-  const PoseMap T_cam_est = ReadPoses(options.run_dir, "run (estimate)");
+  const io::PoseMap T_cam_obj_gt = ReadPoses(options.sequence_dir, "sequence (ground truth)");
+  const io::PoseMap T_cam_est = ReadPoses(options.run_dir, "run (estimate)");
   KpecOptions kpec_options;
   kpec_options.alignment = options.alignment;
   if (options.alignment == Alignment::kTrf) {
-    kpec_options.symmetries = ReadSequenceSymmetries(options.sequence_dir);
+    kpec_options.symmetries = io::ReadSequenceSymmetries(options.sequence_dir);
   }
   evaluation.kpec = ScoreKpec(T_cam_obj_gt, T_cam_est, kpec_options);
   if (options.gt_mesh) evaluation.chamfer = ScoreMeshes(options, evaluation.kpec.T_est_obj);

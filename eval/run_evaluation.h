@@ -1,13 +1,13 @@
 // Scores a run's output directory against a sequence's ground truth, reading only the files of
-// DESIGN.md section 4: SEQ/ob_in_cam/, RUN/ob_in_cam/, SEQ/model/symmetries.txt (trf only, when
+// docs/DATASET.md: SEQ/ob_in_cam/, RUN/ob_in_cam/, SEQ/model/symmetries.txt (trf only, when
 // present) and, for the chamfer distance, the two given mesh files. What `ncslam eval` runs.
 #pragma once
 
 #include <filesystem>
 #include <optional>
 
-#include "eval/chamfer.h"
-#include "eval/kpec.h"
+#include "ncslam/eval/chamfer.h"
+#include "ncslam/eval/kpec.h"
 
 namespace ncslam::eval {
 

@@ -1,4 +1,4 @@
-#include "eval/surface_sampling.h"
+#include "ncslam/eval/surface_sampling.h"
 
 #include <cmath>
 #include <random>
@@ -14,7 +14,7 @@ double Uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) *
 
 }  // namespace
 
-SurfaceSamples SampleSurface(const Mesh& mesh, const SurfaceSamplingOptions& options) {
+SurfaceSamples SampleSurface(const io::Mesh& mesh, const SurfaceSamplingOptions& options) {
   if (!(options.spacing > 0.0) || !std::isfinite(options.spacing) || options.max_samples < 1) {
     throw std::invalid_argument("SampleSurface: spacing and max_samples must be positive");
   }

@@ -6,7 +6,7 @@
 
 #include <cstdint>
 
-#include "eval/mesh.h"
+#include "ncslam/io/mesh.h"
 
 namespace ncslam::eval {
 
@@ -17,7 +17,7 @@ struct SurfaceSamplingOptions {
 };
 
 struct SurfaceSamples {
-  PointMatrix points;
+  io::PointMatrix points;
   std::int64_t num_samples = 0;    // rows of points (kept when the points are dropped)
   bool from_point_cloud = false;   // the input had no triangles: its vertices, as they are
   bool capped = false;             // max_samples was reached
@@ -27,6 +27,6 @@ struct SurfaceSamples {
 
 // Throws std::invalid_argument for a non-positive spacing or cap, or a mesh whose triangles
 // have zero total area.
-SurfaceSamples SampleSurface(const Mesh& mesh, const SurfaceSamplingOptions& options);
+SurfaceSamples SampleSurface(const io::Mesh& mesh, const SurfaceSamplingOptions& options);
 
 }  // namespace ncslam::eval

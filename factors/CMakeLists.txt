@@ -1,4 +1,5 @@
-add_library(ncslam_factors
+# ncslam_factors (ncslam::factors): one factor per header/source pair. Eigen and Ceres only.
+ncslam_add_library(ncslam_factors factors INSTALL SOURCES
   point_to_point_factor.cc
   point_to_plane_factor.cc
   normal_angle_factor.cc

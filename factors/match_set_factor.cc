@@ -1,4 +1,4 @@
-#include "factors/match_set_factor.h"
+#include "ncslam/factors/match_set_factor.h"
 
 #include <ceres/cost_function.h>
 
@@ -8,9 +8,9 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "factors/normal_angle_factor.h"
-#include "factors/point_to_plane_factor.h"
-#include "factors/point_to_point_factor.h"
+#include "ncslam/factors/normal_angle_factor.h"
+#include "ncslam/factors/point_to_plane_factor.h"
+#include "ncslam/factors/point_to_point_factor.h"
 
 namespace ncslam {
 namespace {

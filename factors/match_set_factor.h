@@ -27,18 +27,11 @@
 #include <memory>
 #include <vector>
 
-#include "core/factor.h"
-#include "core/se3.h"
+#include "ncslam/core/factor.h"
+#include "ncslam/core/se3.h"
+#include "ncslam/factors/point_match.h"
 
 namespace ncslam {
-
-// One match: a point and its unit normal seen in frame i (camera i) and frame j (camera j).
-struct PointMatch {
-  Eigen::Vector3d p_i;
-  Eigen::Vector3d n_i;
-  Eigen::Vector3d p_j;
-  Eigen::Vector3d n_j;
-};
 
 struct MatchSetOptions {
   double huber_width = 0.01;  // metres, for both terms (both are in metres, see eq. 3)

@@ -1,11 +1,11 @@
-#include "factors/normal_angle_factor.h"
+#include "ncslam/factors/normal_angle_factor.h"
 
 #include <ceres/autodiff_cost_function.h>
 
 #include <cmath>
 #include <stdexcept>
 
-#include "factors/pose_ops.h"
+#include "ncslam/factors/pose_ops.h"
 
 namespace ncslam {
 namespace {

@@ -18,8 +18,8 @@
 #include <Eigen/Core>
 #include <memory>
 
-#include "core/factor.h"
-#include "core/se3.h"
+#include "ncslam/core/factor.h"
+#include "ncslam/core/se3.h"
 
 namespace ncslam {
 

@@ -1,8 +1,8 @@
-#include "factors/point_to_point_factor.h"
+#include "ncslam/factors/point_to_point_factor.h"
 
 #include <ceres/autodiff_cost_function.h>
 
-#include "factors/pose_ops.h"
+#include "ncslam/factors/pose_ops.h"
 
 namespace ncslam {
 namespace {

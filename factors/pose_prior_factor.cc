@@ -1,10 +1,10 @@
-#include "factors/pose_prior_factor.h"
+#include "ncslam/factors/pose_prior_factor.h"
 
 #include <ceres/autodiff_cost_function.h>
 
 #include <stdexcept>
 
-#include "factors/pose_ops.h"
+#include "ncslam/factors/pose_ops.h"
 
 namespace ncslam {
 namespace {

@@ -1,4 +1,4 @@
-#include "factors/trf_alignment_factor.h"
+#include "ncslam/factors/trf_alignment_factor.h"
 
 #include <ceres/autodiff_cost_function.h>
 #include <ceres/jet.h>
@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "factors/pose_ops.h"
+#include "ncslam/factors/pose_ops.h"
 
 namespace ncslam {
 namespace {

@@ -32,13 +32,13 @@
 #include <memory>
 #include <vector>
 
-#include "core/factor.h"
-#include "core/se3.h"
+#include "ncslam/core/factor.h"
+#include "ncslam/core/se3.h"
 
 namespace ncslam {
 
 struct TrfAlignmentOptions {
-  // Symmetry rotations R_trf_trfsym of the shape (DESIGN.md section 3), identity first.
+  // Symmetry rotations R_trf_trfsym of the shape (docs/ARCHITECTURE.md section 5), identity first.
   std::vector<Eigen::Quaterniond> symmetries = {Eigen::Quaterniond::Identity()};
   // The shape looks the same under any rotation about its body X axis.
   bool axial = false;

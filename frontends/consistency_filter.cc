@@ -1,5 +1,6 @@
-#include "frontends/consistency_filter.h"
+#include "ncslam/frontends/consistency_filter.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>

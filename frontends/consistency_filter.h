@@ -1,4 +1,4 @@
-// The 3D consistency filter of the matches between two frames (DESIGN.md 1.1: "matches are
+// The 3D consistency filter of the matches between two frames (docs/ARCHITECTURE.md 1.1: "matches are
 // filtered by 3D-coordinate and normal consistency between frames; this is what resists
 // symmetric structures"). A rigid motion preserves everything a pair of matches (a, b) can
 // measure, so correct matches agree pairwise:
@@ -33,7 +33,7 @@
 
 #include <vector>
 
-#include "factors/match_set_factor.h"
+#include "ncslam/factors/point_match.h"
 
 namespace ncslam {
 

@@ -1,4 +1,4 @@
-#include "frontends/dense_association.h"
+#include "ncslam/frontends/dense_association.h"
 
 #include <opencv2/core.hpp>
 

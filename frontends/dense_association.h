@@ -22,9 +22,9 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "core/se3.h"
-#include "factors/match_set_factor.h"
-#include "frontends/preprocess.h"
+#include "ncslam/core/se3.h"
+#include "ncslam/factors/point_match.h"
+#include "ncslam/frontends/preprocess.h"
 
 namespace ncslam {
 

@@ -1,4 +1,4 @@
-#include "frontends/depth_denoise.h"
+#include "ncslam/frontends/depth_denoise.h"
 
 #include <algorithm>
 #include <cmath>

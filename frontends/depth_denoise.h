@@ -1,4 +1,4 @@
-// Edge-preserving depth denoising (paper III-A, DESIGN.md 1.1 "depth denoising"): a bilateral
+// Edge-preserving depth denoising (paper III-A, docs/ARCHITECTURE.md 1.1 "depth denoising"): a bilateral
 // filter over the valid pixels only,
 //
 //   z'(p) = sum_q w_s(p, q) w_r(p, q) z(q) / sum_q w_s(p, q) w_r(p, q),

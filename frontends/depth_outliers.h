@@ -1,4 +1,4 @@
-// Removal of isolated outliers (paper III-A, DESIGN.md 1.1 "outlier removal"): pixels that do
+// Removal of isolated outliers (paper III-A, docs/ARCHITECTURE.md 1.1 "outlier removal"): pixels that do
 // not belong to any sizeable surface. Two tests, in this order:
 //
 // 1. Small pieces: valid pixels are grouped into connected surfaces, two pixels being connected

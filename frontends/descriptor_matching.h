@@ -1,4 +1,4 @@
-// Descriptor matching between two frames' features (DESIGN.md 1.1 "2D features matched between
+// Descriptor matching between two frames' features (docs/ARCHITECTURE.md 1.1 "2D features matched between
 // the new frame and memory frames"): brute force with the descriptor's norm (Hamming for
 // binary ORB/AKAZE descriptors, L2 for SIFT), Lowe's ratio test (the best match must be clearly
 // better than the second best) and a mutual check (i's best match in j has i as its best match
@@ -8,8 +8,8 @@
 #include <opencv2/core/mat.hpp>
 #include <vector>
 
-#include "factors/match_set_factor.h"
-#include "frontends/feature_extraction.h"
+#include "ncslam/factors/point_match.h"
+#include "ncslam/frontends/feature_extraction.h"
 
 namespace ncslam {
 

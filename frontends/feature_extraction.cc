@@ -1,4 +1,4 @@
-#include "frontends/feature_extraction.h"
+#include "ncslam/frontends/feature_extraction.h"
 
 #include <algorithm>
 #include <numeric>

@@ -1,4 +1,4 @@
-// 2D features of the target lifted to 3D (DESIGN.md 1.1 "Coarse pose": "2D features ... lifted
+// 2D features of the target lifted to 3D (docs/ARCHITECTURE.md 1.1 "Coarse pose": "2D features ... lifted
 // to 3D with the depth"). Keypoints are detected in the grey image inside the target mask,
 // eroded by mask_erosion_pixels so that no descriptor straddles the silhouette (the background
 // is black or stars, different in every frame); each keypoint gets the point
@@ -28,8 +28,8 @@
 #include <string>
 #include <vector>
 
-#include "frontends/preprocess.h"
-#include "frontends/rgbd_frame.h"
+#include "ncslam/frontends/preprocess.h"
+#include "ncslam/frontends/rgbd_frame.h"
 
 namespace ncslam {
 

@@ -1,4 +1,4 @@
-// Removal of flying pixels (paper III-A, DESIGN.md 1.1 "outlier removal"): at a depth edge a
+// Removal of flying pixels (paper III-A, docs/ARCHITECTURE.md 1.1 "outlier removal"): at a depth edge a
 // sensor returns mixed depths between the two surfaces, points that float in the gap. A pixel p
 // is flying when, along one of the four lines through it (horizontal, vertical, two diagonals),
 // the valid pixels `step` pixels away on both sides differ from its depth by more than

@@ -1,4 +1,4 @@
-#include "frontends/memory_pool.h"
+#include "ncslam/frontends/memory_pool.h"
 
 #include <algorithm>
 #include <cmath>

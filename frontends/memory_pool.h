@@ -1,4 +1,4 @@
-// The memory pool of keyframes (paper III-A.1, DESIGN.md 1.1 "Memory pool").
+// The memory pool of keyframes (paper III-A.1, docs/ARCHITECTURE.md 1.1 "Memory pool").
 //
 // Frame 0 is always a keyframe and anchors the SRF. A tracked frame becomes a keyframe when its
 // rotation geodesic distance to the last keyframe exceeds keyframe_rotation_deg, or when the
@@ -17,8 +17,8 @@
 #include <memory>
 #include <vector>
 
-#include "core/se3.h"
-#include "frontends/feature_extraction.h"
+#include "ncslam/core/se3.h"
+#include "ncslam/frontends/feature_extraction.h"
 
 namespace ncslam {
 

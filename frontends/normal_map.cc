@@ -1,4 +1,4 @@
-#include "frontends/normal_map.h"
+#include "ncslam/frontends/normal_map.h"
 
 #include <cmath>
 #include <opencv2/core.hpp>

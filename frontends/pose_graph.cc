@@ -1,4 +1,4 @@
-#include "frontends/pose_graph.h"
+#include "ncslam/frontends/pose_graph.h"
 
 #include <stdexcept>
 

@@ -1,4 +1,4 @@
-// The sliding-window pose graph of one frame (paper eq. 2-4, DESIGN.md 1.1 "Refinement"):
+// The sliding-window pose graph of one frame (paper eq. 2-4, docs/ARCHITECTURE.md 1.1 "Refinement"):
 // vertices are the current frame and its reference frames (T_cam_srf each), edges the inlier 3D
 // matches between pairs of vertices, one MatchSetFactor (point-to-point + normal-angle under
 // Huber) per edge and one more in its point-to-plane form for the edge's dense associations,
@@ -8,10 +8,10 @@
 
 #include <vector>
 
-#include "backends/ceres_backend.h"
-#include "core/se3.h"
-#include "factors/match_set_factor.h"
-#include "frontends/tracker_config.h"
+#include "ncslam/backends/ceres_backend.h"
+#include "ncslam/core/se3.h"
+#include "ncslam/factors/match_set_factor.h"
+#include "ncslam/frontends/tracker_config.h"
 
 namespace ncslam {
 

@@ -1,4 +1,4 @@
-// Preprocessing of one RGB-D frame (paper III-A, DESIGN.md 1.1 "Preprocess"), in this order:
+// Preprocessing of one RGB-D frame (paper III-A, docs/ARCHITECTURE.md 1.1 "Preprocess"), in this order:
 //
 //   1. range gate: depths that are not finite or outside [min_depth, max_depth] are invalid;
 //      with a given mask, depth outside it is dropped (it is not the target)
@@ -21,11 +21,11 @@
 #include <Eigen/Core>
 #include <opencv2/core/mat.hpp>
 
-#include "frontends/depth_denoise.h"
-#include "frontends/depth_outliers.h"
-#include "frontends/flying_pixels.h"
-#include "frontends/normal_map.h"
-#include "frontends/rgbd_frame.h"
+#include "ncslam/frontends/depth_denoise.h"
+#include "ncslam/frontends/depth_outliers.h"
+#include "ncslam/frontends/flying_pixels.h"
+#include "ncslam/frontends/normal_map.h"
+#include "ncslam/frontends/rgbd_frame.h"
 
 namespace ncslam {
 

@@ -1,11 +1,11 @@
-#include "frontends/ransac.h"
+#include "ncslam/frontends/ransac.h"
 
 #include <cmath>
 #include <limits>
 #include <random>
 #include <stdexcept>
 
-#include "frontends/rigid_fit.h"
+#include "ncslam/frontends/rigid_fit.h"
 
 namespace ncslam {
 namespace {

@@ -1,4 +1,4 @@
-// RANSAC for the coarse pose between two frames (DESIGN.md 1.1 "RANSAC over 3-point samples with
+// RANSAC for the coarse pose between two frames (docs/ARCHITECTURE.md 1.1 "RANSAC over 3-point samples with
 // the closed-form least-squares (Umeyama/Kabsch) solution; the hypothesis with most inliers is
 // the coarse pose").
 //
@@ -17,8 +17,8 @@
 
 #include <vector>
 
-#include "core/se3.h"
-#include "factors/match_set_factor.h"
+#include "ncslam/core/se3.h"
+#include "ncslam/factors/point_match.h"
 
 namespace ncslam {
 

@@ -1,4 +1,4 @@
-#include "frontends/rgbd_frame.h"
+#include "ncslam/frontends/rgbd_frame.h"
 
 #include <cmath>
 #include <stdexcept>

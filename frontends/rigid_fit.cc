@@ -1,4 +1,4 @@
-#include "frontends/rigid_fit.h"
+#include "ncslam/frontends/rigid_fit.h"
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>

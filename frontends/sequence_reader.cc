@@ -1,4 +1,4 @@
-#include "frontends/sequence_reader.h"
+#include "ncslam/frontends/sequence_reader.h"
 
 #include <fmt/format.h>
 
@@ -9,8 +9,8 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
-#include "eval/camera_io.h"
-#include "eval/dataset_layout.h"
+#include "ncslam/io/camera_io.h"
+#include "ncslam/io/dataset_layout.h"
 
 namespace ncslam {
 namespace {
@@ -93,16 +93,16 @@ SequenceReader::SequenceReader(const fs::path& directory, const SequenceReaderCo
   if (!fs::is_directory(directory_, ec)) {
     throw std::runtime_error(fmt::format("{}: sequence directory not found", directory_.string()));
   }
-  const fs::path rgb_dir = directory_ / eval::kRgbDir;
+  const fs::path rgb_dir = directory_ / io::kRgbDir;
   if (!fs::is_directory(rgb_dir, ec)) {
     throw std::runtime_error(
         fmt::format("{}: colour image directory not found (a sequence needs rgb/, depth/, "
                     "cam_K.txt and meta.yaml, see docs/DATASET.md)",
                     rgb_dir.string()));
   }
-  K_ = eval::ReadCameraIntrinsics(directory_ / eval::kCameraFile);
-  meta_ = eval::ReadSequenceMeta(directory_ / eval::kMetaFile);
-  has_masks_ = config_.use_masks && fs::is_directory(directory_ / eval::kMaskDir, ec);
+  K_ = io::ReadCameraIntrinsics(directory_ / io::kCameraFile);
+  meta_ = io::ReadSequenceMeta(directory_ / io::kMetaFile);
+  has_masks_ = config_.use_masks && fs::is_directory(directory_ / io::kMaskDir, ec);
 
   std::map<int, std::string> by_index;
   for (const fs::directory_entry& entry : fs::directory_iterator(rgb_dir)) {
@@ -137,7 +137,7 @@ RgbdFrame SequenceReader::Read(int k) const {
   frame.K = K_;
   const std::string& name = frames_[k].file_name;
 
-  const fs::path rgb_path = directory_ / eval::kRgbDir / name;
+  const fs::path rgb_path = directory_ / io::kRgbDir / name;
   const cv::Mat rgb = ReadImage(rgb_path, "colour");
   if (rgb.depth() != CV_8U || (rgb.channels() != 1 && rgb.channels() != 3 && rgb.channels() != 4)) {
     throw std::runtime_error(
@@ -152,7 +152,7 @@ RgbdFrame SequenceReader::Read(int k) const {
     frame.rgb = rgb;
   }
 
-  const fs::path depth_path = directory_ / eval::kDepthDir / name;
+  const fs::path depth_path = directory_ / io::kDepthDir / name;
   const cv::Mat depth = ReadImage(depth_path, "depth");
   if (depth.type() != CV_16UC1) {
     throw std::runtime_error(
@@ -164,7 +164,7 @@ RgbdFrame SequenceReader::Read(int k) const {
   depth.convertTo(frame.depth, CV_32FC1, meta_.depth_scale);  // 0 stays 0: no measurement
 
   if (has_masks_) {
-    const fs::path mask_path = directory_ / eval::kMaskDir / name;
+    const fs::path mask_path = directory_ / io::kMaskDir / name;
     const cv::Mat mask = ReadImage(mask_path, "mask");
     if (mask.depth() != CV_8U) {
       throw std::runtime_error(fmt::format("{}: mask image must be 8-bit, found {}",

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "eval/sequence_meta.h"
-#include "frontends/rgbd_frame.h"
+#include "ncslam/io/sequence_meta.h"
+#include "ncslam/frontends/rgbd_frame.h"
 
 namespace ncslam {
 
@@ -43,7 +43,7 @@ class SequenceReader {
 
   bool has_masks() const { return has_masks_; }
   const Eigen::Matrix3d& K() const { return K_; }
-  const eval::SequenceMeta& meta() const { return meta_; }
+  const io::SequenceMeta& meta() const { return meta_; }
   const std::filesystem::path& directory() const { return directory_; }
 
  private:
@@ -55,7 +55,7 @@ class SequenceReader {
   std::filesystem::path directory_;
   SequenceReaderConfig config_;
   Eigen::Matrix3d K_;
-  eval::SequenceMeta meta_;
+  io::SequenceMeta meta_;
   bool has_masks_ = false;
   std::vector<FrameFile> frames_;
 };

@@ -1,4 +1,4 @@
-#include "frontends/tracker.h"
+#include "ncslam/frontends/tracker.h"
 
 #include <opencv2/core.hpp>
 
@@ -6,7 +6,7 @@
 #include <chrono>
 #include <cmath>
 
-#include "frontends/pose_graph.h"
+#include "ncslam/frontends/pose_graph.h"
 
 namespace ncslam {
 namespace {

@@ -1,4 +1,4 @@
-// The pose tracker (paper III-A, DESIGN.md 1.1): per frame, preprocessing, features, matching
+// The pose tracker (paper III-A, docs/ARCHITECTURE.md 1.1): per frame, preprocessing, features, matching
 // against the previous frame and up to K memory keyframes, the 3D filter, RANSAC for the coarse
 // pose, the sliding-window pose graph for the refined pose, and the memory pool's keyframe
 // rules. Poses are T_cam_srf: the SRF is fixed by frame 0 (identity rotation with respect to
@@ -22,10 +22,10 @@
 #include <string>
 #include <vector>
 
-#include "frontends/memory_pool.h"
-#include "frontends/pose_graph.h"
-#include "frontends/rgbd_frame.h"
-#include "frontends/tracker_config.h"
+#include "ncslam/frontends/memory_pool.h"
+#include "ncslam/frontends/pose_graph.h"
+#include "ncslam/frontends/rgbd_frame.h"
+#include "ncslam/frontends/tracker_config.h"
 
 namespace ncslam {
 

@@ -1,4 +1,4 @@
-#include "frontends/tracker_config.h"
+#include "ncslam/frontends/tracker_config.h"
 
 #include <yaml-cpp/yaml.h>
 

@@ -15,16 +15,16 @@
 #include <filesystem>
 #include <string>
 
-#include "backends/ceres_backend.h"
-#include "factors/match_set_factor.h"
-#include "frontends/consistency_filter.h"
-#include "frontends/dense_association.h"
-#include "frontends/descriptor_matching.h"
-#include "frontends/feature_extraction.h"
-#include "frontends/memory_pool.h"
-#include "frontends/preprocess.h"
-#include "frontends/ransac.h"
-#include "frontends/trf_estimation.h"
+#include "ncslam/backends/ceres_backend.h"
+#include "ncslam/factors/match_set_factor.h"
+#include "ncslam/frontends/consistency_filter.h"
+#include "ncslam/frontends/dense_association.h"
+#include "ncslam/frontends/descriptor_matching.h"
+#include "ncslam/frontends/feature_extraction.h"
+#include "ncslam/frontends/memory_pool.h"
+#include "ncslam/frontends/preprocess.h"
+#include "ncslam/frontends/ransac.h"
+#include "ncslam/frontends/trf_estimation.h"
 
 namespace ncslam {
 

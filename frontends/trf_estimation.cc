@@ -1,15 +1,15 @@
-#include "frontends/trf_estimation.h"
+#include "ncslam/frontends/trf_estimation.h"
 
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
 
-#include "backends/ceres_backend.h"
-#include "core/factor_graph.h"
-#include "core/key.h"
-#include "core/variable.h"
-#include "factors/trf_alignment_factor.h"
-#include "frontends/trfe/trfe_categories.h"
+#include "ncslam/backends/ceres_backend.h"
+#include "ncslam/core/factor_graph.h"
+#include "ncslam/core/key.h"
+#include "ncslam/core/variable.h"
+#include "ncslam/factors/trf_alignment_factor.h"
+#include "ncslam/frontends/trfe/trfe_categories.h"
 
 namespace ncslam {
 namespace {

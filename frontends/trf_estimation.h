@@ -1,4 +1,4 @@
-// Target reference frame estimation in the pipeline (paper section III-C, DESIGN.md 1.3):
+// Target reference frame estimation in the pipeline (paper section III-C, docs/ARCHITECTURE.md 1.3):
 // once the memory pool covers the target well enough, the keyframes' target points are merged
 // in the SRF, TRFE-Net predicts the body axes, and a TrfAlignmentFactor on T_srf_trf (the
 // predicted rotation, nearest accepted answer, and the merged cloud's centroid) is solved in a
@@ -12,9 +12,9 @@
 
 #include <string>
 
-#include "core/se3.h"
-#include "frontends/memory_pool.h"
-#include "frontends/trfe/trfe_predictor.h"
+#include "ncslam/core/se3.h"
+#include "ncslam/frontends/memory_pool.h"
+#include "ncslam/frontends/trfe/trfe_predictor.h"
 
 namespace ncslam {
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs the Debian packages ncslam builds against (DESIGN.md section 2), and only those that
+# Installs the Debian packages ncslam builds against (docs/ARCHITECTURE.md section 2), and only those that
 # are missing, so running it again is cheap. Uses sudo when not root.
 #   scripts/install-deps.sh           install what is missing
 #   scripts/install-deps.sh --check   list what is missing and exit 1 if anything is
@@ -10,8 +10,6 @@ PACKAGES=(
   libeigen3-dev
   libceres-dev libsuitesparse-dev
   libopencv-dev libopencv-contrib-dev
-  libpcl-dev
-  liboctomap-dev
   libembree-dev
   libassimp-dev
   libtorch-dev

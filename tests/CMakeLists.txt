@@ -8,11 +8,27 @@ function(ncslam_add_test_suite name)
                        DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# Real spacecraft meshes for the mesh I/O test (it is skipped when they are absent): NASA models
+# kept beside the repository, not part of it.
+set(_ncslam_mesh_dir "${PROJECT_SOURCE_DIR}/shared/data/meshes")
+if(NOT EXISTS "${_ncslam_mesh_dir}")
+  set(_ncslam_mesh_dir "${PROJECT_SOURCE_DIR}/../shared/data/meshes")
+endif()
+set(NCSLAM_TEST_MESH_DIR "${_ncslam_mesh_dir}"
+    CACHE PATH "Directory of real mesh files (hubble.glb, cubesat.obj) for the io tests")
+
+
 add_subdirectory(core)
 add_subdirectory(factors)
 add_subdirectory(backends)
+add_subdirectory(io)
 add_subdirectory(eval)
-add_subdirectory(generator)
+add_subdirectory(sim)
 add_subdirectory(frontends)
 add_subdirectory(apps)
 add_subdirectory(trfe)
+add_subdirectory(training)
+
+# Every document a source file cites is in the repository.
+add_test(NAME repository.DocumentReferencesResolve
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-doc-references.sh ${PROJECT_SOURCE_DIR})

@@ -6,10 +6,10 @@
 #include <random>
 #include <vector>
 
-#include "core/factor_graph.h"
-#include "factors/match_set_factor.h"
-#include "factors/normal_angle_factor.h"
-#include "factors/point_to_point_factor.h"
+#include "ncslam/core/factor_graph.h"
+#include "ncslam/factors/match_set_factor.h"
+#include "ncslam/factors/normal_angle_factor.h"
+#include "ncslam/factors/point_to_point_factor.h"
 #include "tests/test_util.h"
 
 namespace ncslam::test {

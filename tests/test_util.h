@@ -11,8 +11,8 @@
 #include <random>
 #include <vector>
 
-#include "core/factor_graph.h"
-#include "core/se3.h"
+#include "ncslam/core/factor_graph.h"
+#include "ncslam/core/se3.h"
 
 namespace ncslam::test {
 

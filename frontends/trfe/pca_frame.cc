@@ -1,4 +1,4 @@
-#include "frontends/trfe/pca_frame.h"
+#include "ncslam/frontends/trfe/pca_frame.h"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>

@@ -1,4 +1,4 @@
-#include "frontends/trfe/point_grouping.h"
+#include "ncslam/frontends/trfe/point_grouping.h"
 
 #include <ATen/Parallel.h>
 

@@ -1,10 +1,10 @@
-#include "frontends/trfe/trfe_categories.h"
+#include "ncslam/frontends/trfe/trfe_categories.h"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include "core/se3.h"
+#include "ncslam/core/se3.h"
 
 namespace ncslam::trfe {
 

@@ -1,5 +1,5 @@
 // The shape categories TRFE-Net tells apart (paper Fig. 6) and the answers each accepts. The
-// indices match gen::ShapeCategory; every expert regressor serves one category.
+// indices match sim::ShapeCategory; every expert regressor serves one category.
 //
 //   0 nosym    unique X and Y                          accepted: R
 //   1 twofold  X or -X, Y or -Y                        accepted: R * {I, Rx(pi), Ry(pi), Rz(pi)}

@@ -1,11 +1,11 @@
-#include "frontends/trfe/trfe_inference.h"
+#include "ncslam/frontends/trfe/trfe_inference.h"
 
 #include <chrono>
 #include <cstring>
 #include <stdexcept>
 
-#include "frontends/trfe/trfe_categories.h"
-#include "frontends/trfe/trfe_views.h"
+#include "ncslam/frontends/trfe/trfe_categories.h"
+#include "ncslam/frontends/trfe/trfe_views.h"
 
 namespace ncslam::trfe {
 

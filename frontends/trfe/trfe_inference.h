@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "frontends/trfe/trfe_net.h"
-#include "frontends/trfe/trfe_predictor.h"
+#include "ncslam/frontends/trfe/trfe_net.h"
+#include "ncslam/frontends/trfe/trfe_predictor.h"
 
 namespace ncslam::trfe {
 

@@ -1,4 +1,4 @@
-#include "frontends/trfe/trfe_net.h"
+#include "ncslam/frontends/trfe/trfe_net.h"
 
 #include <fmt/format.h>
 
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "frontends/trfe/point_grouping.h"
+#include "ncslam/frontends/trfe/point_grouping.h"
 
 namespace ncslam::trfe {
 namespace nn = torch::nn;

@@ -1,4 +1,4 @@
-#include "frontends/trfe/trfe_predictor.h"
+#include "ncslam/frontends/trfe/trfe_predictor.h"
 
 #include <fmt/core.h>
 
@@ -7,8 +7,8 @@
 #include <random>
 #include <stdexcept>
 
-#include "frontends/trfe/trfe_inference.h"
-#include "frontends/trfe/trfe_weights.h"
+#include "ncslam/frontends/trfe/trfe_inference.h"
+#include "ncslam/frontends/trfe/trfe_weights.h"
 
 namespace ncslam::trfe {
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "frontends/trfe/pca_frame.h"
+#include "ncslam/frontends/trfe/pca_frame.h"
 
 namespace ncslam::trfe {
 

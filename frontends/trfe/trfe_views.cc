@@ -1,11 +1,11 @@
-#include "frontends/trfe/trfe_views.h"
+#include "ncslam/frontends/trfe/trfe_views.h"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <cmath>
 #include <stdexcept>
 
-#include "frontends/trfe/trfe_categories.h"
+#include "ncslam/frontends/trfe/trfe_categories.h"
 
 namespace ncslam::trfe {
 namespace {

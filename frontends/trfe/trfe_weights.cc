@@ -1,4 +1,4 @@
-#include "frontends/trfe/trfe_weights.h"
+#include "ncslam/frontends/trfe/trfe_weights.h"
 
 #include <stdexcept>
 #include <string>

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "frontends/trfe/trfe_net.h"
+#include "ncslam/frontends/trfe/trfe_net.h"
 
 namespace ncslam::trfe {
 

@@ -13,7 +13,7 @@
 #include <string>
 
 #include "tests/apps/run_ncslam.h"
-#include "tests/eval/eval_test_util.h"
+#include "tests/file_test_util.h"
 
 namespace ncslam {
 namespace {

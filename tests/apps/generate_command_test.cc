@@ -4,10 +4,10 @@
 
 #include <filesystem>
 
-#include "eval/pose_io.h"
-#include "eval/sequence_meta.h"
+#include "ncslam/io/pose_io.h"
+#include "ncslam/io/sequence_meta.h"
 #include "tests/apps/run_ncslam.h"
-#include "tests/eval/eval_test_util.h"
+#include "tests/file_test_util.h"
 
 namespace ncslam {
 namespace {
@@ -28,8 +28,8 @@ TEST(GenerateCommandTest, WritesASmallDemoSequence) {
         "ob_in_cam/000002.txt", "meta.yaml", "model/mesh.ply", "model/symmetries.txt"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / "seq" / f)) << f;
   }
-  EXPECT_EQ(eval::ReadSequenceMeta(dir / "seq" / "meta.yaml").seed.value_or(0), 4u);
-  EXPECT_EQ(eval::ReadPoseDirectory(dir / "seq" / "ob_in_cam").size(), 3u);
+  EXPECT_EQ(io::ReadSequenceMeta(dir / "seq" / "meta.yaml").seed.value_or(0), 4u);
+  EXPECT_EQ(io::ReadPoseDirectory(dir / "seq" / "ob_in_cam").size(), 3u);
 }
 
 TEST(GenerateCommandTest, ListsEveryPreset) {

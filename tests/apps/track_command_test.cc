@@ -3,9 +3,9 @@
 
 #include <filesystem>
 
-#include "eval/pose_io.h"
+#include "ncslam/io/pose_io.h"
 #include "tests/apps/run_ncslam.h"
-#include "tests/eval/eval_test_util.h"
+#include "tests/file_test_util.h"
 
 namespace ncslam {
 namespace {
@@ -35,7 +35,7 @@ TEST_F(TrackCommandTest, TracksAndScores) {
   EXPECT_TRUE(Contains(r.stdout_only, "Tracked 20 frames")) << r.stdout_only;
   EXPECT_TRUE(Contains(r.stdout_only, "first-frame")) << r.stdout_only;
   EXPECT_TRUE(Contains(r.stdout_only, "E_R")) << r.stdout_only;
-  EXPECT_EQ(eval::ReadPoseDirectory(run / "ob_in_cam").size(), 20u);
+  EXPECT_EQ(io::ReadPoseDirectory(run / "ob_in_cam").size(), 20u);
   for (const char* f : {"trajectory_tum.txt", "run.yaml", "report.txt", "euler_angles.png"}) {
     EXPECT_TRUE(fs::exists(run / f)) << f;
   }

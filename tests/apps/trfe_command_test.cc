@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "eval/mesh.h"
-#include "eval/ply_writer.h"
-#include "eval/primitive_meshes.h"
+#include "ncslam/io/mesh.h"
+#include "ncslam/io/ply_writer.h"
+#include "ncslam/eval/primitive_meshes.h"
 #include "tests/apps/run_ncslam.h"
-#include "tests/eval/eval_test_util.h"
+#include "tests/file_test_util.h"
 
 namespace ncslam {
 namespace {
@@ -43,9 +43,9 @@ TempDir* TrfeCommandTest::dir_ = nullptr;
 CommandResult* TrfeCommandTest::train_ = nullptr;
 
 // A box as a point cloud with outward normals: three points inside each triangle.
-eval::Mesh BoxCloud() {
-  eval::Mesh box = eval::MakeBox(Eigen::Vector3d(2.0, 1.0, 0.5));
-  eval::Mesh cloud;
+io::Mesh BoxCloud() {
+  io::Mesh box = eval::MakeBox(Eigen::Vector3d(2.0, 1.0, 0.5));
+  io::Mesh cloud;
   cloud.vertices.resize(3 * box.NumTriangles(), 3);
   cloud.normals.resize(3 * box.NumTriangles(), 3);
   for (int t = 0; t < box.NumTriangles(); ++t) {
@@ -159,8 +159,8 @@ TEST_F(TrfeCommandTest, EvalPrintsTheTableWithThePcaBaseline) {
 TEST_F(TrfeCommandTest, PredictsOnACloudWithNormalsAndOnAMesh) {
   ASSERT_EQ(train_->exit_code, 0) << train_->output;
   TempDir tmp;
-  eval::WritePly(tmp / "cloud.ply", BoxCloud());
-  eval::WritePly(tmp / "mesh.ply", eval::MakeBox(Eigen::Vector3d(2.0, 1.0, 0.5)));
+  io::WritePly(tmp / "cloud.ply", BoxCloud());
+  io::WritePly(tmp / "mesh.ply", eval::MakeBox(Eigen::Vector3d(2.0, 1.0, 0.5)));
   for (const char* file : {"cloud.ply", "mesh.ply"}) {
     const CommandResult r =
         RunNcslam("trfe predict --weights " + Weights() + " --cloud " + (tmp / file).string());
@@ -193,7 +193,7 @@ TEST_F(TrfeCommandTest, EnsembleFilesAreScoredAndUsedAsOne) {
                 Weights());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(Contains(r.stdout_only, "ensemble of 3 networks")) << r.stdout_only;
-  eval::WritePly(tmp / "cloud.ply", BoxCloud());
+  io::WritePly(tmp / "cloud.ply", BoxCloud());
   r = RunNcslam("trfe predict --weights " + ensemble + " --cloud " + (tmp / "cloud.ply").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(Contains(r.stdout_only, "ensemble of 2 networks")) << r.stdout_only;
@@ -208,9 +208,9 @@ TEST_F(TrfeCommandTest, BadInputsAreClearErrors) {
   CommandResult r = RunNcslam("trfe predict --weights " + Weights() + " --cloud /nonexistent.ply");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_TRUE(Contains(r.output, "/nonexistent.ply")) << r.output;
-  eval::Mesh no_normals = BoxCloud();
+  io::Mesh no_normals = BoxCloud();
   no_normals.normals.resize(0, 3);
-  eval::WritePly(tmp / "bare.ply", no_normals);
+  io::WritePly(tmp / "bare.ply", no_normals);
   r = RunNcslam("trfe predict --weights " + Weights() + " --cloud " + (tmp / "bare.ply").string());
   EXPECT_NE(r.exit_code, 0);
   EXPECT_TRUE(Contains(r.output, "normals")) << r.output;

@@ -1,4 +1,4 @@
-#include "backends/ceres_backend.h"
+#include "ncslam/backends/ceres_backend.h"
 
 #include <ceres/autodiff_cost_function.h>
 #include <gtest/gtest.h>

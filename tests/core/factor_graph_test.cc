@@ -1,8 +1,8 @@
-#include "core/factor_graph.h"
+#include "ncslam/core/factor_graph.h"
 
 #include <gtest/gtest.h>
 
-#include "factors/pose_prior_factor.h"
+#include "ncslam/factors/pose_prior_factor.h"
 
 namespace ncslam {
 namespace {

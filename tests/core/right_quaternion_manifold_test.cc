@@ -1,11 +1,11 @@
-#include "core/right_quaternion_manifold.h"
+#include "ncslam/core/right_quaternion_manifold.h"
 
 #include <ceres/manifold_test_utils.h>
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "core/se3.h"
+#include "ncslam/core/se3.h"
 #include "tests/test_util.h"
 
 namespace ncslam {

@@ -1,4 +1,4 @@
-#include "core/robust_kernel.h"
+#include "ncslam/core/robust_kernel.h"
 
 #include <gtest/gtest.h>
 

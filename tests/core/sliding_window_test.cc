@@ -1,9 +1,9 @@
-#include "core/sliding_window.h"
+#include "ncslam/core/sliding_window.h"
 
 #include <gtest/gtest.h>
 
-#include "core/factor_graph.h"
-#include "factors/point_to_point_factor.h"
+#include "ncslam/core/factor_graph.h"
+#include "ncslam/factors/point_to_point_factor.h"
 
 namespace ncslam {
 namespace {

@@ -1,8 +1,8 @@
-#include "core/variable.h"
+#include "ncslam/core/variable.h"
 
 #include <gtest/gtest.h>
 
-#include "core/right_quaternion_manifold.h"
+#include "ncslam/core/right_quaternion_manifold.h"
 
 namespace ncslam {
 namespace {

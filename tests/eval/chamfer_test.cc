@@ -1,10 +1,10 @@
-#include "eval/chamfer.h"
+#include "ncslam/eval/chamfer.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "eval/primitive_meshes.h"
+#include "ncslam/eval/primitive_meshes.h"
 
 namespace ncslam::eval {
 namespace {
@@ -18,7 +18,7 @@ ChamferOptions DefaultOptions() {
 }
 
 TEST(ChamferTest, MeshWithItselfIsZero) {
-  const Mesh cube = MakeBox(Eigen::Vector3d(1.0, 1.0, 1.0));
+  const io::Mesh cube = MakeBox(Eigen::Vector3d(1.0, 1.0, 1.0));
   const ChamferResult result = ComputeChamfer(cube, cube, DefaultOptions());
   EXPECT_EQ(result.chamfer, 0.0);  // same mesh, same seed: the same samples
   EXPECT_EQ(result.estimate_samples.num_samples, 240000);
@@ -30,8 +30,8 @@ TEST(ChamferTest, MeshWithItselfIsZero) {
 // s/2; so both one-way means, and the chamfer distance, are about s/2 (a little less: near the
 // edges a neighbour on the adjacent face can be closer).
 TEST(ChamferTest, SameSurfaceSampledIndependentlyIsAboutHalfTheSpacing) {
-  const Mesh cube = MakeBox(Eigen::Vector3d(1.0, 1.0, 1.0));
-  Mesh reordered = cube;
+  const io::Mesh cube = MakeBox(Eigen::Vector3d(1.0, 1.0, 1.0));
+  io::Mesh reordered = cube;
   reordered.triangles = cube.triangles.colwise().reverse();
   const ChamferResult result = ComputeChamfer(reordered, cube, DefaultOptions());
   EXPECT_GT(result.chamfer, 0.4 * kSpacing);
@@ -46,9 +46,9 @@ TEST(ChamferTest, SameSurfaceSampledIndependentlyIsAboutHalfTheSpacing) {
 // facets are < 0.1 mm inside the sphere: hence a 1 mm (0.2 s) tolerance.
 TEST(ChamferTest, SphereShiftedByDIsHalfD) {
   const double radius = 0.5, d = 0.1;
-  const Mesh sphere = MakeIcosphere(radius, 5);
-  const Mesh shifted =
-      TransformMesh(SE3(Eigen::Quaterniond::Identity(), d * Eigen::Vector3d::UnitX()), sphere);
+  const io::Mesh sphere = MakeIcosphere(radius, 5);
+  const io::Mesh shifted =
+      io::TransformMesh(SE3(Eigen::Quaterniond::Identity(), d * Eigen::Vector3d::UnitX()), sphere);
   const ChamferResult result = ComputeChamfer(shifted, sphere, DefaultOptions());
   EXPECT_NEAR(result.chamfer, d / 2.0, 0.2 * kSpacing);
   EXPECT_NEAR(result.mean_estimate_to_reference, d / 2.0, 0.2 * kSpacing);
@@ -59,9 +59,9 @@ TEST(ChamferTest, SphereShiftedByDIsHalfD) {
 TEST(ChamferTest, HalvesTheSumOfBothDirections) {
   // Point clouds are used as they are, so the distances are exact: the estimate is the
   // reference plus one outlier point about 2 m off the unit sphere.
-  Mesh reference;
+  io::Mesh reference;
   reference.vertices = MakeIcosphere(1.0, 2).vertices;  // 162 points
-  Mesh estimate = reference;
+  io::Mesh estimate = reference;
   estimate.vertices.conservativeResize(163, 3);
   estimate.vertices.row(162) << 3.0, 0.2, 0.1;
   const Eigen::Index n = reference.vertices.rows();
@@ -75,10 +75,10 @@ TEST(ChamferTest, HalvesTheSumOfBothDirections) {
 }
 
 TEST(ChamferTest, DegenerateMeshesThrow) {
-  const Mesh cube = MakeBox(Eigen::Vector3d::Ones());
-  EXPECT_THROW(ComputeChamfer(Mesh(), cube, DefaultOptions()), std::invalid_argument);
-  Mesh point;
-  point.vertices = PointMatrix::Zero(1, 3);
+  const io::Mesh cube = MakeBox(Eigen::Vector3d::Ones());
+  EXPECT_THROW(ComputeChamfer(io::Mesh(), cube, DefaultOptions()), std::invalid_argument);
+  io::Mesh point;
+  point.vertices = io::PointMatrix::Zero(1, 3);
   EXPECT_THROW(ComputeChamfer(cube, point, DefaultOptions()), std::invalid_argument);
 }
 

@@ -1,10 +1,10 @@
-#include "eval/evaluation_report.h"
+#include "ncslam/eval/evaluation_report.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "tests/eval/eval_test_util.h"
+#include "tests/file_test_util.h"
 
 namespace ncslam::eval {
 namespace {

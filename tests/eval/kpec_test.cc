@@ -1,4 +1,4 @@
-#include "eval/kpec.h"
+#include "ncslam/eval/kpec.h"
 
 #include <gtest/gtest.h>
 
@@ -13,9 +13,9 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 
 // A ground-truth sequence: the target 5-10 m in front of the camera, rotating.
-PoseMap MakeGroundTruth(int num_frames, unsigned seed) {
+io::PoseMap MakeGroundTruth(int num_frames, unsigned seed) {
   std::mt19937 rng(seed);
-  PoseMap T_cam_obj;
+  io::PoseMap T_cam_obj;
   for (int k = 0; k < num_frames; ++k) {
     SE3 T = test::RandomPose(rng, M_PI, 1.0);
     T_cam_obj[k] = SE3(T.rotation(), T.translation() + Eigen::Vector3d(0.0, 0.0, 7.5));
@@ -38,8 +38,8 @@ TEST(KpecTest, TenDegreesAboutOneAxisIsTenDegrees) {
     EXPECT_NEAR(RotationError(q, q_gt), 10.0 * kDeg, 1e-9 * kDeg);
     EXPECT_NEAR(RotationError(q_gt, q), 10.0 * kDeg, 1e-9 * kDeg);
   }
-  PoseMap gt = {{0, SE3(q_gt, t)}};
-  PoseMap est = {
+  io::PoseMap gt = {{0, SE3(q_gt, t)}};
+  io::PoseMap est = {
       {0, SE3(q_gt * Eigen::Quaterniond(Eigen::AngleAxisd(10.0 * kDeg, Eigen::Vector3d::UnitZ())),
               t)}};
   const KpecResult result = ScoreKpec(gt, est, Options(Alignment::kTrf));
@@ -76,8 +76,8 @@ TEST(KpecTest, TranslationOffsetOfKnownRelativeSize) {
   EXPECT_NEAR(TranslationError(t_gt * 1.1, t_gt), 0.1, 1e-15);
   EXPECT_THROW(TranslationError(t_gt, Eigen::Vector3d::Zero()), std::invalid_argument);
 
-  const PoseMap gt = MakeGroundTruth(10, 1);
-  PoseMap est;
+  const io::PoseMap gt = MakeGroundTruth(10, 1);
+  io::PoseMap est;
   for (const auto& [k, T] : gt) {  // 3% of the range along the line of sight, at every frame
     est[k] = SE3(T.rotation(), 1.03 * T.translation());
   }
@@ -90,10 +90,10 @@ TEST(KpecTest, TranslationOffsetOfKnownRelativeSize) {
 }
 
 TEST(KpecTest, FirstFrameRemovesAConstantOffsetExactly) {
-  const PoseMap gt = MakeGroundTruth(20, 2);
+  const io::PoseMap gt = MakeGroundTruth(20, 2);
   std::mt19937 rng(3);
   const SE3 T_obj_srf = test::RandomPose(rng, 3.0, 2.0);  // the tracker's own frame
-  PoseMap est;
+  io::PoseMap est;
   for (const auto& [k, T_cam_obj] : gt) est[k] = T_cam_obj * T_obj_srf;  // T_cam_srf
 
   const KpecResult aligned = ScoreKpec(gt, est, Options(Alignment::kFirstFrame));
@@ -108,10 +108,10 @@ TEST(KpecTest, FirstFrameRemovesAConstantOffsetExactly) {
 }
 
 TEST(KpecTest, FirstFrameIsTheFirstGroundTruthFrameWithAnEstimate) {
-  const PoseMap gt = MakeGroundTruth(6, 4);
+  const io::PoseMap gt = MakeGroundTruth(6, 4);
   std::mt19937 rng(5);
   const SE3 offset = test::RandomPose(rng, 1.0, 1.0);
-  PoseMap est;
+  io::PoseMap est;
   for (const auto& [k, T] : gt) {
     if (k >= 2) est[k] = T * offset;
   }
@@ -122,11 +122,11 @@ TEST(KpecTest, FirstFrameIsTheFirstGroundTruthFrameWithAnEstimate) {
 }
 
 TEST(KpecTest, TrfSymmetryCandidateScoresZero) {
-  const PoseMap gt = MakeGroundTruth(8, 6);
+  const io::PoseMap gt = MakeGroundTruth(8, 6);
   // A model symmetric under a half-turn about its X axis (e.g. a cylinder bus).
   const SE3 S(Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX())),
               Eigen::Vector3d::Zero());
-  PoseMap est;
+  io::PoseMap est;
   for (const auto& [k, T] : gt) est[k] = (k % 2 == 0) ? T * S : T;
 
   KpecOptions options = Options(Alignment::kTrf);
@@ -141,8 +141,8 @@ TEST(KpecTest, TrfSymmetryCandidateScoresZero) {
 }
 
 TEST(KpecTest, MissingFramesAndIgnoredEstimatesAreCounted) {
-  const PoseMap gt = MakeGroundTruth(10, 7);
-  PoseMap est = gt;
+  const io::PoseMap gt = MakeGroundTruth(10, 7);
+  io::PoseMap est = gt;
   est.erase(3);
   est.erase(7);
   est[42] = gt.at(0);  // no ground truth for this one
@@ -156,9 +156,9 @@ TEST(KpecTest, MissingFramesAndIgnoredEstimatesAreCounted) {
 
 TEST(KpecTest, MeanOverFrames) {
   const Eigen::Vector3d t(0.0, 0.0, 10.0);
-  const PoseMap gt = {{0, SE3(Eigen::Quaterniond::Identity(), t)},
+  const io::PoseMap gt = {{0, SE3(Eigen::Quaterniond::Identity(), t)},
                       {1, SE3(Eigen::Quaterniond::Identity(), t)}};
-  const PoseMap est = {
+  const io::PoseMap est = {
       {0, SE3(Eigen::Quaterniond(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ())), t)},
       {1, SE3(Eigen::Quaterniond::Identity(), t + Eigen::Vector3d(0.5, 0.0, 0.0))}};
   const KpecResult result = ScoreKpec(gt, est, Options(Alignment::kTrf));
@@ -168,10 +168,10 @@ TEST(KpecTest, MeanOverFrames) {
 }
 
 TEST(KpecTest, UnscorableInputsThrow) {
-  const PoseMap gt = MakeGroundTruth(3, 8);
+  const io::PoseMap gt = MakeGroundTruth(3, 8);
   EXPECT_THROW(ScoreKpec({}, gt, Options(Alignment::kTrf)), std::runtime_error);
   EXPECT_THROW(ScoreKpec(gt, {{10, gt.at(0)}}, Options(Alignment::kTrf)), std::runtime_error);
-  const PoseMap at_camera = {{0, SE3()}};
+  const io::PoseMap at_camera = {{0, SE3()}};
   EXPECT_THROW(ScoreKpec(at_camera, at_camera, Options(Alignment::kTrf)), std::runtime_error);
 }
 

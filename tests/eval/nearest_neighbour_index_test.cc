@@ -1,4 +1,4 @@
-#include "eval/nearest_neighbour_index.h"
+#include "ncslam/eval/nearest_neighbour_index.h"
 
 #include <gtest/gtest.h>
 
@@ -8,18 +8,18 @@
 namespace ncslam::eval {
 namespace {
 
-PointMatrix RandomPoints(int n, std::mt19937& rng) {
+io::PointMatrix RandomPoints(int n, std::mt19937& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  PointMatrix points(n, 3);
+  io::PointMatrix points(n, 3);
   for (int i = 0; i < n; ++i) points.row(i) << u(rng), u(rng), 0.1 * u(rng);
   return points;
 }
 
 TEST(NearestNeighbourIndexTest, MatchesBruteForce) {
   std::mt19937 rng(1);
-  const PointMatrix points = RandomPoints(5000, rng);
+  const io::PointMatrix points = RandomPoints(5000, rng);
   const NearestNeighbourIndex index(points);
-  const PointMatrix queries = 1.5 * RandomPoints(500, rng);
+  const io::PointMatrix queries = 1.5 * RandomPoints(500, rng);
   for (int q = 0; q < queries.rows(); ++q) {
     const Eigen::RowVector3d query = queries.row(q);
     int best = -1;
@@ -39,7 +39,7 @@ TEST(NearestNeighbourIndexTest, MatchesBruteForce) {
 
 TEST(NearestNeighbourIndexTest, PointsOfTheSetAreAtZeroDistance) {
   std::mt19937 rng(2);
-  const PointMatrix points = RandomPoints(1000, rng);
+  const io::PointMatrix points = RandomPoints(1000, rng);
   const NearestNeighbourIndex index(points);
   EXPECT_EQ(index.MeanDistance(points), 0.0);
   EXPECT_EQ(index.points(), points);
@@ -48,21 +48,21 @@ TEST(NearestNeighbourIndexTest, PointsOfTheSetAreAtZeroDistance) {
 TEST(NearestNeighbourIndexTest, MeanDistanceDoesNotDependOnThreads) {
   std::mt19937 rng(3);
   const NearestNeighbourIndex index(RandomPoints(20000, rng));
-  const PointMatrix queries = RandomPoints(100000, rng);  // several summation chunks
+  const io::PointMatrix queries = RandomPoints(100000, rng);  // several summation chunks
   const double one = index.MeanDistance(queries, 1);
   EXPECT_GT(one, 0.0);
   EXPECT_EQ(index.MeanDistance(queries, 2), one);
   EXPECT_EQ(index.MeanDistance(queries, 7), one);
   double sum = 0.0;
   for (int i = 0; i < 1000; ++i) sum += index.Distance(queries.row(i).transpose());
-  PointMatrix first = queries.topRows(1000);
+  io::PointMatrix first = queries.topRows(1000);
   EXPECT_NEAR(index.MeanDistance(first), sum / 1000.0, 1e-15);
 }
 
 TEST(NearestNeighbourIndexTest, EmptyInputsThrow) {
-  EXPECT_THROW(NearestNeighbourIndex(PointMatrix(0, 3)), std::invalid_argument);
-  const NearestNeighbourIndex index(PointMatrix::Zero(1, 3));
-  EXPECT_THROW(index.MeanDistance(PointMatrix(0, 3)), std::invalid_argument);
+  EXPECT_THROW(NearestNeighbourIndex(io::PointMatrix(0, 3)), std::invalid_argument);
+  const NearestNeighbourIndex index(io::PointMatrix::Zero(1, 3));
+  EXPECT_THROW(index.MeanDistance(io::PointMatrix(0, 3)), std::invalid_argument);
   EXPECT_DOUBLE_EQ(index.Distance(Eigen::Vector3d(3, 4, 0)), 5.0);
 }
 

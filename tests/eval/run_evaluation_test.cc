@@ -1,15 +1,15 @@
-#include "eval/run_evaluation.h"
+#include "ncslam/eval/run_evaluation.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "eval/mesh_io.h"
-#include "eval/pose_io.h"
-#include "eval/primitive_meshes.h"
-#include "eval/symmetry_io.h"
-#include "tests/eval/eval_test_util.h"
+#include "ncslam/io/mesh_io.h"
+#include "ncslam/io/pose_io.h"
+#include "ncslam/eval/primitive_meshes.h"
+#include "ncslam/io/symmetry_io.h"
+#include "tests/file_test_util.h"
 #include "tests/test_util.h"
 
 namespace ncslam::eval {
@@ -21,14 +21,14 @@ using test::TempDir;
 using test::WriteFile;
 
 // A sequence directory with ground truth for frames 0..n-1, the target ~6 m away.
-PoseMap WriteGroundTruth(const TempDir& dir, int n) {
+io::PoseMap WriteGroundTruth(const TempDir& dir, int n) {
   std::mt19937 rng(11);
-  PoseMap T_cam_obj;
+  io::PoseMap T_cam_obj;
   for (int k = 0; k < n; ++k) {
     const SE3 T = test::RandomPose(rng, 3.0, 0.5);
     T_cam_obj[k] = SE3(T.rotation(), T.translation() + Eigen::Vector3d(0, 0, 6));
   }
-  WritePoseDirectory(dir / "seq" / "ob_in_cam", T_cam_obj);
+  io::WritePoseDirectory(dir / "seq" / "ob_in_cam", T_cam_obj);
   return T_cam_obj;
 }
 
@@ -42,18 +42,18 @@ RunEvaluationOptions Options(const TempDir& dir, Alignment alignment) {
 
 TEST(RunEvaluationTest, FirstFrameScoresPosesAndAlignsTheMesh) {
   TempDir dir;
-  const PoseMap gt = WriteGroundTruth(dir, 12);
+  const io::PoseMap gt = WriteGroundTruth(dir, 12);
   std::mt19937 rng(12);
   const SE3 T_obj_srf = test::RandomPose(rng, 2.0, 0.3);
-  PoseMap est;
+  io::PoseMap est;
   for (const auto& [k, T_cam_obj] : gt) {
     if (k != 5) est[k] = T_cam_obj * T_obj_srf;
   }
-  WritePoseDirectory(dir / "run" / "ob_in_cam", est);
-  const Mesh model_obj = MakeBox(Eigen::Vector3d(0.4, 0.3, 0.2));
+  io::WritePoseDirectory(dir / "run" / "ob_in_cam", est);
+  const io::Mesh model_obj = MakeBox(Eigen::Vector3d(0.4, 0.3, 0.2));
   std::filesystem::create_directories(dir / "seq" / "model");
-  WritePly(dir / "seq" / "model" / "model.ply", model_obj);
-  WritePly(dir / "run" / "model.ply", TransformMesh(T_obj_srf.Inverse(), model_obj));
+  io::WritePly(dir / "seq" / "model" / "model.ply", model_obj);
+  io::WritePly(dir / "run" / "model.ply", io::TransformMesh(T_obj_srf.Inverse(), model_obj));
 
   RunEvaluationOptions options = Options(dir, Alignment::kFirstFrame);
   options.gt_mesh = dir / "seq" / "model" / "model.ply";
@@ -73,15 +73,15 @@ TEST(RunEvaluationTest, FirstFrameScoresPosesAndAlignsTheMesh) {
 
 TEST(RunEvaluationTest, TrfReadsTheModelSymmetries) {
   TempDir dir;
-  const PoseMap gt = WriteGroundTruth(dir, 6);
+  const io::PoseMap gt = WriteGroundTruth(dir, 6);
   const SE3 S(Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY())),
               Eigen::Vector3d::Zero());
-  PoseMap est;
+  io::PoseMap est;
   for (const auto& [k, T] : gt) est[k] = T * S;
-  WritePoseDirectory(dir / "run" / "ob_in_cam", est);
+  io::WritePoseDirectory(dir / "run" / "ob_in_cam", est);
   EXPECT_NEAR(EvaluateRun(Options(dir, Alignment::kTrf)).kpec.e_r, M_PI, 1e-9);
   std::filesystem::create_directories(dir / "seq" / "model");
-  WriteSymmetries(dir / "seq" / "model" / "symmetries.txt", {S});
+  io::WriteSymmetries(dir / "seq" / "model" / "symmetries.txt", {S});
   EXPECT_LT(EvaluateRun(Options(dir, Alignment::kTrf)).kpec.e_r, 1e-12);
 }
 
@@ -94,18 +94,18 @@ TEST(RunEvaluationTest, MissingOrMalformedInputsAreNamed) {
   error = ErrorOf([&] { EvaluateRun(Options(dir, Alignment::kTrf)); });
   EXPECT_TRUE(Contains(error, (dir / "seq" / "ob_in_cam").string() + ": no ob_in_cam/"));
 
-  const PoseMap gt = WriteGroundTruth(dir, 3);
+  const io::PoseMap gt = WriteGroundTruth(dir, 3);
   std::filesystem::create_directories(dir / "run" / "ob_in_cam");
   error = ErrorOf([&] { EvaluateRun(Options(dir, Alignment::kTrf)); });
   EXPECT_TRUE(Contains(error, "no pose files"));
 
-  WritePoseDirectory(dir / "run" / "ob_in_cam", gt);
+  io::WritePoseDirectory(dir / "run" / "ob_in_cam", gt);
   WriteFile(dir / "run" / "ob_in_cam" / "000001.txt", "1 0 0 0\n0 1 0 0\n0 0 1 oops\n0 0 0 1\n");
   error = ErrorOf([&] { EvaluateRun(Options(dir, Alignment::kTrf)); });
   EXPECT_TRUE(Contains(error, (dir / "run" / "ob_in_cam" / "000001.txt").string()));
   EXPECT_TRUE(Contains(error, "'oops' is not a number"));
 
-  WritePoseDirectory(dir / "run" / "ob_in_cam", gt);
+  io::WritePoseDirectory(dir / "run" / "ob_in_cam", gt);
   RunEvaluationOptions options = Options(dir, Alignment::kTrf);
   options.gt_mesh = dir / "model.ply";
   EXPECT_TRUE(Contains(ErrorOf([&] { EvaluateRun(options); }), "needs both meshes"));

@@ -1,10 +1,10 @@
-#include "eval/surface_sampling.h"
+#include "ncslam/eval/surface_sampling.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "eval/primitive_meshes.h"
+#include "ncslam/eval/primitive_meshes.h"
 
 namespace ncslam::eval {
 namespace {
@@ -17,7 +17,7 @@ SurfaceSamplingOptions Spacing(double spacing, std::uint64_t seed = 0) {
 }
 
 TEST(SurfaceSamplingTest, OneSamplePerSpacingSquared) {
-  const Mesh box = MakeBox(Eigen::Vector3d(1.0, 1.0, 1.0));
+  const io::Mesh box = MakeBox(Eigen::Vector3d(1.0, 1.0, 1.0));
   const SurfaceSamples samples = SampleSurface(box, Spacing(0.125));  // 6 m^2 / (1/64 m^2)
   EXPECT_EQ(samples.num_samples, 384);
   EXPECT_EQ(samples.points.rows(), 384);
@@ -29,7 +29,7 @@ TEST(SurfaceSamplingTest, OneSamplePerSpacingSquared) {
 
 TEST(SurfaceSamplingTest, SamplesLieOnTheSurfaceInProportionToArea) {
   const Eigen::Vector3d size(1.0, 2.0, 3.0);  // face areas 6, 3, 2 (m^2), twice each
-  const Mesh box = MakeBox(size);
+  const io::Mesh box = MakeBox(size);
   const SurfaceSamples samples = SampleSurface(box, Spacing(1.0 / 64.0));
   const int n = 22 * 64 * 64;
   EXPECT_EQ(samples.num_samples, n);
@@ -49,7 +49,7 @@ TEST(SurfaceSamplingTest, SamplesLieOnTheSurfaceInProportionToArea) {
 }
 
 TEST(SurfaceSamplingTest, UniformInsideATriangle) {
-  Mesh triangle;
+  io::Mesh triangle;
   triangle.vertices.resize(3, 3);
   triangle.vertices << 0, 0, 0, 1, 0, 0, 0, 1, 0;
   triangle.triangles.resize(1, 3);
@@ -66,7 +66,7 @@ TEST(SurfaceSamplingTest, UniformInsideATriangle) {
 }
 
 TEST(SurfaceSamplingTest, DeterministicForASeed) {
-  const Mesh sphere = MakeIcosphere(0.3, 3);
+  const io::Mesh sphere = MakeIcosphere(0.3, 3);
   const SurfaceSamples a = SampleSurface(sphere, Spacing(0.01, 7));
   const SurfaceSamples b = SampleSurface(sphere, Spacing(0.01, 7));
   const SurfaceSamples c = SampleSurface(sphere, Spacing(0.01, 8));
@@ -76,7 +76,7 @@ TEST(SurfaceSamplingTest, DeterministicForASeed) {
 }
 
 TEST(SurfaceSamplingTest, CapIncreasesTheSpacingAndSaysSo) {
-  const Mesh box = MakeBox(Eigen::Vector3d(10.0, 10.0, 10.0));  // 600 m^2: 24 M samples at 5 mm
+  const io::Mesh box = MakeBox(Eigen::Vector3d(10.0, 10.0, 10.0));  // 600 m^2: 24 M samples at 5 mm
   SurfaceSamplingOptions options = Spacing(0.005);
   options.max_samples = 10000;
   const SurfaceSamples samples = SampleSurface(box, options);
@@ -86,7 +86,7 @@ TEST(SurfaceSamplingTest, CapIncreasesTheSpacingAndSaysSo) {
 }
 
 TEST(SurfaceSamplingTest, PointCloudIsUsedAsItIs) {
-  Mesh cloud;
+  io::Mesh cloud;
   cloud.vertices = MakeIcosphere(1.0, 2).vertices;
   SurfaceSamplingOptions options = Spacing(0.5);
   options.max_samples = 10;  // not applied to a cloud
@@ -96,10 +96,10 @@ TEST(SurfaceSamplingTest, PointCloudIsUsedAsItIs) {
 }
 
 TEST(SurfaceSamplingTest, BadInputsThrow) {
-  const Mesh box = MakeBox(Eigen::Vector3d::Ones());
+  const io::Mesh box = MakeBox(Eigen::Vector3d::Ones());
   EXPECT_THROW(SampleSurface(box, Spacing(0.0)), std::invalid_argument);
   EXPECT_THROW(SampleSurface(box, Spacing(-1.0)), std::invalid_argument);
-  Mesh flat = box;
+  io::Mesh flat = box;
   flat.vertices.setZero();
   EXPECT_THROW(SampleSurface(flat, Spacing(0.01)), std::invalid_argument);
 }

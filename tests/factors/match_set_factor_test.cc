@@ -1,11 +1,11 @@
-#include "factors/match_set_factor.h"
+#include "ncslam/factors/match_set_factor.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "backends/ceres_backend.h"
-#include "factors/point_to_plane_factor.h"
+#include "ncslam/backends/ceres_backend.h"
+#include "ncslam/factors/point_to_plane_factor.h"
 #include "tests/synthetic_window.h"
 
 namespace ncslam {

@@ -1,11 +1,11 @@
-#include "factors/normal_angle_factor.h"
+#include "ncslam/factors/normal_angle_factor.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "backends/ceres_backend.h"
-#include "factors/pose_prior_factor.h"
+#include "ncslam/backends/ceres_backend.h"
+#include "ncslam/factors/pose_prior_factor.h"
 #include "tests/test_util.h"
 
 namespace ncslam {

@@ -1,10 +1,10 @@
-#include "factors/point_to_plane_factor.h"
+#include "ncslam/factors/point_to_plane_factor.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "backends/ceres_backend.h"
+#include "ncslam/backends/ceres_backend.h"
 #include "tests/test_util.h"
 
 namespace ncslam {

@@ -1,4 +1,4 @@
-#include "factors/trf_alignment_factor.h"
+#include "ncslam/factors/trf_alignment_factor.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include "backends/ceres_backend.h"
+#include "ncslam/backends/ceres_backend.h"
 #include "tests/test_util.h"
 
 namespace ncslam {

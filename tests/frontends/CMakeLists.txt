@@ -17,6 +17,6 @@ ncslam_add_test_suite(ncslam_frontend_tests
     sequence_reader_test.cc
     tracker_config_test.cc
     tracker_test.cc
-  LIBS ncslam_frontends ncslam_generator
+  LIBS ncslam_frontends ncslam_pipeline ncslam_sim
 )
 target_compile_definitions(ncslam_frontend_tests PRIVATE NCSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,10 +1,10 @@
-#include "frontends/consistency_filter.h"
+#include "ncslam/frontends/consistency_filter.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "frontends/ransac.h"
+#include "ncslam/frontends/ransac.h"
 #include "tests/frontends/frontend_test_util.h"
 #include "tests/test_util.h"
 

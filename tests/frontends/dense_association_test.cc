@@ -1,9 +1,9 @@
-#include "frontends/dense_association.h"
+#include "ncslam/frontends/dense_association.h"
 
 #include <gtest/gtest.h>
 
-#include "frontends/pose_graph.h"
-#include "frontends/preprocess.h"
+#include "ncslam/frontends/pose_graph.h"
+#include "ncslam/frontends/preprocess.h"
 #include "tests/frontends/frontend_test_util.h"
 
 namespace ncslam {

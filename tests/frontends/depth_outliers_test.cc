@@ -1,4 +1,4 @@
-#include "frontends/depth_outliers.h"
+#include "ncslam/frontends/depth_outliers.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "frontends/descriptor_matching.h"
+#include "ncslam/frontends/descriptor_matching.h"
 
 #include <gtest/gtest.h>
 

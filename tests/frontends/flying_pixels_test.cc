@@ -1,4 +1,4 @@
-#include "frontends/flying_pixels.h"
+#include "ncslam/frontends/flying_pixels.h"
 
 #include <gtest/gtest.h>
 

@@ -4,16 +4,16 @@
 
 #include <opencv2/core.hpp>
 
-#include "eval/dataset_layout.h"
-#include "eval/generator/generate_sequence.h"
-#include "eval/pose_io.h"
-#include "frontends/consistency_filter.h"
-#include "frontends/descriptor_matching.h"
-#include "frontends/feature_extraction.h"
-#include "frontends/preprocess.h"
-#include "frontends/ransac.h"
-#include "frontends/sequence_reader.h"
-#include "tests/eval/eval_test_util.h"
+#include "ncslam/io/dataset_layout.h"
+#include "ncslam/sim/generate_sequence.h"
+#include "ncslam/io/pose_io.h"
+#include "ncslam/frontends/consistency_filter.h"
+#include "ncslam/frontends/descriptor_matching.h"
+#include "ncslam/frontends/feature_extraction.h"
+#include "ncslam/frontends/preprocess.h"
+#include "ncslam/frontends/ransac.h"
+#include "ncslam/frontends/sequence_reader.h"
+#include "tests/file_test_util.h"
 
 namespace ncslam {
 namespace {
@@ -24,11 +24,11 @@ class FrontendPipelineTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new test::TempDir();
-    gen::GenerateOptions options;
+    sim::GenerateOptions options;
     options.preset = "demo";  // Gaofen-like satellite at ~10 m, stereo depth, 6.6 cm noise
     options.frames = 12;
     options.out = dir_->path() / "seq";
-    gen::GenerateSequence(options);
+    sim::GenerateSequence(options);
   }
   static void TearDownTestSuite() { delete dir_; }
   static fs::path Sequence() { return dir_->path() / "seq"; }
@@ -59,7 +59,7 @@ CoarsePose Estimate(const SequenceReader& reader, int i, int j) {
 // The defaults give ~0.3 degrees median and under 1 degree on the demo preset
 // (tools/frontend_eval.cc); a wrong frame convention or broken lifting gives tens of degrees.
 TEST_F(FrontendPipelineTest, CoarsePoseMatchesTheGroundTruth) {
-  const eval::PoseMap truth = eval::ReadPoseDirectory(Sequence() / eval::kPoseDir);
+  const io::PoseMap truth = io::ReadPoseDirectory(Sequence() / io::kPoseDir);
   for (const bool masks : {true, false}) {
     SequenceReaderConfig config;
     config.use_masks = masks;  // false: the target is segmented from the depth

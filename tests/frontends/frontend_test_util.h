@@ -12,9 +12,9 @@
 #include <random>
 #include <string>
 
-#include "eval/camera_io.h"
-#include "frontends/rgbd_frame.h"
-#include "tests/eval/eval_test_util.h"
+#include "ncslam/io/camera_io.h"
+#include "ncslam/frontends/rgbd_frame.h"
+#include "tests/file_test_util.h"
 
 namespace ncslam::test {
 
@@ -112,7 +112,7 @@ inline void WriteTestSequence(const std::filesystem::path& dir, int frames, bool
   fs::create_directories(dir / "rgb");
   fs::create_directories(dir / "depth");
   if (masks) fs::create_directories(dir / "masks");
-  eval::WriteCameraIntrinsics(dir / "cam_K.txt", TestK());
+  io::WriteCameraIntrinsics(dir / "cam_K.txt", TestK());
   WriteFile(dir / "meta.yaml", "depth_scale: 0.001\nfps: 30\n");
   for (int k = 0; k < frames; ++k) {
     char name[16];

@@ -1,4 +1,4 @@
-#include "frontends/preprocess.h"
+#include "ncslam/frontends/preprocess.h"
 
 #include <gtest/gtest.h>
 

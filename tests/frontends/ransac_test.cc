@@ -1,4 +1,4 @@
-#include "frontends/ransac.h"
+#include "ncslam/frontends/ransac.h"
 
 #include <gtest/gtest.h>
 

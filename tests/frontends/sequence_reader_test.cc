@@ -1,10 +1,10 @@
-#include "frontends/sequence_reader.h"
+#include "ncslam/frontends/sequence_reader.h"
 
 #include <gtest/gtest.h>
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "frontends/preprocess.h"
+#include "ncslam/frontends/preprocess.h"
 #include "tests/frontends/frontend_test_util.h"
 
 namespace ncslam {

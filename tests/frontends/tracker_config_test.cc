@@ -1,11 +1,11 @@
-#include "frontends/tracker_config.h"
+#include "ncslam/frontends/tracker_config.h"
 
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <set>
 
-#include "tests/eval/eval_test_util.h"
+#include "tests/file_test_util.h"
 
 #ifndef NCSLAM_SOURCE_DIR
 #error "NCSLAM_SOURCE_DIR must be defined by the build"

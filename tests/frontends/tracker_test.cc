@@ -1,5 +1,5 @@
 // The tracker end to end on a short generated sequence, and its degraded states.
-#include "frontends/tracker.h"
+#include "ncslam/frontends/tracker.h"
 
 #include <gtest/gtest.h>
 
@@ -7,11 +7,11 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "eval/generator/generate_sequence.h"
-#include "eval/pose_io.h"
-#include "frontends/sequence_reader.h"
-#include "frontends/track_sequence.h"
-#include "tests/eval/eval_test_util.h"
+#include "ncslam/sim/generate_sequence.h"
+#include "ncslam/io/pose_io.h"
+#include "ncslam/frontends/sequence_reader.h"
+#include "ncslam/pipeline/track_sequence.h"
+#include "tests/file_test_util.h"
 
 namespace ncslam {
 namespace {
@@ -23,11 +23,11 @@ class TrackerTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new test::TempDir();
-    gen::GenerateOptions options;
+    sim::GenerateOptions options;
     options.preset = "demo";
     options.frames = 40;
     options.out = dir_->path() / "seq";
-    gen::GenerateSequence(options);
+    sim::GenerateSequence(options);
   }
   static void TearDownTestSuite() { delete dir_; }
   static fs::path Sequence() { return dir_->path() / "seq"; }
@@ -53,7 +53,7 @@ TEST_F(TrackerTest, TracksTheDemoSequence) {
   for (const char* f : {"trajectory_tum.txt", "run.yaml", "report.txt", "euler_angles.png"}) {
     EXPECT_TRUE(fs::exists(run / f)) << f;
   }
-  EXPECT_EQ(eval::ReadPoseDirectory(run / "ob_in_cam").size(), 40u);
+  EXPECT_EQ(io::ReadPoseDirectory(run / "ob_in_cam").size(), 40u);
   EXPECT_NE(test::ReadFile(run / "run.yaml").find("state: tracking"), std::string::npos);
 }
 
@@ -62,12 +62,12 @@ TEST_F(TrackerTest, TracksTheDemoSequence) {
 // these 60 frames); the dense point-to-plane rounds hold it (measured 0.07 deg).
 TEST(TrackerDense, HoldsTheRollOfASurfaceOfRevolution) {
   test::TempDir dir;
-  gen::GenerateOptions generate;
+  sim::GenerateOptions generate;
   generate.preset = "hubble_large_motion";
   generate.seed = 3;
   generate.frames = 60;
   generate.out = dir.path() / "seq";
-  gen::GenerateSequence(generate);
+  sim::GenerateSequence(generate);
   TrackOptions options;
   options.data = generate.out;
   options.out = dir.path() / "run";
@@ -114,7 +114,7 @@ TEST_F(TrackerTest, EmptyDepthIsLostThenRecovered) {
 // of the truth; without the dense term they are lost.
 TEST_F(TrackerTest, FeaturelessFramesAreTrackedByTheDenseTerm) {
   const SequenceReader reader(Sequence());
-  const eval::PoseMap gt = eval::ReadPoseDirectory(Sequence() / "ob_in_cam");
+  const io::PoseMap gt = io::ReadPoseDirectory(Sequence() / "ob_in_cam");
   for (const bool dense : {true, false}) {
     TrackerConfig config;
     config.dense.enabled = dense;
@@ -159,7 +159,7 @@ TEST_F(TrackerTest, ARunReplacesThePoseFilesOfAnEarlierRun) {
   const TrackSummary s = TrackSequence(options);
   EXPECT_FALSE(fs::exists(stale));
   EXPECT_TRUE(fs::exists(other));
-  EXPECT_EQ(eval::ReadPoseDirectory(run.path() / "ob_in_cam").size(), 5u);
+  EXPECT_EQ(io::ReadPoseDirectory(run.path() / "ob_in_cam").size(), 5u);
   ASSERT_TRUE(s.evaluation.has_value());
   EXPECT_EQ(s.evaluation->kpec.missing_frames.size(), 35u);
 }
@@ -169,7 +169,7 @@ TEST_F(TrackerTest, ARunReplacesThePoseFilesOfAnEarlierRun) {
 // the prediction, and tracking resumes within a few degrees of the truth once it is back.
 TEST_F(TrackerTest, ATargetLeavingTheViewIsLostThenFoundAgain) {
   const SequenceReader reader(Sequence());
-  const eval::PoseMap gt = eval::ReadPoseDirectory(Sequence() / "ob_in_cam");
+  const io::PoseMap gt = io::ReadPoseDirectory(Sequence() / "ob_in_cam");
   Tracker tracker{TrackerConfig{}};
   const std::vector<double> hidden{0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.45,
                                    0.6, 1.0, 1.0, 0.6, 0.3, 0.0, 0.0, 0.0, 0.0};

@@ -1,4 +1,4 @@
-# TRFE-Net (frontends/trfe): one test file per unit. Small networks and clouds throughout, so
+# TRFE-Net inference (frontends/trfe): one test file per unit. Small networks and clouds throughout, so
 # the whole suite runs in seconds on the 2-core machine.
 find_package(Torch REQUIRED)
 
@@ -7,15 +7,11 @@ ncslam_add_test_suite(ncslam_trfe_tests
     pca_frame_test.cc
     point_grouping_test.cc
     trfe_categories_test.cc
-    trfe_evaluation_test.cc
     trfe_inference_test.cc
-    trfe_loss_test.cc
     trfe_net_test.cc
     trfe_predictor_test.cc
-    trfe_trainer_test.cc
     trfe_views_test.cc
     trfe_weights_test.cc
     trf_estimation_test.cc
-    committed_weights_test.cc
-  LIBS ncslam_trfe_train ncslam_frontends ${TORCH_LIBRARIES}
+  LIBS ncslam_frontends ncslam_sim ${TORCH_LIBRARIES}
 )

@@ -1,14 +1,14 @@
 // TRFE in the pipeline (frontends/trf_estimation.h): the view coverage of the memory pool, the
 // merged keyframe cloud in the SRF, and the estimate of T_srf_trf through the TrfAlignment
 // factor graph.
-#include "frontends/trf_estimation.h"
+#include "ncslam/frontends/trf_estimation.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "frontends/trfe/trfe_categories.h"
-#include "frontends/trfe/trfe_weights.h"
+#include "ncslam/frontends/trfe/trfe_categories.h"
+#include "ncslam/frontends/trfe/trfe_weights.h"
 #include "tests/trfe/trfe_test_util.h"
 
 namespace ncslam {

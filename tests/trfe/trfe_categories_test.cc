@@ -1,12 +1,12 @@
-#include "frontends/trfe/trfe_categories.h"
+#include "ncslam/frontends/trfe/trfe_categories.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <stdexcept>
 
-#include "core/se3.h"
-#include "eval/generator/procedural_spacecraft.h"
+#include "ncslam/core/se3.h"
+#include "ncslam/sim/procedural_spacecraft.h"
 #include "tests/trfe/trfe_test_util.h"
 
 namespace ncslam::trfe {
@@ -20,9 +20,9 @@ double Geodesic(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
 }
 
 TEST(TrfeCategories, NamesAndIndicesMatchTheGenerator) {
-  for (auto c : {gen::ShapeCategory::kNoSymmetry, gen::ShapeCategory::kTwoFold,
-                 gen::ShapeCategory::kAxial}) {
-    EXPECT_EQ(CategoryName(static_cast<int>(c)), gen::ShapeCategoryName(c));
+  for (auto c : {sim::ShapeCategory::kNoSymmetry, sim::ShapeCategory::kTwoFold,
+                 sim::ShapeCategory::kAxial}) {
+    EXPECT_EQ(CategoryName(static_cast<int>(c)), sim::ShapeCategoryName(c));
   }
   EXPECT_EQ(CategoryName(kNoSymmetry), "nosym");
   EXPECT_EQ(CategoryName(kTwoFold), "twofold");

@@ -1,4 +1,4 @@
-#include "frontends/trfe/trfe_net.h"
+#include "ncslam/frontends/trfe/trfe_net.h"
 
 #include <gtest/gtest.h>
 

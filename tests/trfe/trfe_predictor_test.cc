@@ -1,4 +1,4 @@
-#include "frontends/trfe/trfe_predictor.h"
+#include "ncslam/frontends/trfe/trfe_predictor.h"
 
 #include <gtest/gtest.h>
 
@@ -9,8 +9,8 @@
 #include <stdexcept>
 #include <utility>
 
-#include "frontends/trfe/trfe_categories.h"
-#include "frontends/trfe/trfe_weights.h"
+#include "ncslam/frontends/trfe/trfe_categories.h"
+#include "ncslam/frontends/trfe/trfe_weights.h"
 #include "tests/trfe/trfe_test_util.h"
 
 namespace ncslam::trfe {

@@ -13,8 +13,8 @@
 #include <random>
 #include <string>
 
-#include "frontends/trfe/pca_frame.h"
-#include "frontends/trfe/trfe_net.h"
+#include "ncslam/frontends/trfe/pca_frame.h"
+#include "ncslam/frontends/trfe/trfe_net.h"
 
 namespace ncslam::test {
 

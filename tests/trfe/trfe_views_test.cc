@@ -1,4 +1,4 @@
-#include "frontends/trfe/trfe_views.h"
+#include "ncslam/frontends/trfe/trfe_views.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "frontends/trfe/trfe_categories.h"
+#include "ncslam/frontends/trfe/trfe_categories.h"
 #include "tests/trfe/trfe_test_util.h"
 
 namespace ncslam::trfe {

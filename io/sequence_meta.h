@@ -1,0 +1,36 @@
+// meta.yaml of a sequence directory: depth scale, frame rate and, for generated sequences, what
+// was generated (docs/DATASET.md). Example:
+//   depth_scale: 0.001   # metres per depth-PNG unit
+//   fps: 30
+//   object: hubble       # the rest is optional, written by the generator
+//   preset: tumbling
+//   seed: 7
+//   sensor: kinect-noise
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace ncslam::io {
+
+struct SequenceMeta {
+  double depth_scale = 0.001;         // metres = depth PNG value * depth_scale
+  double fps = 30.0;                  // frames per second; frame k is at time k / fps
+  std::optional<std::string> object;  // generated: the model's name
+  std::optional<std::string> preset;  // generated: the trajectory preset
+  std::optional<std::uint64_t> seed;  // generated: the generator's seed
+  std::optional<std::string> sensor;  // generated: the sensor (noise) model
+};
+
+// Reads meta.yaml. Missing keys take the defaults above; an empty file is all defaults. Throws
+// std::runtime_error naming the file (and the key) when the file is missing, is not YAML, is not
+// a mapping, has an unknown key, or a value of the wrong type or range (depth_scale and fps must
+// be positive, seed a non-negative integer).
+SequenceMeta ReadSequenceMeta(const std::filesystem::path& path);
+
+// Writes every set field (the optional ones only when present).
+void WriteSequenceMeta(const std::filesystem::path& path, const SequenceMeta& meta);
+
+}  // namespace ncslam::io

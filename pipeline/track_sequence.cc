@@ -1,0 +1,293 @@
+#include "ncslam/pipeline/track_sequence.h"
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "ncslam/io/dataset_layout.h"
+#include "ncslam/eval/evaluation_report.h"
+#include "ncslam/io/pose_io.h"
+#include "ncslam/io/symmetry_io.h"
+#include "ncslam/io/tum_trajectory.h"
+#include "ncslam/pipeline/axes_overlay.h"
+#include "ncslam/pipeline/pose_plot.h"
+#include "ncslam/frontends/sequence_reader.h"
+
+namespace ncslam {
+namespace fs = std::filesystem;
+namespace {
+
+// Removes the pose files (NNNNNN.txt, io::PoseFileName) in `dir`; nothing else.
+void RemoveEarlierPoseFiles(const fs::path& dir) {
+  std::error_code ec;
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir, ec)) {
+    if (!entry.is_regular_file() || entry.path().extension() != ".txt") continue;
+    const std::string stem = entry.path().stem().string();
+    if (stem.empty() || stem.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::error_code remove_ec;
+    fs::remove(entry.path(), remove_ec);
+    if (remove_ec) {
+      throw std::runtime_error(entry.path().string() + ": cannot remove: " + remove_ec.message());
+    }
+  }
+  if (ec) throw std::runtime_error(dir.string() + ": cannot list: " + ec.message());
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+StageTimings MedianTimings(const std::vector<FrameResult>& results) {
+  auto median = [&](double StageTimings::*field) {
+    std::vector<double> v;
+    for (const FrameResult& r : results) v.push_back(r.timings.*field);
+    return Median(v);
+  };
+  StageTimings m;
+  m.preprocess_ms = median(&StageTimings::preprocess_ms);
+  m.features_ms = median(&StageTimings::features_ms);
+  m.matching_ms = median(&StageTimings::matching_ms);
+  m.filter_ms = median(&StageTimings::filter_ms);
+  m.ransac_ms = median(&StageTimings::ransac_ms);
+  m.graph_ms = median(&StageTimings::graph_ms);
+  m.total_ms = median(&StageTimings::total_ms);
+  return m;
+}
+
+void WriteTrfeYaml(std::ostream& out, const TrackSummary& s) {
+  out << "trfe:\n";
+  if (!s.trf) {
+    out << "  state: not run  # " << s.trfe_note << "\n";
+    return;
+  }
+  const TrfEstimate& e = *s.trf;
+  const trfe::TrfePrediction& p = e.prediction;
+  out << "  state: done\n  after_frame: " << e.frame_index << "\n  trigger: " << e.trigger
+      << "\n  coverage: " << e.coverage << "\n  keyframes: " << e.keyframes
+      << "\n  cloud_points: " << e.cloud_points << "\n  category: " << p.category_name
+      << "\n  confidence: " << p.confidence
+      << "\n  direction_confidence: " << p.direction_confidence << "\n  probabilities: [";
+  for (size_t c = 0; c < p.probabilities.size(); ++c) {
+    out << (c ? ", " : "") << p.probabilities[c];
+  }
+  const Eigen::Matrix3d R = e.T_srf_trf.rotation().toRotationMatrix();
+  const Eigen::Vector3d t = e.T_srf_trf.translation();
+  out << "]\n  inference_ms: " << p.milliseconds << "\n  solve_ms: " << e.solve_ms
+      << "\n  T_srf_trf:  # rows of the 4x4 transform\n";
+  for (int i = 0; i < 3; ++i) {
+    out << "    - [" << R(i, 0) << ", " << R(i, 1) << ", " << R(i, 2) << ", " << t(i) << "]\n";
+  }
+  out << "    - [0, 0, 0, 1]\n";
+}
+
+void WriteRunYaml(const fs::path& path, const TrackOptions& options, const TrackSummary& s,
+                  const std::vector<FrameResult>& results) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path.string() + ": cannot write");
+  out << "# ncslam track: the run's settings, timings and per-frame states\n";
+  out << "sequence: " << fs::absolute(options.data).string() << "\n";
+  out << "frames: " << s.frames << "\n";
+  if (s.trf) {
+    out << "pose_frame: trf  # poses are T_cam_trf = T_cam_srf * T_srf_trf (spacecraft-centric)\n";
+  } else {
+    out << "pose_frame: srf  # poses are T_cam_srf (scene-centric, SRF fixed by frame 0)\n";
+  }
+  out << "frame_rate_hz: " << s.frame_rate_hz << "  # tracking only, excluding image I/O\n";
+  out << "tracking_seconds: " << s.tracking_seconds << "\n";
+  out << "reading_seconds: " << s.reading_seconds << "\n";
+  out << "keyframes: " << s.keyframes << "\n";
+  out << "median_ms:\n";
+  const StageTimings& m = s.median_ms;
+  out << "  preprocess: " << m.preprocess_ms << "\n  features: " << m.features_ms
+      << "\n  matching: " << m.matching_ms << "\n  filter_3d: " << m.filter_ms
+      << "\n  ransac: " << m.ransac_ms << "\n  graph: " << m.graph_ms << "\n  total: " << m.total_ms
+      << "\n";
+  WriteTrfeYaml(out, s);
+  out << "states:\n";
+  for (const auto& [name, count] : s.states) out << "  " << name << ": " << count << "\n";
+  out << "per_frame:  # frame, state, inliers, references, graph vertices/edges, "
+         "dense (point-to-plane) associations, keyframe, ms\n";
+  for (const FrameResult& r : results) {
+    out << "  - {frame: " << r.frame_index << ", state: " << TrackingStateName(r.state)
+        << ", inliers: " << r.inliers << ", references: " << r.references
+        << ", vertices: " << r.graph_vertices << ", edges: " << r.graph_edges
+        << ", dense: " << r.dense_matches << ", keyframe: " << (r.keyframe ? "true" : "false")
+        << ", ms: " << r.timings.total_ms;
+    if (!r.note.empty()) out << ", note: \"" << r.note << "\"";
+    out << "}\n";
+  }
+  out << "config:\n";
+  std::istringstream config(TrackerConfigYaml(options.config, false));
+  for (std::string line; std::getline(config, line);) out << "  " << line << "\n";
+  if (!out) throw std::runtime_error(path.string() + ": write failed");
+}
+
+// TRFE-Net when enabled and weights exist; the reason otherwise.
+std::unique_ptr<trfe::TrfePredictor> LoadPredictor(const TrackOptions& options, std::string* note) {
+  if (!options.config.trfe.enabled) {
+    *note = "disabled (trfe.enabled: false)";
+    return nullptr;
+  }
+  const fs::path weights =
+      options.trfe_weights.empty() ? trfe::DefaultTrfeWeights() : options.trfe_weights;
+  if (weights.empty()) {
+    *note = "no weights (models/trfe_net.pt missing; give --trfe-weights)";
+    return nullptr;
+  }
+  return std::make_unique<trfe::TrfePredictor>(weights);
+}
+
+// The TRF estimate moved by the one symmetry candidate of the true model that brings it closest
+// to the truth over the run (a symmetric target's TRF is only defined up to them), for the plot.
+std::map<int, SE3> InTrueSymmetry(const io::PoseMap& T_cam_trf, const io::PoseMap& truth,
+                                  const std::vector<SE3>& symmetries) {
+  double best_error = std::numeric_limits<double>::max();
+  SE3 best;
+  for (const SE3& S : symmetries) {
+    double error = 0.0;
+    for (const auto& [frame, T] : T_cam_trf) {
+      const auto it = truth.find(frame);
+      if (it == truth.end()) continue;
+      error += RotationGeodesicDistance((T * S.Inverse()).rotation(), it->second.rotation());
+    }
+    if (error < best_error) best_error = error, best = S;
+  }
+  std::map<int, SE3> out;
+  for (const auto& [frame, T] : T_cam_trf) out[frame] = T * best.Inverse();
+  return out;
+}
+
+// Rewrites every written pose in the TRF: T_cam_trf = T_cam_srf * T_srf_trf.
+void RewritePoses(const fs::path& pose_dir, const io::PoseMap& estimates, const SE3& T_srf_trf) {
+  for (const auto& [frame, T_cam_srf] : estimates) {
+    io::WritePoseFile(pose_dir / io::PoseFileName(frame), T_cam_srf * T_srf_trf);
+  }
+}
+
+}  // namespace
+
+TrackSummary TrackSequence(const TrackOptions& options) {
+  const SequenceReader reader(options.data);
+  Tracker tracker(options.config);
+  TrackSummary summary;
+  const std::unique_ptr<trfe::TrfePredictor> predictor = LoadPredictor(options, &summary.trfe_note);
+  const TrfeConfig& trfe_config = options.config.trfe;
+  const fs::path pose_dir = options.out / io::kPoseDir;
+  io::PoseMap estimates;  // T_cam_srf of every frame with a pose
+  // Runs TRFE once; on success the poses written so far are rewritten in the TRF.
+  auto run_trfe = [&](int frame_index, const std::string& trigger) {
+    try {
+      summary.trf = EstimateTrf(tracker.pool(), *predictor, trfe_config, frame_index, trigger);
+    } catch (const std::exception& e) {
+      summary.trfe_note = std::string("failed: ") + e.what();
+      return;
+    }
+    RewritePoses(pose_dir, estimates, summary.trf->T_srf_trf);
+  };
+  const fs::path overlay_dir = options.out / "overlay";
+  for (const fs::path& dir : {pose_dir, overlay_dir}) {
+    if (dir == overlay_dir && !options.draw_axes) continue;
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) throw std::runtime_error(dir.string() + ": cannot create: " + ec.message());
+  }
+  // Pose files of an earlier run into the same directory would be scored as this run's for
+  // frames it does not write (lost frames keep no file): the run replaces them.
+  RemoveEarlierPoseFiles(pose_dir);
+
+  int total = reader.NumFrames();
+  if (options.max_frames) total = std::min(total, *options.max_frames);
+  std::vector<FrameResult> results;
+  for (int k = 0; k < total; ++k) {
+    auto start = std::chrono::steady_clock::now();
+    const RgbdFrame frame = reader.Read(k);
+    summary.reading_seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    start = std::chrono::steady_clock::now();
+    const FrameResult result = tracker.Track(frame);
+    summary.tracking_seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (result.has_pose) estimates[result.frame_index] = result.T_cam_srf;
+    if (predictor && !summary.trf && summary.trfe_note.empty() &&
+        tracker.pool().size() >= trfe_config.min_keyframes &&
+        ViewCoverage(tracker.pool(), trfe_config.coverage_angle_deg) >= trfe_config.min_coverage) {
+      run_trfe(result.frame_index, "coverage");
+    }
+    const SE3 T_srf_out = summary.trf ? summary.trf->T_srf_trf : SE3();
+    if (result.has_pose) {
+      io::WritePoseFile(pose_dir / io::PoseFileName(result.frame_index),
+                          result.T_cam_srf * T_srf_out);
+    }
+    if (options.draw_axes) {
+      const std::string name = io::PoseFileName(result.frame_index);
+      const std::string label =
+          "frame " + std::to_string(result.frame_index) + ": " + TrackingStateName(result.state);
+      WriteAxesOverlay(overlay_dir / (name.substr(0, name.find('.')) + ".png"), frame,
+                       result.has_pose ? result.T_cam_srf * T_srf_out : SE3(), label);
+    }
+    ++summary.states[TrackingStateName(result.state)];
+    results.push_back(result);
+    if (options.progress) options.progress(k + 1, total, result);
+  }
+  if (predictor && !summary.trf && summary.trfe_note.empty()) {
+    if (trfe_config.run_at_end && !tracker.pool().empty()) {
+      run_trfe(total - 1, "end of sequence");
+    } else {
+      summary.trfe_note = "the pool never reached the coverage (trfe.run_at_end: false)";
+    }
+  }
+  // From here on the estimates are in the output frame.
+  if (summary.trf) {
+    for (auto& [frame, T] : estimates) T = T * summary.trf->T_srf_trf;
+  }
+  summary.frames = total;
+  summary.frame_rate_hz = summary.tracking_seconds > 0 ? total / summary.tracking_seconds : 0.0;
+  summary.keyframes = tracker.pool().size();
+  summary.median_ms = MedianTimings(results);
+
+  io::WriteTumTrajectory(options.out / io::kTumTrajectoryFile, estimates, reader.meta().fps);
+  WriteRunYaml(options.out / io::kRunYamlFile, options, summary, results);
+
+  if (fs::exists(options.data / io::kPoseDir) && !estimates.empty()) {
+    eval::RunEvaluationOptions eval_options;
+    eval_options.sequence_dir = options.data;
+    eval_options.run_dir = options.out;
+    summary.evaluation = eval::EvaluateRun(eval_options);
+    const fs::path report = options.out / io::kReportFile;
+    std::ofstream out(report);
+    out << eval::FormatEvaluationTable(*summary.evaluation);
+    if (summary.trf) {
+      eval_options.alignment = eval::Alignment::kTrf;
+      summary.evaluation_trf = eval::EvaluateRun(eval_options);
+      out << "\n" << eval::FormatEvaluationTable(*summary.evaluation_trf);
+    }
+    if (!out) throw std::runtime_error(report.string() + ": cannot write");
+    if (options.plot) {
+      // The estimate in the true object frame: T_cam_srf * T_srf_obj (first-frame alignment).
+      const io::PoseMap truth = io::ReadPoseDirectory(options.data / io::kPoseDir);
+      std::map<int, SE3> aligned;
+      for (const auto& [f, T] : estimates) aligned[f] = T * summary.evaluation->kpec.T_est_obj;
+      WriteEulerPlot(
+          options.out / "euler_angles.png", aligned, truth,
+          "ncslam track: " + options.data.filename().string() + " (first-frame aligned)");
+      if (summary.trf) {
+        WriteEulerPlot(options.out / "euler_angles_trf.png",
+                       InTrueSymmetry(estimates, truth, io::ReadSequenceSymmetries(options.data)),
+                       truth, "ncslam track: " + options.data.filename().string() + " (TRF)");
+      }
+    }
+  } else if (options.plot && !estimates.empty()) {
+    WriteEulerPlot(options.out / "euler_angles.png", estimates, {},
+                   "ncslam track: " + options.data.filename().string() + " (T_cam_srf)");
+  }
+  return summary;
+}
+
+}  // namespace ncslam

@@ -1,0 +1,54 @@
+// Tracks a whole sequence directory and writes a run directory (docs/DATASET.md): ob_in_cam/
+// (one T_cam_obj per frame, written as soon as the frame is tracked, so an interrupted run keeps
+// what it did), trajectory_tum.txt, run.yaml (the config, timings per stage, frame rate, the
+// state of every frame) and, when the sequence has ground truth, report.txt with the
+// first-frame scores and euler_angles.png (estimate against ground truth per frame); with
+// draw_axes, overlay/ (the estimated axes drawn over each colour image).
+//
+// The estimate's object frame is the SRF (scene-centric) until TRFE runs (trf_estimation.h):
+// from then on poses are T_cam_trf (spacecraft-centric), and the files of the frames already
+// written are rewritten in the TRF (the same constant T_srf_trf applied, nothing is lost), so a
+// run's ob_in_cam/ is in one frame throughout. report.txt then holds the `trf` scores too, and
+// euler_angles_trf.png the body-frame estimate against the truth.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+
+#include "ncslam/eval/run_evaluation.h"
+#include "ncslam/frontends/tracker.h"
+
+namespace ncslam {
+
+struct TrackOptions {
+  std::filesystem::path data;
+  std::filesystem::path out;
+  TrackerConfig config;
+  std::optional<int> max_frames;
+  bool plot = true;
+  bool draw_axes = false;  // RUN/overlay/NNNNNN.png: the tracked axes over each colour image
+  std::filesystem::path trfe_weights;  // empty: trfe::DefaultTrfeWeights()
+  std::function<void(int done, int total, const FrameResult& frame)> progress;
+};
+
+struct TrackSummary {
+  int frames = 0;
+  double tracking_seconds = 0.0;  // inside Tracker::Track only (not image reading or writing)
+  double reading_seconds = 0.0;
+  double frame_rate_hz = 0.0;  // frames / tracking_seconds
+  std::map<std::string, int> states;
+  int keyframes = 0;
+  StageTimings median_ms;                             // per stage, median over frames
+  std::optional<eval::RunEvaluation> evaluation;      // when the sequence has ground truth
+  std::optional<eval::RunEvaluation> evaluation_trf;  // ... and TRFE ran: the trf scores
+  std::optional<TrfEstimate> trf;                     // when TRFE ran
+  std::string trfe_note;                              // why it did not (disabled, no weights, ...)
+};
+
+// Throws std::runtime_error naming the file for unreadable inputs or unwritable outputs.
+TrackSummary TrackSequence(const TrackOptions& options);
+
+}  // namespace ncslam

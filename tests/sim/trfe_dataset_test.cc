@@ -1,0 +1,234 @@
+#include "ncslam/sim/trfe_dataset.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <set>
+
+#include "ncslam/io/mesh_io.h"
+#include "ncslam/eval/nearest_neighbour_index.h"
+
+namespace ncslam::sim {
+namespace {
+
+// The cloud's points and normals mapped back to the body frame.
+void MapBack(const TrfeCloud& cloud, io::PointMatrix* points, io::PointMatrix* normals) {
+  const Eigen::MatrixXd pn = cloud.points_normals.cast<double>();
+  *points = ((cloud.scale * pn.leftCols(3)).rowwise() + cloud.centroid.transpose()) *
+            cloud.R_cloud_trf;  // rows: p^T R = (R^T p)^T
+  *normals = pn.rightCols(3) * cloud.R_cloud_trf;
+}
+
+class TrfeCloudOfShape : public ::testing::TestWithParam<std::pair<std::string, ShapeCategory>> {};
+
+TEST_P(TrfeCloudOfShape, ExactlyNumPointsNormalisedWithUnitNormals) {
+  const TrfeShape shape =
+      MakeTrfeShape(MakeProceduralModel(GetParam().first), GetParam().second, {});
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const TrfeCloud cloud = MakeTrfeCloud(shape, {}, seed);
+    ASSERT_EQ(cloud.points_normals.rows(), 2048);
+    ASSERT_TRUE(cloud.points_normals.allFinite());
+    const Eigen::MatrixXd pn = cloud.points_normals.cast<double>();
+    EXPECT_LT(pn.leftCols(3).colwise().mean().norm(), 1e-5);
+    EXPECT_NEAR(pn.leftCols(3).rowwise().norm().maxCoeff(), 1.0, 1e-5);
+    EXPECT_LT((pn.rightCols(3).rowwise().norm().array() - 1.0).abs().maxCoeff(), 1e-5);
+    EXPECT_TRUE((cloud.R_cloud_trf.transpose() * cloud.R_cloud_trf).isIdentity(1e-12));
+    EXPECT_NEAR(cloud.R_cloud_trf.determinant(), 1.0, 1e-12);
+    EXPECT_GT(cloud.scale, 0.0);
+    EXPECT_EQ(cloud.category, GetParam().second);
+    EXPECT_EQ(cloud.shape_name, GetParam().first);
+    EXPECT_EQ(cloud.symmetries.size(), shape.symmetries.size());
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Shapes, TrfeCloudOfShape,
+    ::testing::Values(std::make_pair("random_nosym_21", ShapeCategory::kNoSymmetry),
+                      std::make_pair("random_twofold_22", ShapeCategory::kTwoFold),
+                      std::make_pair("random_axial_23", ShapeCategory::kAxial),
+                      std::make_pair("hubble", ShapeCategory::kNoSymmetry),
+                      std::make_pair("cubesat_3u", ShapeCategory::kTwoFold)));
+
+TEST(TrfeCloud, TheSameSeedGivesTheSameCloud) {
+  const TrfeShape shape = MakeTrfeShape(ShapeCategory::kNoSymmetry, 31, {});
+  TrfeCloudOptions options;
+  options.translation.enabled = true;
+  const TrfeCloud a = MakeTrfeCloud(shape, options, 77), b = MakeTrfeCloud(shape, options, 77);
+  EXPECT_EQ(a.points_normals, b.points_normals);
+  EXPECT_EQ(a.R_cloud_trf, b.R_cloud_trf);
+  EXPECT_EQ(a.centroid, b.centroid);
+  EXPECT_EQ(a.scale, b.scale);
+  const TrfeCloud c = MakeTrfeCloud(shape, options, 78);
+  EXPECT_NE(a.points_normals, c.points_normals);
+  EXPECT_FALSE(a.R_cloud_trf.isApprox(c.R_cloud_trf, 1e-3));
+}
+
+// Without augmentation every point is a surface sample of the shape, with its normal.
+TEST(TrfeCloud, WithoutAugmentationItMapsBackOntoTheSurfaceSamples) {
+  const TrfeShape shape = MakeTrfeShape(ShapeCategory::kTwoFold, 32, {});
+  const eval::NearestNeighbourIndex index(shape.samples.points);
+  TrfeCloudOptions options;
+  options.augment = false;
+  for (std::uint64_t seed : {5u, 6u}) {
+    const TrfeCloud cloud = MakeTrfeCloud(shape, options, seed);
+    io::PointMatrix points, normals;
+    MapBack(cloud, &points, &normals);
+    for (int r = 0; r < points.rows(); ++r) {
+      double squared;
+      const int i = index.Nearest(points.row(r).transpose(), &squared);
+      ASSERT_LT(std::sqrt(squared), 1e-5 * shape.radius) << "row " << r;
+      ASSERT_GT(normals.row(r).dot(shape.samples.normals.row(i)), 1.0 - 1e-6) << "row " << r;
+    }
+  }
+}
+
+// Augmented clouds are deformed, but stay close to the shape.
+TEST(TrfeCloud, AugmentationDeformsModerately) {
+  const TrfeShape shape = MakeTrfeShape(ShapeCategory::kNoSymmetry, 33, {});
+  const eval::NearestNeighbourIndex index(shape.samples.points);
+  const TrfeCloud cloud = MakeTrfeCloud(shape, {}, 9);
+  io::PointMatrix points, normals;
+  MapBack(cloud, &points, &normals);
+  const double mean = index.MeanDistance(points, 1) / shape.radius;
+  EXPECT_GT(mean, 0.002);
+  EXPECT_LT(mean, 0.1);
+}
+
+// A closed surface sampled evenly has a mean normal of about zero; the views of one approach
+// see one side, so their mean normal points towards them.
+TEST(TrfeCloud, VisibilityGivesPartialCoverage) {
+  const TrfeShape shape = MakeTrfeShape(ShapeCategory::kTwoFold, 34, {});
+  TrfeCloudOptions options;
+  options.augment = false;
+  TrfeCloudOptions everything = options;
+  everything.visibility.enabled = false;
+  double seen = 0.0, all = 0.0;
+  for (std::uint64_t seed = 0; seed < 8; ++seed) {
+    seen += MakeTrfeCloud(shape, options, seed)
+                .points_normals.rightCols(3)
+                .cast<double>()
+                .colwise()
+                .mean()
+                .norm() /
+            8;
+    all += MakeTrfeCloud(shape, everything, seed)
+               .points_normals.rightCols(3)
+               .cast<double>()
+               .colwise()
+               .mean()
+               .norm() /
+           8;
+  }
+  EXPECT_GT(seen, 0.25);
+  EXPECT_LT(all, 0.08);
+}
+
+TEST(TrfeCloud, TooFewSamplesAreResampledWithRepetition) {
+  TrfeShapeOptions sparse;
+  sparse.num_samples = 300;
+  const TrfeShape shape = MakeTrfeShape(ShapeCategory::kAxial, 35, sparse);
+  TrfeCloudOptions options;
+  options.augment = false;
+  const TrfeCloud cloud = MakeTrfeCloud(shape, options, 1);
+  ASSERT_EQ(cloud.points_normals.rows(), 2048);
+  std::set<std::array<float, 3>> distinct;
+  for (int r = 0; r < 2048; ++r) {
+    distinct.insert(
+        {cloud.points_normals(r, 0), cloud.points_normals(r, 1), cloud.points_normals(r, 2)});
+  }
+  EXPECT_LE(distinct.size(), 300u);
+  EXPECT_GT(distinct.size(), 50u);
+}
+
+TEST(TrfeCloud, DropoutRepeatsRows) {
+  const TrfeShape shape = MakeTrfeShape(ShapeCategory::kNoSymmetry, 36, {});
+  TrfeCloudOptions options;
+  options.visibility.enabled = false;
+  options.crop.enabled = options.jitter.enabled = false;  // jitter would make repeats distinct
+  options.dropout.max_fraction = 0.5;
+  int repeated = 0;
+  for (std::uint64_t seed = 0; seed < 4; ++seed) {
+    const TrfeCloud cloud = MakeTrfeCloud(shape, options, seed);
+    std::set<std::array<float, 3>> distinct;
+    for (int r = 0; r < 2048; ++r) {
+      distinct.insert(
+          {cloud.points_normals(r, 0), cloud.points_normals(r, 1), cloud.points_normals(r, 2)});
+    }
+    repeated += 2048 - static_cast<int>(distinct.size());
+  }
+  EXPECT_GT(repeated, 4 * 2048 * 0.1);  // the mean dropout is 25 %
+  EXPECT_LT(repeated, 4 * 2048 * 0.5);
+}
+
+TEST(TrfeCloud, BadOptionsAreClearErrors) {
+  const TrfeShape shape = MakeTrfeShape(ShapeCategory::kNoSymmetry, 37, {});
+  TrfeCloudOptions options;
+  options.visibility.min_distance = 0.9;
+  try {
+    MakeTrfeCloud(shape, options, 0);
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("min_distance"), std::string::npos);
+  }
+  options = {};
+  options.num_points = 0;
+  EXPECT_THROW(MakeTrfeCloud(shape, options, 0), std::invalid_argument);
+  options = {};
+  options.scaling.min_factor = 0.0;
+  EXPECT_THROW(MakeTrfeCloud(shape, options, 0), std::invalid_argument);
+  EXPECT_THROW(MakeTrfeCloud(TrfeShape(), {}, 0), std::invalid_argument);
+}
+
+TEST(TrfeSplit, SeedRangesAreDisjoint) {
+  const std::vector<unsigned> train = TrfeSplitSeeds(TrfeSplit::kTrain, 499999);
+  const std::vector<unsigned> validation = TrfeSplitSeeds(TrfeSplit::kValidation, 400000);
+  const std::vector<unsigned> test = TrfeSplitSeeds(TrfeSplit::kTest, 100000);
+  EXPECT_EQ(train.front(), 1u);
+  EXPECT_EQ(validation.front(), 500000u);
+  EXPECT_EQ(test.front(), 900000u);
+  std::set<unsigned> all(train.begin(), train.end());
+  all.insert(validation.begin(), validation.end());
+  all.insert(test.begin(), test.end());
+  EXPECT_EQ(all.size(), train.size() + validation.size() + test.size());
+  EXPECT_EQ(TrfeSplitSeeds(TrfeSplit::kTest, 3), (std::vector<unsigned>{900000, 900001, 900002}));
+  EXPECT_TRUE(TrfeSplitSeeds(TrfeSplit::kValidation, 0).empty());
+  EXPECT_THROW(TrfeSplitSeeds(TrfeSplit::kTest, 100001), std::invalid_argument);
+  EXPECT_THROW(TrfeSplitSeeds(TrfeSplit::kTrain, -1), std::invalid_argument);
+  EXPECT_EQ(TrfeSplitName(TrfeSplit::kValidation), "validation");
+}
+
+TEST(TrfeCloud, WritesAPlyWithTheAxes) {
+  const TrfeShape shape = MakeTrfeShape(ShapeCategory::kNoSymmetry, 38, {});
+  const TrfeCloud cloud = MakeTrfeCloud(shape, {}, 1);
+  const std::filesystem::path path =
+      std::filesystem::path(::testing::TempDir()) / "trfe_cloud_test.ply";
+  WriteTrfeCloudPly(path, cloud);
+  const io::Mesh mesh = io::ReadMesh(path);
+  const int per_axis = kTrfeCloudPlyAxisPoints;
+  ASSERT_EQ(per_axis, 40);
+  ASSERT_EQ(mesh.NumVertices(), 2048 + 3 * per_axis);
+  ASSERT_TRUE(mesh.HasColors());
+  ASSERT_TRUE(mesh.HasNormals());
+  // The cloud's rows come first, with their own normals, all one grey.
+  const Eigen::MatrixXd pn = cloud.points_normals.cast<double>();
+  EXPECT_LT((mesh.vertices.topRows(2048) - pn.leftCols(3)).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LT((mesh.normals.topRows(2048) - pn.rightCols(3)).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_TRUE((mesh.colors.topRows(2048).array() == kTrfeCloudPlyGrey).all());
+  // The last point of the X axis: 1.2 units from the TRF origin along column 0, pure red, with
+  // the axis as its normal.
+  const int x_tip = 2048 + per_axis - 1;
+  const Eigen::Vector3d tip = -cloud.centroid / cloud.scale + 1.2 * cloud.R_cloud_trf.col(0);
+  EXPECT_LT((mesh.vertices.row(x_tip).transpose() - tip).norm(), 1e-5);
+  EXPECT_EQ(mesh.colors(x_tip, 0), 255);
+  EXPECT_EQ(mesh.colors(x_tip, 1), 0);
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int k = 0; k < per_axis; ++k) {
+      const int row = 2048 + axis * per_axis + k;
+      EXPECT_LT((mesh.normals.row(row).transpose() - cloud.R_cloud_trf.col(axis)).norm(), 1e-6);
+    }
+  }
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace ncslam::sim

@@ -1,0 +1,40 @@
+// The committed weights (models/trfe_net.pt, made by the command in models/README.md): they
+// load, and on held-out procedural shapes they classify and orient the clouds better than the
+// PCA baseline, within bounds measured on them with margin (docs/TRFE.md has the full table).
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "ncslam/training/trfe_evaluation.h"
+#include "ncslam/frontends/trfe/trfe_predictor.h"
+#include "ncslam/frontends/trfe/trfe_weights.h"
+
+namespace ncslam::trfe {
+namespace {
+
+// Measured on these 36 clouds with the committed weights (an ensemble of two networks):
+// accuracy 1.00, median 0.39 deg, mean 8.2 deg (PCA baseline: mean 47.5 deg).
+constexpr double kMinAccuracy = 0.85;
+constexpr double kMaxMedianErrorDeg = 3.0;
+constexpr double kMaxMeanErrorDeg = 20.0;
+
+TEST(CommittedWeights, BeatThePcaBaselineOnHeldOutShapes) {
+  const std::filesystem::path weights = DefaultTrfeWeights();
+  ASSERT_FALSE(weights.empty()) << "models/trfe_net.pt is part of the source tree";
+  torch::set_num_threads(1);
+  std::vector<TrfeNet> members = LoadTrfeEnsemble(weights);
+  std::vector<TrfeNetImpl*> nets;
+  for (TrfeNet& member : members) nets.push_back(member.get());
+  sim::TrfeCloudOptions options;
+  options.augment = false;
+  const auto clouds = MakeTrfeClouds(sim::TrfeSplit::kTest, 12, 1, options, /*seed=*/5);
+  const TrfeScores network = EvaluateTrfeEnsemble(nets, clouds);
+  const TrfeScores pca = EvaluatePcaBaseline(clouds);
+  EXPECT_GT(network.all.accuracy, kMinAccuracy);
+  EXPECT_LT(network.all.median_error_deg, kMaxMedianErrorDeg);
+  EXPECT_LT(network.all.mean_error_deg, kMaxMeanErrorDeg);
+  EXPECT_LT(network.all.mean_error_deg, pca.all.mean_error_deg);
+}
+
+}  // namespace
+}  // namespace ncslam::trfe

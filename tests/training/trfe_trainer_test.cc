@@ -1,0 +1,221 @@
+#include "ncslam/training/trfe_trainer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "ncslam/frontends/trfe/trfe_categories.h"
+#include "ncslam/frontends/trfe/trfe_inference.h"
+#include "ncslam/frontends/trfe/trfe_weights.h"
+#include "tests/trfe/trfe_test_util.h"
+
+namespace ncslam::trfe {
+namespace {
+
+// A run of a fraction of a second: the small network on 256-point clouds, 8 shapes per
+// category (6 batches of 4), one pre-training and three fine-tuning epochs.
+TrfeTrainOptions TinyRun() {
+  TrfeTrainOptions o;
+  o.net = test::SmallNetOptions();
+  o.cloud.num_points = 256;
+  o.train_shapes_per_category = 8;
+  o.validation_shapes_per_category = 1;
+  o.validation_clouds_per_shape = 2;
+  o.pretrain_epochs = 1;
+  o.epochs = 3;
+  o.batch_size = 4;
+  o.max_steps_per_epoch = 6;
+  o.learning_rate = 3e-3;
+  // Explicitly one: TrainTrfeNet sets the process-wide Torch thread count, and with two every
+  // later test slowed down 50-100x here while other jobs shared the machine (spin-waiting).
+  o.threads = 1;
+  return o;
+}
+
+TEST(TrainTrfeNet, ATinyRunFiresTheCallbacksReportsEachEpochAndWritesCheckpoints) {
+  test::ScopedTempDir temp;
+  TrfeTrainOptions options = TinyRun();
+  options.checkpoint = temp.path() / "checkpoint.pt";
+  std::vector<TrfeEpochReport> reports;
+  std::vector<int> steps_seen;
+  TrfeTrainCallbacks callbacks;
+  callbacks.on_step = [&](int step, int steps) {
+    EXPECT_EQ(steps, 6);
+    steps_seen.push_back(step);
+  };
+  callbacks.on_epoch = [&](const TrfeEpochReport& report) {
+    reports.push_back(report);
+    // Written before the callback, after every epoch.
+    EXPECT_TRUE(std::filesystem::is_regular_file(options.checkpoint)) << report.epoch;
+  };
+  TrfeNet net = TrainTrfeNet(options, callbacks);
+  EXPECT_FALSE(net->is_training());
+
+  ASSERT_EQ(reports.size(), 4u);
+  ASSERT_EQ(steps_seen.size(), 24u);
+  for (size_t i = 0; i < steps_seen.size(); ++i) EXPECT_EQ(steps_seen[i], int(i % 6) + 1);
+  for (int e = 0; e < 4; ++e) {
+    const TrfeEpochReport& r = reports[e];
+    SCOPED_TRACE("epoch " + std::to_string(r.epoch));
+    EXPECT_EQ(r.epoch, e + 1);
+    EXPECT_EQ(r.total_epochs, 4);
+    EXPECT_EQ(r.pretraining, e == 0);
+    EXPECT_EQ(r.steps, 6);
+    EXPECT_TRUE(std::isfinite(r.train_loss) && r.train_loss > 0);
+    EXPECT_TRUE(std::isfinite(r.train_regression) && std::isfinite(r.train_classification));
+    EXPECT_TRUE(std::isfinite(r.validation_error_deg));
+    EXPECT_GE(r.validation_error_deg, 0.0);
+    EXPECT_LE(r.validation_error_deg, 180.0);
+    EXPECT_GE(r.validation_accuracy, 0.0);
+    EXPECT_LE(r.validation_accuracy, 1.0);
+    EXPECT_GT(r.seconds, 0.0);
+  }
+  // Pre-training optimises the classification alone; fine-tuning eq. 16.
+  EXPECT_DOUBLE_EQ(reports[0].train_loss, reports[0].train_classification);
+  EXPECT_NEAR(reports[1].train_loss,
+              reports[1].train_regression +
+                  options.loss.direction_weight * reports[1].train_direction +
+                  options.loss.classification_weight * reports[1].train_classification,
+              1e-6);
+  EXPECT_GT(reports[1].train_direction, 0.0);
+  // Constant rate in pre-training, then the cosine from the rate down to its final fraction.
+  EXPECT_DOUBLE_EQ(reports[0].learning_rate, options.learning_rate);
+  EXPECT_DOUBLE_EQ(reports[1].learning_rate, options.learning_rate);
+  EXPECT_NEAR(reports[2].learning_rate,
+              options.learning_rate * (1 + options.final_learning_rate_fraction) / 2, 1e-12);
+  EXPECT_NEAR(reports[3].learning_rate,
+              options.learning_rate * options.final_learning_rate_fraction, 1e-12);
+  // The last checkpoint is the returned network.
+  TrfeNet loaded = LoadTrfeWeights(options.checkpoint);
+  torch::NoGradGuard no_grad;
+  auto cloud = torch::randn({2, 256, 6});
+  EXPECT_TRUE(torch::equal(loaded->forward(cloud).raw, net->forward(cloud).raw));
+}
+
+// Fresh rotations and augmentations every epoch make one epoch's loss noisy (the last of the
+// tiny run above is below its first fine-tuning epoch's for only 4 of 6 seeds), so this run is
+// longer and compares three-epoch means: 15 fine-tuning epochs of 12 steps (about 1.5 s; the
+// late mean was 0.81-0.92 of the early one over seeds 1-9). Learning at all also checks that
+// the targets are expressed in the network's input frame.
+TEST(TrainTrfeNet, TheLossFallsOverAShortRun) {
+  TrfeTrainOptions options = TinyRun();
+  options.train_shapes_per_category = 16;
+  options.max_steps_per_epoch = 12;
+  options.epochs = 15;
+  std::vector<double> loss;
+  TrfeTrainCallbacks callbacks;
+  callbacks.on_epoch = [&](const TrfeEpochReport& r) {
+    if (!r.pretraining) loss.push_back(r.train_loss);
+  };
+  TrainTrfeNet(options, callbacks);
+  ASSERT_EQ(loss.size(), 15u);
+  const double early = (loss[0] + loss[1] + loss[2]) / 3.0;
+  const double late = (loss[12] + loss[13] + loss[14]) / 3.0;
+  EXPECT_LT(late, 0.95 * early) << "early " << early << ", late " << late;
+}
+
+// Flip views turn each training cloud by a random principal-axes flip: the same seed then
+// trains on other inputs (other weights), and the weights file records the option so that
+// inference uses the four views.
+TEST(TrainTrfeNet, FlipViewsChangeTheInputsAndAreRecordedInTheWeights) {
+  test::ScopedTempDir temp;
+  TrfeTrainOptions plain = TinyRun();
+  plain.epochs = 1;
+  TrfeTrainOptions flipped = plain;
+  flipped.net.flip_views = true;
+  flipped.checkpoint = temp.path() / "flipped.pt";
+  TrfeNet a = TrainTrfeNet(plain);
+  TrfeNet b = TrainTrfeNet(flipped);
+  TrfeNet again = TrainTrfeNet(plain);
+  torch::NoGradGuard no_grad;
+  auto cloud = torch::randn({2, 256, 6});
+  EXPECT_TRUE(torch::equal(a->forward(cloud).raw, again->forward(cloud).raw));  // seeded
+  EXPECT_FALSE(torch::allclose(a->forward(cloud).raw, b->forward(cloud).raw));
+  const TrfeNet loaded = LoadTrfeWeights(flipped.checkpoint);
+  EXPECT_TRUE(loaded->options().flip_views);
+  EXPECT_EQ(DefaultViews(loaded->options()), 4);
+}
+
+TEST(TrainTrfeNet, RejectsInconsistentOptions) {
+  auto expect_rejected = [](const TrfeTrainOptions& o, const char* what) {
+    EXPECT_THROW(TrainTrfeNet(o), std::invalid_argument) << what;
+  };
+  TrfeTrainOptions o = TinyRun();
+  o.batch_size = 1;
+  expect_rejected(o, "batch of 1 (batch norm)");
+  o = TinyRun();
+  o.pretrain_epochs = 0;
+  o.epochs = 0;
+  expect_rejected(o, "no epoch");
+  o = TinyRun();
+  o.learning_rate = 0.0;
+  expect_rejected(o, "learning rate 0");
+  o = TinyRun();
+  o.train_shapes_per_category = 0;
+  expect_rejected(o, "no shapes");
+  o = TinyRun();
+  o.max_steps_per_epoch = -1;
+  expect_rejected(o, "negative steps");
+  o = TinyRun();
+  o.cloud.num_points = 0;
+  expect_rejected(o, "empty clouds");
+}
+
+TEST(MakeTargets, GivesTheBodyAxesInTheNetworksInputFrame) {
+  std::mt19937 rng(1);
+  std::vector<sim::TrfeCloud> clouds(2);
+  std::vector<Eigen::Matrix3d> R_cloud_input;
+  for (int i = 0; i < 2; ++i) {
+    clouds[i].category = i == 0 ? sim::ShapeCategory::kAxial : sim::ShapeCategory::kTwoFold;
+    clouds[i].R_cloud_trf = test::RandomRotation(rng);
+    R_cloud_input.push_back(test::RandomRotation(rng));
+  }
+  const TrfeTargets t = MakeTargets(clouds, R_cloud_input);
+  ASSERT_EQ(t.x_axis.sizes(), (std::vector<int64_t>{2, 3}));
+  EXPECT_EQ(t.category[0].item<int64_t>(), kAxial);
+  EXPECT_EQ(t.category[1].item<int64_t>(), kTwoFold);
+  for (int i = 0; i < 2; ++i) {
+    const Eigen::Matrix3d R_input_trf = R_cloud_input[i].transpose() * clouds[i].R_cloud_trf;
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_NEAR(t.x_axis[i][j].item<double>(), R_input_trf(j, 0), 1e-6);
+      EXPECT_NEAR(t.y_axis[i][j].item<double>(), R_input_trf(j, 1), 1e-6);
+    }
+  }
+}
+
+// The most reliable "it can learn" check: the network, eq. 16 and Adam overfit one fixed
+// batch of clouds with known body axes.
+TEST(TrfeTraining, OverfitsAFixedBatch) {
+  torch::manual_seed(5);
+  std::mt19937 rng(6);
+  std::vector<sim::TrfeCloud> clouds(4);
+  std::vector<CloudMatrix6f> points;
+  for (int i = 0; i < 4; ++i) {
+    clouds[i].category = static_cast<sim::ShapeCategory>(i % 3);
+    clouds[i].R_cloud_trf = test::RandomRotation(rng);
+    points.push_back(
+        test::SkewedCloud(128, Eigen::Vector3d(3.0, 1.0, 0.3), test::RandomRotation(rng), rng));
+  }
+  TrfeNetOptions net_options = test::SmallNetOptions();
+  net_options.dropout = 0.0;
+  TrfeNet net(net_options);
+  std::vector<Eigen::Matrix3d> R_cloud_input;
+  auto input = StackInput(points, InputFrameOf(net_options), &R_cloud_input);
+  const TrfeTargets targets = MakeTargets(clouds, R_cloud_input);
+  torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(1e-2));
+  net->train();
+  double first = 0.0, last = 0.0;
+  for (int step = 0; step < 40; ++step) {
+    TrfeLoss loss = ComputeTrfeLoss(*net, net->forward(input), targets, {});
+    optimizer.zero_grad();
+    loss.total.backward();
+    optimizer.step();
+    (step == 0 ? first : last) = loss.total.item<double>();
+  }
+  EXPECT_LT(last, 0.25 * first) << "first " << first << ", last " << last;
+}
+
+}  // namespace
+}  // namespace ncslam::trfe

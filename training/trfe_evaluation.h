@@ -1,0 +1,45 @@
+// Scoring of TRFE-Net and of the PCA baseline on held-out procedural shapes (the paper's
+// Table II): per category the mean and median rotation error, minimised over the accepted
+// answers of the true shape category, and the classifier's accuracy.
+// Heavy header (Torch): frontends/trfe and apps only.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "ncslam/sim/trfe_dataset.h"
+#include "ncslam/frontends/trfe/trfe_net.h"
+#include "ncslam/training/trfe_scores.h"
+
+namespace ncslam::trfe {
+
+// The first shapes_per_category shapes of each category of a split, category by category.
+std::vector<sim::TrfeShape> MakeTrfeShapes(sim::TrfeSplit split, int shapes_per_category);
+
+// clouds_per_shape clouds of each of shapes_per_category shapes per category of a split.
+std::vector<sim::TrfeCloud> MakeTrfeClouds(sim::TrfeSplit split, int shapes_per_category,
+                                           int clouds_per_shape,
+                                           const sim::TrfeCloudOptions& options,
+                                           std::uint64_t seed);
+
+// Scores from per-cloud errors and line errors (LineRotationError; radians) and whether the
+// category was right.
+TrfeScores Summarise(const std::vector<sim::TrfeCloud>& clouds, const std::vector<double>& errors,
+                     const std::vector<double>& line_errors, const std::vector<bool>& correct,
+                     double milliseconds_per_cloud);
+
+// views: as PredictBatch (0: the network's default).
+TrfeScores EvaluateTrfeNet(TrfeNetImpl& net, const std::vector<sim::TrfeCloud>& clouds,
+                           int batch_size = 32,
+                           const std::function<void(int done, int total)>& progress = {},
+                           int views = 0);
+// The same for an ensemble (PredictEnsemble).
+TrfeScores EvaluateTrfeEnsemble(const std::vector<TrfeNetImpl*>& nets,
+                                const std::vector<sim::TrfeCloud>& clouds, int batch_size = 32,
+                                const std::function<void(int done, int total)>& progress = {},
+                                int views = 0);
+TrfeScores EvaluatePcaBaseline(const std::vector<sim::TrfeCloud>& clouds);
+
+}  // namespace ncslam::trfe

@@ -1,0 +1,79 @@
+#include "ncslam/training/trfe_loss.h"
+
+#include <cmath>
+#include <vector>
+
+#include "ncslam/frontends/trfe/trfe_categories.h"
+
+namespace ncslam::trfe {
+
+torch::Tensor VectorAngle(const torch::Tensor& a, const torch::Tensor& b) {
+  // A small epsilon inside the norm keeps the gradient finite at exactly parallel vectors.
+  auto cross = torch::cross(a, b, 1);
+  auto sine = (cross.pow(2).sum(1) + 1e-12).sqrt();
+  return torch::atan2(sine, (a * b).sum(1));
+}
+
+torch::Tensor RegressionLoss(const torch::Tensor& R_pred, const TrfeTargets& targets,
+                             bool expanded_solution_space, bool up_to_sign) {
+  auto x_hat = R_pred.select(2, 0), y_hat = R_pred.select(2, 1);
+  auto a_x = VectorAngle(x_hat, targets.x_axis);
+  auto a_y = VectorAngle(y_hat, targets.y_axis);
+  auto line_x = torch::minimum(a_x, M_PI - a_x), line_y = torch::minimum(a_y, M_PI - a_y);
+  auto twofold = line_x + line_y;
+  auto nosym = up_to_sign ? twofold : a_x + a_y;
+  if (!expanded_solution_space) return nosym;
+  auto axial = (up_to_sign ? line_x : a_x) + (y_hat * targets.x_axis).sum(1).abs();
+  auto category = targets.category;
+  return torch::where(category == kTwoFold, twofold,
+                      torch::where(category == kAxial, axial, nosym));
+}
+
+torch::Tensor DirectionLoss(const torch::Tensor& R_lines, const torch::Tensor& direction_logits,
+                            const TrfeTargets& targets, bool expanded_solution_space) {
+  auto lines = R_lines.detach();  // the labels depend on the prediction, not through it
+  auto label_x = ((lines.select(2, 0) * targets.x_axis).sum(1) > 0).to(torch::kFloat);
+  auto label_y = ((lines.select(2, 1) * targets.y_axis).sum(1) > 0).to(torch::kFloat);
+  // Per sample, 1 where its category defines the axis' direction (every axis without the
+  // expanded solution space).
+  auto use = [&](int axis) {
+    std::vector<float> defined;
+    for (int c = 0; c < kNumCategories; ++c) {
+      defined.push_back(!expanded_solution_space || DefinesDirection(c, axis) ? 1.0f : 0.0f);
+    }
+    return torch::tensor(defined).index_select(0, targets.category);
+  };
+  auto use_x = use(0), use_y = use(1);
+  namespace F = torch::nn::functional;
+  const auto none = F::BinaryCrossEntropyWithLogitsFuncOptions().reduction(torch::kNone);
+  auto logits = direction_logits.to(torch::kFloat);
+  auto loss = use_x * F::binary_cross_entropy_with_logits(logits.select(1, 0), label_x, none) +
+              use_y * F::binary_cross_entropy_with_logits(logits.select(1, 1), label_y, none);
+  if (logits.size(1) < 3) return loss;
+  // Z's logit: does the true Z point along the canonical sign of the lines' Z = X x Y?
+  auto z_line = CanonicalAxisZ(lines);
+  auto true_z = torch::cross(targets.x_axis, targets.y_axis, 1);
+  auto label_z = ((z_line * true_z).sum(1) > 0).to(torch::kFloat);
+  return loss + use(2) * F::binary_cross_entropy_with_logits(logits.select(1, 2), label_z, none);
+}
+
+TrfeLoss ComputeTrfeLoss(const TrfeNetImpl& net, const TrfeNetOutput& output,
+                         const TrfeTargets& targets, const TrfeLossOptions& options) {
+  TrfeLoss loss;
+  const bool directions = net.options().direction_head;
+  auto chosen = SelectExpert(net, output.raw, targets.category);
+  auto R_lines = ExpertAxes(net, chosen);  // the final rotation without the direction head
+  loss.per_sample =
+      RegressionLoss(R_lines, targets, options.expanded_solution_space, /*up_to_sign=*/directions);
+  loss.regression = loss.per_sample.mean();
+  loss.direction = directions ? DirectionLoss(R_lines, chosen.slice(1, 6, net.ExpertWidth()),
+                                              targets, options.expanded_solution_space)
+                                    .mean()
+                              : torch::zeros({}, loss.regression.options());
+  loss.classification = torch::nn::functional::cross_entropy(output.logits, targets.category);
+  loss.total = loss.regression + options.direction_weight * loss.direction +
+               options.classification_weight * loss.classification;
+  return loss;
+}
+
+}  // namespace ncslam::trfe
