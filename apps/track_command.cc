@@ -8,8 +8,8 @@
 #include "apps/commands.h"
 #include "apps/progress_bar.h"
 #include "ncslam/eval/evaluation_report.h"
-#include "ncslam/sim/generate_sequence.h"
 #include "ncslam/pipeline/track_sequence.h"
+#include "ncslam/sim/generate_sequence.h"
 
 namespace ncslam::apps {
 namespace {

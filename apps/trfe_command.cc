@@ -9,11 +9,11 @@
 #include "apps/commands.h"
 #include "apps/progress_bar.h"
 #include "apps/trfe_table.h"
-#include "ncslam/training/trfe_evaluation.h"
 #include "ncslam/frontends/trfe/trfe_inference.h"
 #include "ncslam/frontends/trfe/trfe_predictor.h"
-#include "ncslam/training/trfe_trainer.h"
 #include "ncslam/frontends/trfe/trfe_weights.h"
+#include "ncslam/training/trfe_evaluation.h"
+#include "ncslam/training/trfe_trainer.h"
 
 namespace ncslam::apps {
 namespace {

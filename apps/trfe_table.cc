@@ -5,9 +5,9 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "ncslam/sim/trfe_shape.h"
-#include "ncslam/io/mesh_io.h"
 #include "ncslam/frontends/trfe/trfe_categories.h"
+#include "ncslam/io/mesh_io.h"
+#include "ncslam/sim/trfe_shape.h"
 
 namespace ncslam::apps {
 

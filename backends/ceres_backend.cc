@@ -8,44 +8,22 @@
 namespace ncslam {
 namespace {
 
-// The parameter blocks of a factor: the blocks of each of its variables, variables in key order.
-std::vector<double*> FactorBlocks(const Factor& factor, FactorGraph& graph) {
-  std::vector<double*> blocks;
-  for (Key key : factor.keys()) {
-    Variable& v = graph.variable(key);
-    for (int b = 0; b < v.NumBlocks(); ++b) blocks.push_back(v.BlockData(b));
-  }
-  return blocks;
-}
-
-void CheckBlockSizes(const Factor& factor, const ceres::CostFunction& cost, FactorGraph& graph) {
-  std::vector<int> expected;
-  for (Key key : factor.keys()) {
-    const Variable& v = graph.variable(key);
-    for (int b = 0; b < v.NumBlocks(); ++b) expected.push_back(v.BlockSize(b));
-  }
-  if (expected != cost.parameter_block_sizes() || cost.num_residuals() != factor.ResidualSize()) {
-    throw std::invalid_argument("factor " + factor.TypeName() +
-                                ": its cost does not fit the blocks of its variables");
-  }
-}
-
-// Builds the problem; fills `ordering` with the graph's elimination groups.
-void BuildProblem(FactorGraph& graph, ceres::Problem& problem,
+// A ceres::Problem over a window's copied blocks (FactorGraph::ExtractWindow); fills
+// `ordering` with the blocks' elimination groups. The problem takes the costs, kernels and
+// manifolds; `window` keeps the values and must outlive it.
+void BuildProblem(WindowProblem& window, ceres::Problem& problem,
                   ceres::ParameterBlockOrdering* ordering) {
-  for (Key key : graph.Keys()) {
-    Variable& v = graph.variable(key);
-    for (int b = 0; b < v.NumBlocks(); ++b) {
-      problem.AddParameterBlock(v.BlockData(b), v.BlockSize(b), v.CreateManifold(b).release());
-      if (ordering) ordering->AddElementToGroup(v.BlockData(b), graph.EliminationGroup(key));
-      if (graph.IsFixed(key)) problem.SetParameterBlockConstant(v.BlockData(b));
-    }
+  for (WindowProblem::Block& b : window.blocks) {
+    double* data = b.values.data();
+    problem.AddParameterBlock(data, static_cast<int>(b.values.size()), b.manifold.release());
+    if (ordering) ordering->AddElementToGroup(data, b.elimination_group);
+    if (b.constant) problem.SetParameterBlockConstant(data);
   }
-  for (const auto& [id, factor] : graph.factors()) {
-    std::unique_ptr<ceres::CostFunction> cost = factor->CreateCost();
-    CheckBlockSizes(*factor, *cost, graph);
-    problem.AddResidualBlock(cost.release(), factor->CreateLoss().release(),
-                             FactorBlocks(*factor, graph));
+  std::vector<double*> blocks;
+  for (WindowProblem::Residual& r : window.residuals) {
+    blocks.clear();
+    for (int i : r.blocks) blocks.push_back(window.blocks[i].values.data());
+    problem.AddResidualBlock(r.cost.release(), r.loss.release(), blocks);
   }
 }
 
@@ -91,13 +69,20 @@ CeresBackend::CeresBackend(const CeresBackendOptions& options) : options_(option
 }
 
 SolveReport CeresBackend::Solve(FactorGraph& graph) const {
+  return Solve(graph, GraphWindow::Everything());
+}
+
+SolveReport CeresBackend::Solve(FactorGraph& graph, const GraphWindow& window) const {
+  // The window is copied out under the graph's lock and solved without it, so other modules
+  // may read and extend the graph meanwhile; only the free blocks are written back.
+  WindowProblem extracted = graph.ExtractWindow(window);
   ceres::Problem problem;
   ceres::Solver::Options solver_options;
   solver_options.linear_solver_type = ToCeres(options_.linear_solver);
   solver_options.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
   auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
   const bool schur = IsSchur(solver_options.linear_solver_type);
-  BuildProblem(graph, problem, schur ? ordering.get() : nullptr);
+  BuildProblem(extracted, problem, schur ? ordering.get() : nullptr);
   if (schur) solver_options.linear_solver_ordering = ordering;
 
   SolveReport report;
@@ -128,25 +113,30 @@ SolveReport CeresBackend::Solve(FactorGraph& graph) const {
   report.termination = ceres::TerminationTypeToString(summary.termination_type);
   report.usable = summary.IsSolutionUsable();
   report.message = summary.message;
+  if (report.usable) graph.CommitWindow(extracted);
   return report;
 }
 
-double CeresBackend::EvaluateCost(FactorGraph& graph) const {
+double CeresBackend::EvaluateCost(const FactorGraph& graph) const {
+  return EvaluateCost(graph, GraphWindow::Everything());
+}
+
+double CeresBackend::EvaluateCost(const FactorGraph& graph, const GraphWindow& window) const {
+  WindowProblem extracted = graph.ExtractWindow(window);
   ceres::Problem problem;
-  BuildProblem(graph, problem, nullptr);
+  BuildProblem(extracted, problem, nullptr);
   double cost = 0.0;
   problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr);
   return cost;
 }
 
-Linearization CeresBackend::Linearize(FactorGraph& graph) const {
+Linearization CeresBackend::Linearize(const FactorGraph& graph) const {
+  WindowProblem extracted = graph.ExtractWindow(GraphWindow::Everything());
   ceres::Problem problem;
-  BuildProblem(graph, problem, nullptr);
+  BuildProblem(extracted, problem, nullptr);
   std::vector<double*> blocks;
-  for (Key key : graph.Keys()) {
-    if (graph.IsFixed(key)) continue;
-    Variable& v = graph.variable(key);
-    for (int b = 0; b < v.NumBlocks(); ++b) blocks.push_back(v.BlockData(b));
+  for (WindowProblem::Block& b : extracted.blocks) {
+    if (!b.constant) blocks.push_back(b.values.data());
   }
   ceres::Problem::EvaluateOptions options;
   options.parameter_blocks = blocks;

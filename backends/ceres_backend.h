@@ -1,7 +1,8 @@
-// Optimises a FactorGraph with Ceres. Each solve builds a fresh ceres::Problem from the graph
-// (variables -> parameter blocks with their manifolds, fixed variables constant, factors ->
-// residual blocks with their robust kernels), solves it, and writes the values back into the
-// graph's variables (Ceres works on them in place).
+// Optimises a FactorGraph with Ceres, a window at a time (core/graph_window.h). Each solve copies
+// the window out of the graph (FactorGraph::ExtractWindow: free variables, the constants its
+// factors touch, the factors' costs and kernels), builds a fresh ceres::Problem over the copy,
+// solves it without holding the graph's lock, and writes the free variables back when the result
+// is usable (FactorGraph::CommitWindow).
 #pragma once
 
 #include <Eigen/Core>
@@ -55,14 +56,17 @@ class CeresBackend {
  public:
   explicit CeresBackend(const CeresBackendOptions& options = {});
 
-  // Optimises the free variables of the graph in place. Throws std::invalid_argument when a
-  // factor's cost does not fit its variables' blocks, or std::runtime_error when the chosen
-  // linear solver is not available in this Ceres build.
+  // Optimises every free variable of the graph. Throws std::invalid_argument when the window
+  // names a key that is not in the graph.
   SolveReport Solve(FactorGraph& graph) const;
-  // Total cost 0.5 * sum rho(|r|^2) at the graph's current values, without changing them.
-  double EvaluateCost(FactorGraph& graph) const;
+  // Optimises the window's free variables; the rest of the graph conditions them as constants.
+  SolveReport Solve(FactorGraph& graph, const GraphWindow& window) const;
+  // Total cost 0.5 * sum rho(|r|^2) at the graph's current values (every factor, or the
+  // window's), without changing them.
+  double EvaluateCost(const FactorGraph& graph) const;
+  double EvaluateCost(const FactorGraph& graph, const GraphWindow& window) const;
   // For diagnostics and tests (dense: meant for small graphs).
-  Linearization Linearize(FactorGraph& graph) const;
+  Linearization Linearize(const FactorGraph& graph) const;
 
   const CeresBackendOptions& options() const { return options_; }
 

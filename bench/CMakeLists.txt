@@ -5,7 +5,7 @@ target_link_libraries(ncslam_bench_backend PRIVATE ncslam_backends benchmark::be
 
 add_executable(ncslam_bench_render render_bench.cc)
 target_include_directories(ncslam_bench_render PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(ncslam_bench_render PRIVATE ncslam_sim benchmark::benchmark)
+target_link_libraries(ncslam_bench_render PRIVATE ncslam_sim ncslam_eval benchmark::benchmark)
 
 add_executable(ncslam_bench_trfe trfe_bench.cc)
 target_include_directories(ncslam_bench_trfe PRIVATE ${PROJECT_SOURCE_DIR})

@@ -12,10 +12,10 @@
 #include <Eigen/Geometry>
 #include <utility>
 
-#include "ncslam/sim/renderer.h"
 #include "ncslam/eval/primitive_meshes.h"
+#include "ncslam/sim/renderer.h"
 
-namespace ncslam::gen {
+namespace ncslam::sim {
 namespace {
 
 void Append(const io::Mesh& part, const Eigen::Vector3d& offset, io::Mesh* mesh) {
@@ -84,6 +84,6 @@ BENCHMARK(BM_Render)
     ->UseRealTime();
 
 }  // namespace
-}  // namespace ncslam::gen
+}  // namespace ncslam::sim
 
 BENCHMARK_MAIN();

@@ -16,10 +16,10 @@
 #include <string>
 #include <vector>
 
-#include "ncslam/sim/generate_sequence.h"
-#include "ncslam/pipeline/heap_tuning.h"
 #include "ncslam/frontends/sequence_reader.h"
 #include "ncslam/frontends/tracker.h"
+#include "ncslam/pipeline/heap_tuning.h"
+#include "ncslam/sim/generate_sequence.h"
 
 namespace ncslam {
 namespace {

@@ -9,9 +9,9 @@
 
 #include <filesystem>
 
-#include "ncslam/sim/trfe_dataset.h"
 #include "ncslam/frontends/trfe/trfe_predictor.h"
 #include "ncslam/frontends/trfe/trfe_weights.h"
+#include "ncslam/sim/trfe_dataset.h"
 
 namespace {
 

@@ -8,6 +8,6 @@ ncslam_add_library(ncslam_core core INSTALL SOURCES
   right_quaternion_manifold.cc
   variable.cc
   factor_graph.cc
-  sliding_window.cc
+  graph_window.cc
 )
 target_link_libraries(ncslam_core PUBLIC Eigen3::Eigen Ceres::ceres)

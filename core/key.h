@@ -25,6 +25,8 @@ constexpr Key MakeKey(char type, std::uint64_t index) {
 constexpr char KeyType(Key key) { return static_cast<char>(key >> 56); }
 constexpr std::uint64_t KeyIndex(Key key) { return key & kKeyIndexMask; }
 constexpr Key PoseKey(std::uint64_t frame) { return MakeKey(kPoseKey, frame); }
+// The one T_srf_trf of the keyframe graph (docs/ARCHITECTURE.md section 3).
+inline constexpr Key kTrfFrameKey = MakeKey(kTrfKey, 0);
 
 // "x12" for MakeKey('x', 12); keys without a printable letter print as "#<number>".
 std::string KeyString(Key key);

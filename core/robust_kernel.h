@@ -1,5 +1,5 @@
-// Robust kernels for factors, as a value type: the factor stores which kernel and its width, and
-// a fresh ceres::LossFunction is made for each residual block handed to Ceres.
+// Robust kernels, as a value type: a noise model (core/noise_model.h) stores which kernel and its
+// width, and a fresh ceres::LossFunction is made for each residual block handed to Ceres.
 //   Huber(s) with width d:  s            for s <= d^2
 //                            2 d sqrt(s) - d^2   otherwise  (s = squared residual norm)
 #pragma once
@@ -15,7 +15,9 @@ struct RobustKernel {
   enum class Type { kNone, kHuber, kCauchy };
 
   Type type = Type::kNone;
-  double width = 0.0;  // in the residual's units (e.g. metres for point distances)
+  // In the units of what it acts on: a factor's whitened residual (core/noise_model.h), which
+  // under a unit noise model is the residual's own units (e.g. metres for point distances).
+  double width = 0.0;
 
   static RobustKernel None() { return {}; }
   static RobustKernel Huber(double width) { return {Type::kHuber, width}; }

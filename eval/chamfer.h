@@ -10,8 +10,8 @@
 // triangulated; identical meshes sampled with the same seed give exactly 0 (docs/METRICS.md).
 #pragma once
 
-#include "ncslam/io/mesh.h"
 #include "ncslam/eval/surface_sampling.h"
+#include "ncslam/io/mesh.h"
 
 namespace ncslam::eval {
 

@@ -6,5 +6,6 @@ ncslam_add_library(ncslam_factors factors INSTALL SOURCES
   pose_prior_factor.cc
   match_set_factor.cc
   trf_alignment_factor.cc
+  pose_factor.cc
 )
 target_link_libraries(ncslam_factors PUBLIC ncslam_core)

@@ -3,10 +3,13 @@
 #include <ceres/cost_function.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "ncslam/factors/normal_angle_factor.h"
 #include "ncslam/factors/point_to_plane_factor.h"
@@ -21,17 +24,45 @@ using Mat3 = Eigen::Matrix3d;
 // cancels digits there); the floor of |a + b|^2 is kNormalAngleSmallChordSquared.
 constexpr double kTaylorChordSquared = 1e-6;
 
-// Huber of width `delta` on a squared norm s: rho(s) and the reweighting rho'(s).
-void Huber(double delta, double s, double* rho, double* rho_prime) {
-  if (s <= delta * delta) {
-    *rho = s;
-    *rho_prime = 1.0;
-    return;
+// The kernel on a squared norm s: rho(s) and the reweighting rho'(s), as Ceres' HuberLoss and
+// CauchyLoss compute them (RobustKernel::Create). Both have rho'' <= 0, where Ceres' Corrector
+// reduces to scaling by sqrt(rho'), so H = sum rho' J^T J is its Gauss-Newton model too.
+void Rho(const RobustKernel& kernel, double s, double* rho, double* rho_prime) {
+  switch (kernel.type) {
+    case RobustKernel::Type::kNone:
+      *rho = s;
+      *rho_prime = 1.0;
+      return;
+    case RobustKernel::Type::kHuber: {
+      const double delta = kernel.width;
+      if (s <= delta * delta) {
+        *rho = s;
+        *rho_prime = 1.0;
+        return;
+      }
+      const double norm = std::sqrt(s);
+      *rho = 2.0 * delta * norm - delta * delta;
+      *rho_prime = delta / norm;
+      return;
+    }
+    case RobustKernel::Type::kCauchy: {
+      const double b = kernel.width * kernel.width;
+      const double sum = 1.0 + s * (1.0 / b);
+      *rho = b * std::log(sum);
+      *rho_prime = std::max(std::numeric_limits<double>::min(), 1.0 / sum);
+      return;
+    }
   }
-  const double norm = std::sqrt(s);
-  *rho = 2.0 * delta * norm - delta * delta;
-  *rho_prime = delta / norm;
 }
+
+// What the cost needs of the options, resolved when a cost is made: the kernels and, for a
+// point noise that is not unit, its square-root information.
+struct MatchWeights {
+  RobustKernel point_kernel;
+  RobustKernel normal_kernel;
+  bool point_unit = true;
+  Mat3 L = Mat3::Identity();
+};
 
 // theta / d and (d(theta / d) / dd) / d for the chord d = |a - b| of two unit vectors, with
 // s = |a + b| (theta = 2 atan2(d, s), d theta / dd = 2 / s).
@@ -60,16 +91,17 @@ struct PairSystem {
   Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
   double cost2 = 0.0;
 
-  void Add(double delta, const Eigen::Vector3d& r, const Eigen::Matrix<double, 3, 6>& J) {
+  void Add(const RobustKernel& kernel, const Eigen::Vector3d& r,
+           const Eigen::Matrix<double, 3, 6>& J) {
     double rho, rho_prime;
-    Huber(delta, r.squaredNorm(), &rho, &rho_prime);
+    Rho(kernel, r.squaredNorm(), &rho, &rho_prime);
     H.noalias() += rho_prime * J.transpose() * J;
     g.noalias() += rho_prime * J.transpose() * r;
     cost2 += rho;
   }
-  void Add(double delta, double r, const Eigen::Matrix<double, 1, 6>& J) {
+  void Add(const RobustKernel& kernel, double r, const Eigen::Matrix<double, 1, 6>& J) {
     double rho, rho_prime;
-    Huber(delta, r * r, &rho, &rho_prime);
+    Rho(kernel, r * r, &rho, &rho_prime);
     H.noalias() += rho_prime * J.transpose() * J;
     g.noalias() += (rho_prime * r) * J.transpose();
     cost2 += rho;
@@ -81,8 +113,12 @@ class MatchSetCost : public ceres::CostFunction {
   static constexpr int kRows = 7;
 
   MatchSetCost(std::shared_ptr<const std::vector<PointMatch>> matches,
-               const MatchSetOptions& options)
-      : matches_(std::move(matches)), options_(options) {
+               std::shared_ptr<const std::vector<double>> plane_weights,
+               const MatchSetOptions& options, const MatchWeights& weights)
+      : matches_(std::move(matches)),
+        plane_weights_(std::move(plane_weights)),
+        options_(options),
+        weights_(weights) {
     set_num_residuals(kRows);
     *mutable_parameter_block_sizes() = {4, 3, 4, 3};
   }
@@ -160,20 +196,28 @@ class MatchSetCost : public ceres::CostFunction {
     return t;
   }
 
+  // The loops below whiten the point terms only for a point noise that is not unit, so that
+  // the default (unit) options keep the arithmetic, and the numbers, of the unweighted form.
   double CostOnly(const Mat3& R_ji, const Eigen::Vector3d& t_ji) const {
     double cost2 = 0.0, rho, rho_prime;
-    for (const PointMatch& m : *matches_) {
+    for (size_t k = 0; k < matches_->size(); ++k) {
+      const PointMatch& m = (*matches_)[k];
       const MatchTerms t = Terms(m, R_ji, t_ji);
       if (options_.point_to_plane) {
-        const double r = m.n_j.dot(t.r_point);
-        Huber(options_.huber_width, r * r, &rho, &rho_prime);
+        double r = m.n_j.dot(t.r_point);
+        if (!weights_.point_unit) r *= (*plane_weights_)[k];
+        Rho(weights_.point_kernel, r * r, &rho, &rho_prime);
         cost2 += rho;
         continue;
       }
-      Huber(options_.huber_width, t.r_point.squaredNorm(), &rho, &rho_prime);
+      if (weights_.point_unit) {
+        Rho(weights_.point_kernel, t.r_point.squaredNorm(), &rho, &rho_prime);
+      } else {
+        Rho(weights_.point_kernel, (weights_.L * t.r_point).squaredNorm(), &rho, &rho_prime);
+      }
       cost2 += rho;
       if (!options_.use_normals) continue;
-      Huber(options_.huber_width, t.r_normal.squaredNorm(), &rho, &rho_prime);
+      Rho(weights_.normal_kernel, t.r_normal.squaredNorm(), &rho, &rho_prime);
       cost2 += rho;
     }
     return cost2;
@@ -182,21 +226,31 @@ class MatchSetCost : public ceres::CostFunction {
   PairSystem Accumulate(const Mat3& R_ji, const Eigen::Vector3d& t_ji) const {
     PairSystem system;
     Eigen::Matrix<double, 3, 6> J;
-    for (const PointMatch& m : *matches_) {
+    for (size_t k = 0; k < matches_->size(); ++k) {
+      const PointMatch& m = (*matches_)[k];
       const MatchTerms t = Terms(m, R_ji, t_ji);
       // Point term (eq. 2): d q / d [v; w] = [I, -Hat(q)].
       J << Mat3::Identity(), -Hat(t.q);
       if (options_.point_to_plane) {
-        system.Add(options_.huber_width, m.n_j.dot(t.r_point), m.n_j.transpose() * J);
+        if (weights_.point_unit) {
+          system.Add(weights_.point_kernel, m.n_j.dot(t.r_point), m.n_j.transpose() * J);
+        } else {
+          const double w = (*plane_weights_)[k];
+          system.Add(weights_.point_kernel, w * m.n_j.dot(t.r_point), (w * m.n_j).transpose() * J);
+        }
         continue;
       }
-      system.Add(options_.huber_width, t.r_point, J);
+      if (weights_.point_unit) {
+        system.Add(weights_.point_kernel, t.r_point, J);
+      } else {
+        system.Add(weights_.point_kernel, weights_.L * t.r_point, weights_.L * J);
+      }
       if (!options_.use_normals) continue;
       // Normal term (eq. 3), the chord form of NormalAngleFactor: d a / d w = -Hat(a).
       const Mat3 dr_da =
           t.kappa * (t.f * Mat3::Identity() + t.fprime_over_d * t.c * t.c.transpose());
       J << Mat3::Zero(), -dr_da * Hat(t.a);
-      system.Add(options_.huber_width, t.r_normal, J);
+      system.Add(weights_.normal_kernel, t.r_normal, J);
     }
     return system;
   }
@@ -226,9 +280,16 @@ class MatchSetCost : public ceres::CostFunction {
     return 4.0 * P.transpose();
   }
 
-  std::shared_ptr<const std::vector<PointMatch>> matches_;  // shared with the factor
+  std::shared_ptr<const std::vector<PointMatch>> matches_;    // shared with the factor
+  std::shared_ptr<const std::vector<double>> plane_weights_;  // likewise
   MatchSetOptions options_;
+  MatchWeights weights_;
 };
+
+bool ValidWidth(const RobustKernel& kernel) {
+  return kernel.type == RobustKernel::Type::kNone ||
+         (kernel.width > 0.0 && std::isfinite(kernel.width));
+}
 
 void Validate(const std::vector<PointMatch>& matches, const MatchSetOptions& options) {
   if (matches.empty()) throw std::invalid_argument("MatchSetFactor: no matches");
@@ -237,6 +298,15 @@ void Validate(const std::vector<PointMatch>& matches, const MatchSetOptions& opt
   }
   if (!(options.normal_weight >= 0.0)) {
     throw std::invalid_argument("MatchSetFactor: normal_weight must be >= 0");
+  }
+  if (options.point_noise && options.point_noise->dim() != 3) {
+    throw std::invalid_argument("MatchSetFactor: point_noise " + options.point_noise->ToString() +
+                                " is not 3-D");
+  }
+  if (options.normal_kernel && !ValidWidth(*options.normal_kernel)) {
+    throw std::invalid_argument("MatchSetFactor: normal_kernel " +
+                                options.normal_kernel->ToString() +
+                                " (width must be positive and finite)");
   }
   for (size_t m = 0; m < matches.size(); ++m) {
     const PointMatch& x = matches[m];
@@ -258,12 +328,44 @@ void Validate(const std::vector<PointMatch>& matches, const MatchSetOptions& opt
   }
 }
 
+// Validates everything before the base is built (PointNoise() would reject a bad huber_width
+// less clearly) and returns the factor's noise model.
+NoiseModel ValidatedPointNoise(const std::vector<PointMatch>& matches,
+                               const MatchSetOptions& options) {
+  Validate(matches, options);
+  return options.PointNoise();
+}
+
+MatchWeights Weights(const MatchSetOptions& options) {
+  MatchWeights weights;
+  const NoiseModel point = options.PointNoise();
+  weights.point_kernel = point.kernel();
+  weights.normal_kernel = options.NormalKernel();
+  weights.point_unit = point.IsUnit();
+  weights.L = point.sqrt_information();
+  return weights;
+}
+
+// A point noise sigma^2 = n^T Sigma n along the unit normal n, Sigma = (L^T L)^-1: the variance
+// of the point-to-plane residual n . r when r has covariance Sigma. 1 / sigma = 1 / |L^-T n|.
+double PlaneWeight(const Mat3& L, const Eigen::Vector3d& n) {
+  return 1.0 / L.transpose().fullPivLu().solve(n).norm();
+}
+
 }  // namespace
+
+NoiseModel MatchSetOptions::PointNoise() const {
+  if (point_noise) return *point_noise;
+  return NoiseModel::Unit(3).Robust(RobustKernel::Huber(huber_width));
+}
+
+RobustKernel MatchSetOptions::NormalKernel() const {
+  return normal_kernel ? *normal_kernel : RobustKernel::Huber(huber_width);
+}
 
 MatchSetFactor::MatchSetFactor(Key pose_i, Key pose_j, std::vector<PointMatch> matches,
                                const MatchSetOptions& options)
-    : Factor({pose_i, pose_j}, RobustKernel::None()), options_(options) {
-  Validate(matches, options_);
+    : Factor({pose_i, pose_j}, ValidatedPointNoise(matches, options)), options_(options) {
   if (options_.point_to_plane) {
     for (PointMatch& m : matches) m.n_j.normalize();
   } else if (options_.use_normals) {
@@ -272,32 +374,46 @@ MatchSetFactor::MatchSetFactor(Key pose_i, Key pose_j, std::vector<PointMatch> m
       m.n_j.normalize();
     }
   }
+  if (options_.point_to_plane && !noise().IsUnit()) {
+    const Mat3 L = noise().sqrt_information();
+    std::vector<double> weights;
+    weights.reserve(matches.size());
+    for (const PointMatch& m : matches) weights.push_back(PlaneWeight(L, m.n_j));
+    plane_weights_ = std::make_shared<const std::vector<double>>(std::move(weights));
+  }
   matches_ = std::make_shared<const std::vector<PointMatch>>(std::move(matches));
 }
 
 int MatchSetFactor::ResidualSize() const { return MatchSetCost::kRows; }
 
 double MatchSetFactor::Cost(const SE3& T_i, const SE3& T_j) const {
-  const RobustKernel huber = RobustKernel::Huber(options_.huber_width);
+  const RobustKernel& point_kernel = noise().kernel();
+  const RobustKernel normal_kernel = options_.NormalKernel();
+  const bool unit = noise().IsUnit();
+  const Mat3 L = noise().sqrt_information();
   double cost = 0.0;
-  for (const PointMatch& m : *matches_) {
+  for (size_t k = 0; k < matches_->size(); ++k) {
+    const PointMatch& m = (*matches_)[k];
     if (options_.point_to_plane) {
-      const double r = PointToPlaneFactor::Residual(T_i, T_j, m.p_i, m.p_j, m.n_j);
-      cost += huber.Evaluate(r * r);
+      double r = PointToPlaneFactor::Residual(T_i, T_j, m.p_i, m.p_j, m.n_j);
+      if (!unit) r *= (*plane_weights_)[k];
+      cost += point_kernel.Evaluate(r * r);
       continue;
     }
-    cost += huber.Evaluate(PointToPointFactor::Residual(T_i, T_j, m.p_i, m.p_j).squaredNorm());
+    const Eigen::Vector3d r = PointToPointFactor::Residual(T_i, T_j, m.p_i, m.p_j);
+    cost += point_kernel.Evaluate(unit ? r.squaredNorm() : (L * r).squaredNorm());
     if (options_.use_normals) {
-      cost += huber.Evaluate((options_.normal_weight *
-                              NormalAngleFactor::Residual(T_i, T_j, m.p_i, m.n_i, m.p_j, m.n_j))
-                                 .squaredNorm());
+      cost +=
+          normal_kernel.Evaluate((options_.normal_weight *
+                                  NormalAngleFactor::Residual(T_i, T_j, m.p_i, m.n_i, m.p_j, m.n_j))
+                                     .squaredNorm());
     }
   }
   return 0.5 * cost;
 }
 
-std::unique_ptr<ceres::CostFunction> MatchSetFactor::CreateCost() const {
-  return std::make_unique<MatchSetCost>(matches_, options_);
+std::unique_ptr<ceres::CostFunction> MatchSetFactor::CreateResidualCost() const {
+  return std::make_unique<MatchSetCost>(matches_, plane_weights_, options_, Weights(options_));
 }
 
 }  // namespace ncslam

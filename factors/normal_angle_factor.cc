@@ -61,8 +61,8 @@ Eigen::Vector3d Normalized(const Eigen::Vector3d& n, const char* name) {
 
 NormalAngleFactor::NormalAngleFactor(Key pose_i, Key pose_j, const Eigen::Vector3d& p_i,
                                      const Eigen::Vector3d& n_i, const Eigen::Vector3d& p_j,
-                                     const Eigen::Vector3d& n_j, RobustKernel kernel)
-    : Factor({pose_i, pose_j}, kernel),
+                                     const Eigen::Vector3d& n_j, NoiseModel noise)
+    : Factor({pose_i, pose_j}, RequireDim(std::move(noise), 3, "NormalAngleFactor")),
       n_i_(Normalized(n_i, "n_i")),
       n_j_(Normalized(n_j, "n_j")),
       lambda_((0.5 * (p_i + p_j)).norm()) {}
@@ -75,7 +75,7 @@ Eigen::Vector3d NormalAngleFactor::Residual(const SE3& T_i, const SE3& T_j,
   return AngleResidual<double>(a, n_j.normalized(), (0.5 * (p_i + p_j)).norm());
 }
 
-std::unique_ptr<ceres::CostFunction> NormalAngleFactor::CreateCost() const {
+std::unique_ptr<ceres::CostFunction> NormalAngleFactor::CreateResidualCost() const {
   return std::make_unique<ceres::AutoDiffCostFunction<NormalAngleCost, 3, 4, 3, 4, 3>>(
       new NormalAngleCost{n_i_, n_j_, lambda_});
 }

@@ -12,7 +12,9 @@
 // lets wrong matches dominate a robust solve). Near theta = 0 the ratio is replaced by its
 // Taylor series 1 + d^2 / 24 (d = ||a - b||), computed without a square root. The scaling by
 // lambda, the points' range, gives this term the same order of magnitude as the point-to-point
-// distance. Keys: pose_i, pose_j; translations do not enter (zero Jacobian).
+// distance. Noise model: 3-D, on r in metres (a unit model by default; under
+// NoiseModel::Unit(3).Robust(RobustKernel::Huber(d)) the kernel width d is in metres, as for the
+// point-to-point term). Keys: pose_i, pose_j; translations do not enter (zero Jacobian).
 #pragma once
 
 #include <Eigen/Core>
@@ -29,10 +31,11 @@ inline constexpr double kNormalAngleSmallChordSquared = 1e-12;
 
 class NormalAngleFactor : public Factor {
  public:
-  // n_i, n_j are normalised here; they must be non-zero.
+  // n_i, n_j are normalised here; they must be non-zero. Throws std::invalid_argument for a zero
+  // or non-finite normal or a noise model that is not 3-D.
   NormalAngleFactor(Key pose_i, Key pose_j, const Eigen::Vector3d& p_i, const Eigen::Vector3d& n_i,
                     const Eigen::Vector3d& p_j, const Eigen::Vector3d& n_j,
-                    RobustKernel kernel = RobustKernel::None());
+                    NoiseModel noise = NoiseModel::Unit(3));
 
   static Eigen::Vector3d Residual(const SE3& T_i, const SE3& T_j, const Eigen::Vector3d& p_i,
                                   const Eigen::Vector3d& n_i, const Eigen::Vector3d& p_j,
@@ -40,9 +43,11 @@ class NormalAngleFactor : public Factor {
 
   std::string TypeName() const override { return "NormalAngle"; }
   int ResidualSize() const override { return 3; }
-  std::unique_ptr<ceres::CostFunction> CreateCost() const override;
 
   double lambda() const { return lambda_; }
+
+ protected:
+  std::unique_ptr<ceres::CostFunction> CreateResidualCost() const override;
 
  private:
   Eigen::Vector3d n_i_;

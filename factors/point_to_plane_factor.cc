@@ -29,8 +29,11 @@ struct PointToPlaneCost {
 
 PointToPlaneFactor::PointToPlaneFactor(Key pose_i, Key pose_j, const Eigen::Vector3d& p_i,
                                        const Eigen::Vector3d& p_j, const Eigen::Vector3d& n_j,
-                                       double huber_width)
-    : Factor({pose_i, pose_j}, RobustKernel::Huber(huber_width)), p_i_(p_i), p_j_(p_j), n_j_(n_j) {
+                                       NoiseModel noise)
+    : Factor({pose_i, pose_j}, RequireDim(std::move(noise), 1, "PointToPlaneFactor")),
+      p_i_(p_i),
+      p_j_(p_j),
+      n_j_(n_j) {
   if (!p_i.allFinite() || !p_j.allFinite() || !n_j.allFinite()) {
     throw std::invalid_argument("PointToPlaneFactor: non-finite point or normal");
   }
@@ -43,7 +46,7 @@ double PointToPlaneFactor::Residual(const SE3& T_i, const SE3& T_j, const Eigen:
   return n_j.dot(T_j * (T_i.Inverse() * p_i) - p_j);
 }
 
-std::unique_ptr<ceres::CostFunction> PointToPlaneFactor::CreateCost() const {
+std::unique_ptr<ceres::CostFunction> PointToPlaneFactor::CreateResidualCost() const {
   return std::make_unique<ceres::AutoDiffCostFunction<PointToPlaneCost, 1, 4, 3, 4, 3>>(
       new PointToPlaneCost{p_i_, p_j_, n_j_});
 }

@@ -8,8 +8,9 @@
 // Only the distance along the normal counts, so a point may slide along the surface: the term
 // constrains what the geometry constrains and nothing else (a cylinder's roll about its own axis
 // is free), which is why it is unbiased where features are not (features on shading, highlights
-// and silhouettes stay where the light and the camera are). Under a Huber kernel of width
-// `huber_width` metres. Keys: pose_i, pose_j (PoseVariable), blocks q_i, t_i, q_j, t_j.
+// and silhouettes stay where the light and the camera are). Noise model: 1-D, on r in metres;
+// usually NoiseModel::Unit(1).Robust(RobustKernel::Huber(huber_width)) (the huber_width
+// constructor). Keys: pose_i, pose_j (PoseVariable), blocks q_i, t_i, q_j, t_j.
 #pragma once
 
 #include <Eigen/Core>
@@ -22,9 +23,15 @@ namespace ncslam {
 
 class PointToPlaneFactor : public Factor {
  public:
-  // Throws std::invalid_argument for non-finite values or a zero normal; n_j is normalised.
+  // Throws std::invalid_argument for non-finite values, a zero normal or a noise model that is
+  // not 1-D; n_j is normalised.
   PointToPlaneFactor(Key pose_i, Key pose_j, const Eigen::Vector3d& p_i, const Eigen::Vector3d& p_j,
-                     const Eigen::Vector3d& n_j, double huber_width);
+                     const Eigen::Vector3d& n_j, NoiseModel noise);
+  // Unit(1).Robust(Huber(huber_width)): a Huber width in metres.
+  PointToPlaneFactor(Key pose_i, Key pose_j, const Eigen::Vector3d& p_i, const Eigen::Vector3d& p_j,
+                     const Eigen::Vector3d& n_j, double huber_width)
+      : PointToPlaneFactor(pose_i, pose_j, p_i, p_j, n_j,
+                           NoiseModel::Unit(1).Robust(RobustKernel::Huber(huber_width))) {}
 
   // The residual without Ceres, for tests and diagnostics (n_j unit).
   static double Residual(const SE3& T_i, const SE3& T_j, const Eigen::Vector3d& p_i,
@@ -32,7 +39,9 @@ class PointToPlaneFactor : public Factor {
 
   std::string TypeName() const override { return "PointToPlane"; }
   int ResidualSize() const override { return 1; }
-  std::unique_ptr<ceres::CostFunction> CreateCost() const override;
+
+ protected:
+  std::unique_ptr<ceres::CostFunction> CreateResidualCost() const override;
 
  private:
   Eigen::Vector3d p_i_;

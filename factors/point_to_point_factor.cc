@@ -26,8 +26,10 @@ struct PointToPointCost {
 }  // namespace
 
 PointToPointFactor::PointToPointFactor(Key pose_i, Key pose_j, const Eigen::Vector3d& p_i,
-                                       const Eigen::Vector3d& p_j, RobustKernel kernel)
-    : Factor({pose_i, pose_j}, kernel), p_i_(p_i), p_j_(p_j) {}
+                                       const Eigen::Vector3d& p_j, NoiseModel noise)
+    : Factor({pose_i, pose_j}, RequireDim(std::move(noise), 3, "PointToPointFactor")),
+      p_i_(p_i),
+      p_j_(p_j) {}
 
 Eigen::Vector3d PointToPointFactor::Residual(const SE3& T_i, const SE3& T_j,
                                              const Eigen::Vector3d& p_i,
@@ -35,7 +37,7 @@ Eigen::Vector3d PointToPointFactor::Residual(const SE3& T_i, const SE3& T_j,
   return T_j * (T_i.Inverse() * p_i) - p_j;
 }
 
-std::unique_ptr<ceres::CostFunction> PointToPointFactor::CreateCost() const {
+std::unique_ptr<ceres::CostFunction> PointToPointFactor::CreateResidualCost() const {
   return std::make_unique<ceres::AutoDiffCostFunction<PointToPointCost, 3, 4, 3, 4, 3>>(
       new PointToPointCost{p_i_, p_j_});
 }

@@ -74,14 +74,14 @@ int NearestIndex(const std::vector<Eigen::Quaterniond>& answers, bool axial,
 template <typename T>
 Vec6<T> AlignmentResidual(const Eigen::Quaternion<T>& q, const Vec3<T>& t,
                           const std::vector<Eigen::Quaterniond>& answers, bool axial,
-                          const Eigen::Vector3d& t_measured, double sigma_t, double sigma_r) {
+                          const Eigen::Vector3d& t_measured) {
   const Eigen::Quaterniond q_value(ScalarPart(q.w()), ScalarPart(q.x()), ScalarPart(q.y()),
                                    ScalarPart(q.z()));
   const int k = NearestIndex(answers, axial, q_value);
   Eigen::Quaternion<T> dq = answers[k].conjugate().cast<T>() * q;
   if (axial) dq = TwistAboutX(dq).conjugate() * dq;  // the swing
   Vec6<T> r;
-  r << (t - t_measured.cast<T>()) / T(sigma_t), QuaternionLog(dq) / T(sigma_r);
+  r << t - t_measured.cast<T>(), QuaternionLog(dq);
   return r;
 }
 
@@ -90,14 +90,12 @@ struct TrfAlignmentCost {
   bool operator()(const T* q, const T* t, T* residual) const {
     Eigen::Map<Vec6<T>> r(residual);
     r = AlignmentResidual<T>(factors::QuatMap<T>(q), factors::Vec3Map<T>(t), *answers, axial,
-                             t_measured, sigma_t, sigma_r);
+                             t_measured);
     return true;
   }
   std::shared_ptr<const std::vector<Eigen::Quaterniond>> answers;
   bool axial;
   Eigen::Vector3d t_measured;
-  double sigma_t;
-  double sigma_r;
 };
 
 Eigen::Quaterniond CheckedUnit(const Eigen::Quaterniond& q, const std::string& what) {
@@ -113,13 +111,7 @@ TrfAlignmentOptions Validated(const Eigen::Vector3d& t_measured, TrfAlignmentOpt
   if (!t_measured.allFinite()) {
     throw std::invalid_argument("TrfAlignmentFactor: measured translation is non-finite");
   }
-  const double sigmas[2] = {options.sigma_translation, options.sigma_rotation};
-  for (double sigma : sigmas) {
-    if (!(sigma > 0.0) || !std::isfinite(sigma)) {
-      throw std::invalid_argument(
-          "TrfAlignmentFactor: sigma_translation and sigma_rotation must be positive and finite");
-    }
-  }
+  options.Noise();  // throws for bad sigmas, kernel or dimension
   if (options.symmetries.empty()) {
     throw std::invalid_argument("TrfAlignmentFactor: empty symmetry list (identity expected)");
   }
@@ -129,9 +121,6 @@ TrfAlignmentOptions Validated(const Eigen::Vector3d& t_measured, TrfAlignmentOpt
   if (RotationGeodesicDistance(options.symmetries[0], Eigen::Quaterniond::Identity()) >
       kIdentityTolerance) {
     throw std::invalid_argument("TrfAlignmentFactor: the first symmetry must be the identity");
-  }
-  if (options.kernel.type != RobustKernel::Type::kNone && !(options.kernel.width > 0.0)) {
-    throw std::invalid_argument("TrfAlignmentFactor: robust kernel width must be positive");
   }
   return options;
 }
@@ -146,10 +135,33 @@ std::vector<Eigen::Quaterniond> Answers(const Eigen::Quaterniond& q_measured,
 
 }  // namespace
 
+NoiseModel TrfAlignmentOptions::Noise() const {
+  if (noise) {
+    if (noise->dim() != 6) {
+      throw std::invalid_argument("TrfAlignmentFactor: noise model " + noise->ToString() +
+                                  " is not 6-D");
+    }
+    return *noise;
+  }
+  const double sigmas[2] = {sigma_translation, sigma_rotation};
+  for (double sigma : sigmas) {
+    if (!(sigma > 0.0) || !std::isfinite(sigma)) {
+      throw std::invalid_argument(
+          "TrfAlignmentFactor: sigma_translation and sigma_rotation must be positive and finite");
+    }
+  }
+  if (kernel.type != RobustKernel::Type::kNone && !(kernel.width > 0.0)) {
+    throw std::invalid_argument("TrfAlignmentFactor: robust kernel width must be positive");
+  }
+  Vector6d s;
+  s << Eigen::Vector3d::Constant(sigma_translation), Eigen::Vector3d::Constant(sigma_rotation);
+  return NoiseModel::Diagonal(s).Robust(kernel);
+}
+
 TrfAlignmentFactor::TrfAlignmentFactor(Key trf, const Eigen::Quaterniond& q_srf_trf_measured,
                                        const Eigen::Vector3d& t_srf_trf_measured,
                                        const TrfAlignmentOptions& options)
-    : Factor({trf}, options.kernel),
+    : Factor({trf}, options.Noise()),
       q_measured_(CheckedUnit(q_srf_trf_measured, "measured rotation")),
       t_measured_(t_srf_trf_measured),
       options_(Validated(t_srf_trf_measured, options)),
@@ -164,8 +176,7 @@ Vector6d TrfAlignmentFactor::Residual(const SE3& T_srf_trf,
   const std::vector<Eigen::Quaterniond> answers =
       Answers(CheckedUnit(q_srf_trf_measured, "measured rotation"), checked.symmetries);
   return AlignmentResidual<double>(T_srf_trf.rotation(), T_srf_trf.translation(), answers,
-                                   checked.axial, t_srf_trf_measured, checked.sigma_translation,
-                                   checked.sigma_rotation);
+                                   checked.axial, t_srf_trf_measured);
 }
 
 TrfAnswer TrfAlignmentFactor::NearestAnswer(const Eigen::Quaterniond& q_srf_trf) const {
@@ -184,10 +195,9 @@ TrfAnswer TrfAlignmentFactor::NearestAnswer(const Eigen::Quaterniond& q_srf_trf)
   return answer;
 }
 
-std::unique_ptr<ceres::CostFunction> TrfAlignmentFactor::CreateCost() const {
+std::unique_ptr<ceres::CostFunction> TrfAlignmentFactor::CreateResidualCost() const {
   return std::make_unique<ceres::AutoDiffCostFunction<TrfAlignmentCost, 6, 4, 3>>(
-      new TrfAlignmentCost{answers_, options_.axial, t_measured_, options_.sigma_translation,
-                           options_.sigma_rotation});
+      new TrfAlignmentCost{answers_, options_.axial, t_measured_});
 }
 
 }  // namespace ncslam

@@ -10,7 +10,10 @@
 // and, like the paper's loss (the minimum over the allowed answers), the residual on
 // T = T_srf_trf = (R, t) is taken to the answer nearest (geodesic angle) the current R:
 //
-//   r = [ (t - t_m) / sigma_t ; Log(R_near^T R) / sigma_r ]       (6 residuals, whitened)
+//   r = [ t - t_m ; Log(R_near^T R) ]          (6 residuals: metres, then radians; SRF)
+//
+// Noise model: 6-D on r, by default Diagonal(sigma_t x3, sigma_r x3) with the kernel on the
+// whitened residual (TrfAlignmentOptions); any 6-D model through TrfAlignmentOptions::noise.
 //
 // Nearest theta (axial): with dq = (R_m S_k)^T R = (w, x, y, z), the scalar part of
 // Rx(theta)^T dq is cos(theta/2) w + sin(theta/2) x, largest in magnitude at
@@ -30,6 +33,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "ncslam/core/factor.h"
@@ -45,6 +49,14 @@ struct TrfAlignmentOptions {
   double sigma_translation = 0.05;             // metres: centroid of a merged, partial cloud
   double sigma_rotation = 0.1;                 // radians (about 6 degrees)
   RobustKernel kernel = RobustKernel::None();  // on the whitened 6-vector (unitless width)
+  // A 6-D noise model on r that replaces the three fields above (e.g. a full square-root
+  // information from the network's covariance); unset: Noise() builds it from them.
+  std::optional<NoiseModel> noise;
+
+  // `noise`, or Diagonal(sigma_translation x3, sigma_rotation x3).Robust(kernel). Throws
+  // std::invalid_argument for sigmas that are not positive and finite, a bad kernel width or a
+  // model that is not 6-D.
+  NoiseModel Noise() const;
 };
 
 // The accepted answer nearest a rotation estimate.
@@ -58,14 +70,13 @@ struct TrfAnswer {
 class TrfAlignmentFactor : public Factor {
  public:
   // Throws std::invalid_argument for a zero or non-finite rotation (measured or symmetry), a
-  // non-finite centroid, sigmas that are not positive and finite, an empty symmetry list or one
-  // whose first entry is not the identity, or a robust kernel of width <= 0. The quaternions
-  // are normalised.
+  // non-finite centroid, an empty symmetry list or one whose first entry is not the identity,
+  // or a noise model that Noise() rejects. The quaternions are normalised.
   TrfAlignmentFactor(Key trf, const Eigen::Quaterniond& q_srf_trf_measured,
                      const Eigen::Vector3d& t_srf_trf_measured,
                      const TrfAlignmentOptions& options = {});
 
-  // The residual above (validates like the constructor).
+  // The unwhitened residual r above (validates like the constructor).
   static Vector6d Residual(const SE3& T_srf_trf, const Eigen::Quaterniond& q_srf_trf_measured,
                            const Eigen::Vector3d& t_srf_trf_measured,
                            const TrfAlignmentOptions& options);
@@ -76,11 +87,13 @@ class TrfAlignmentFactor : public Factor {
 
   std::string TypeName() const override { return "TrfAlignment"; }
   int ResidualSize() const override { return 6; }
-  std::unique_ptr<ceres::CostFunction> CreateCost() const override;
 
   const Eigen::Quaterniond& measured_rotation() const { return q_measured_; }
   const Eigen::Vector3d& measured_translation() const { return t_measured_; }
   const TrfAlignmentOptions& options() const { return options_; }
+
+ protected:
+  std::unique_ptr<ceres::CostFunction> CreateResidualCost() const override;
 
  private:
   Eigen::Quaterniond q_measured_;

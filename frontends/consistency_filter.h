@@ -1,5 +1,5 @@
-// The 3D consistency filter of the matches between two frames (docs/ARCHITECTURE.md 1.1: "matches are
-// filtered by 3D-coordinate and normal consistency between frames; this is what resists
+// The 3D consistency filter of the matches between two frames (docs/ARCHITECTURE.md 1.1: "matches
+// are filtered by 3D-coordinate and normal consistency between frames; this is what resists
 // symmetric structures"). A rigid motion preserves everything a pair of matches (a, b) can
 // measure, so correct matches agree pairwise:
 //

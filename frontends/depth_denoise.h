@@ -1,5 +1,5 @@
-// Edge-preserving depth denoising (paper III-A, docs/ARCHITECTURE.md 1.1 "depth denoising"): a bilateral
-// filter over the valid pixels only,
+// Edge-preserving depth denoising (paper III-A, docs/ARCHITECTURE.md 1.1 "depth denoising"): a
+// bilateral filter over the valid pixels only,
 //
 //   z'(p) = sum_q w_s(p, q) w_r(p, q) z(q) / sum_q w_s(p, q) w_r(p, q),
 //   w_s = exp(-|p - q|^2 / (2 sigma_space^2)),  w_r = exp(-(z(p) - z(q))^2 / (2 sigma_r^2)),

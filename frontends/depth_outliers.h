@@ -1,5 +1,5 @@
-// Removal of isolated outliers (paper III-A, docs/ARCHITECTURE.md 1.1 "outlier removal"): pixels that do
-// not belong to any sizeable surface. Two tests, in this order:
+// Removal of isolated outliers (paper III-A, docs/ARCHITECTURE.md 1.1 "outlier removal"): pixels
+// that do not belong to any sizeable surface. Two tests, in this order:
 //
 // 1. Small pieces: valid pixels are grouped into connected surfaces, two pixels being connected
 //    when they are neighbours in the image (4-neighbours, plus the nearest valid pixel up to

@@ -1,5 +1,5 @@
-// Descriptor matching between two frames' features (docs/ARCHITECTURE.md 1.1 "2D features matched between
-// the new frame and memory frames"): brute force with the descriptor's norm (Hamming for
+// Descriptor matching between two frames' features (docs/ARCHITECTURE.md 1.1 "2D features matched
+// between the new frame and memory frames"): brute force with the descriptor's norm (Hamming for
 // binary ORB/AKAZE descriptors, L2 for SIFT), Lowe's ratio test (the best match must be clearly
 // better than the second best) and a mutual check (i's best match in j has i as its best match
 // in i). The matches are then lifted to 3D pairs (PointMatch) for the 3D filter and RANSAC.

@@ -1,5 +1,5 @@
-// 2D features of the target lifted to 3D (docs/ARCHITECTURE.md 1.1 "Coarse pose": "2D features ... lifted
-// to 3D with the depth"). Keypoints are detected in the grey image inside the target mask,
+// 2D features of the target lifted to 3D (docs/ARCHITECTURE.md 1.1 "Coarse pose": "2D features ...
+// lifted to 3D with the depth"). Keypoints are detected in the grey image inside the target mask,
 // eroded by mask_erosion_pixels so that no descriptor straddles the silhouette (the background
 // is black or stars, different in every frame); each keypoint gets the point
 // p_cam on its sub-pixel ray K^-1 [u v 1]^T where the ray meets the tangent plane (point and

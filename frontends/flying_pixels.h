@@ -1,7 +1,7 @@
-// Removal of flying pixels (paper III-A, docs/ARCHITECTURE.md 1.1 "outlier removal"): at a depth edge a
-// sensor returns mixed depths between the two surfaces, points that float in the gap. A pixel p
-// is flying when, along one of the four lines through it (horizontal, vertical, two diagonals),
-// the valid pixels `step` pixels away on both sides differ from its depth by more than
+// Removal of flying pixels (paper III-A, docs/ARCHITECTURE.md 1.1 "outlier removal"): at a depth
+// edge a sensor returns mixed depths between the two surfaces, points that float in the gap. A
+// pixel p is flying when, along one of the four lines through it (horizontal, vertical, two
+// diagonals), the valid pixels `step` pixels away on both sides differ from its depth by more than
 //
 //   max_jump_per_pixel * z(p) * step
 //

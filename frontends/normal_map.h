@@ -1,5 +1,5 @@
-// The organised cloud of a depth image and its per-pixel normals (paper III-A, docs/ARCHITECTURE.md 1.1
-// "per-pixel normals").
+// The organised cloud of a depth image and its per-pixel normals (paper III-A,
+// docs/ARCHITECTURE.md 1.1 "per-pixel normals").
 //
 // Points: p_cam(u, v) = z(u, v) K^-1 [u v 1]^T.
 // Normals: from central differences of the cloud in 3D,

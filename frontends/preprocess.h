@@ -1,4 +1,5 @@
-// Preprocessing of one RGB-D frame (paper III-A, docs/ARCHITECTURE.md 1.1 "Preprocess"), in this order:
+// Preprocessing of one RGB-D frame (paper III-A, docs/ARCHITECTURE.md 1.1 "Preprocess"), in this
+// order:
 //
 //   1. range gate: depths that are not finite or outside [min_depth, max_depth] are invalid;
 //      with a given mask, depth outside it is dropped (it is not the target)

@@ -1,6 +1,6 @@
-// RANSAC for the coarse pose between two frames (docs/ARCHITECTURE.md 1.1 "RANSAC over 3-point samples with
-// the closed-form least-squares (Umeyama/Kabsch) solution; the hypothesis with most inliers is
-// the coarse pose").
+// RANSAC for the coarse pose between two frames (docs/ARCHITECTURE.md 1.1 "RANSAC over 3-point
+// samples with the closed-form least-squares (Umeyama/Kabsch) solution; the hypothesis with most
+// inliers is the coarse pose").
 //
 // Each iteration draws 3 distinct matches (seeded, deterministic), skips the sample when its
 // pairwise distances differ between the frames by more than twice the inlier threshold (no

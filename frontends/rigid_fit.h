@@ -1,5 +1,6 @@
 // Closed-form least-squares rigid transform between matched 3D points (Umeyama 1991 without
-// scale, i.e. Kabsch; docs/ARCHITECTURE.md 1.1 "the closed-form least-squares (Umeyama/Kabsch) solution"):
+// scale, i.e. Kabsch; docs/ARCHITECTURE.md 1.1 "the closed-form least-squares (Umeyama/Kabsch)
+// solution"):
 //
 //   T_j_i = argmin_T sum_m |T p_i,m - p_j,m|^2,   T in SE(3) (det R = +1, never a reflection).
 #pragma once

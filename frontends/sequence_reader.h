@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "ncslam/io/sequence_meta.h"
 #include "ncslam/frontends/rgbd_frame.h"
+#include "ncslam/io/sequence_meta.h"
 
 namespace ncslam {
 

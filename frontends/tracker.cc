@@ -6,8 +6,6 @@
 #include <chrono>
 #include <cmath>
 
-#include "ncslam/frontends/pose_graph.h"
-
 namespace ncslam {
 namespace {
 
@@ -44,8 +42,17 @@ std::string TrackingStateName(TrackingState state) {
   return "unknown";
 }
 
-Tracker::Tracker(const TrackerConfig& config) : config_(config), pool_(config.pool) {
+Tracker::Tracker(const TrackerConfig& config)
+    : config_(config), pool_(config.pool), graph_(config.graph) {
   ValidateTrackerConfig(config_);
+}
+
+std::vector<int> Tracker::FrameWindow::FreeFrames() const {
+  std::vector<int> frames{frame};
+  for (const WindowEdge& e : edges) {
+    if (e.free) frames.push_back(e.match->ref.keyframe->frame_index);
+  }
+  return frames;
 }
 
 SE3 Tracker::Predict(int frame_index) const {
@@ -131,10 +138,9 @@ std::vector<Tracker::RefMatch> Tracker::MatchReferences(const std::vector<Refere
   return matched;
 }
 
-const std::vector<PointMatch>& Tracker::KeyframeMatches(const Keyframe& a, const Keyframe& b) {
-  const auto key = std::make_pair(a.frame_index, b.frame_index);
-  auto it = keyframe_matches_.find(key);
-  if (it != keyframe_matches_.end()) return it->second;
+void Tracker::EnsureKeyframeEdge(const Keyframe& a, const Keyframe& b) {
+  const auto pair = std::minmax(a.frame_index, b.frame_index);
+  if (!keyframe_pairs_.insert(pair).second) return;
   std::vector<PointMatch> matches = ToPointMatches(
       a.features, b.features, MatchFeatures(a.features, b.features, config_.matching));
   const Thresholds thresholds = PairThresholds(a, b);
@@ -144,10 +150,10 @@ const std::vector<PointMatch>& Tracker::KeyframeMatches(const Keyframe& a, const
   // Only matches consistent with the two keyframes' current poses: the pool's estimate is the
   // better prior than a fresh RANSAC between two possibly distant views.
   const SE3 T_b_a = b.T_cam_srf * a.T_cam_srf.Inverse();
-  std::vector<PointMatch> inliers =
+  const std::vector<PointMatch> inliers =
       Select(matches, RansacInliers(matches, T_b_a, thresholds.ransac));
-  if (static_cast<int>(inliers.size()) < config_.tracking.min_inliers) inliers.clear();
-  return keyframe_matches_.emplace(key, std::move(inliers)).first->second;
+  if (static_cast<int>(inliers.size()) < config_.tracking.min_inliers) return;
+  graph_.AddEdge(a.frame_index, b.frame_index, inliers, {});
 }
 
 bool Tracker::IsJump(const SE3& T, const SE3& T_pred) const {
@@ -158,34 +164,39 @@ bool Tracker::IsJump(const SE3& T, const SE3& T_pred) const {
          translation > config_.tracking.max_jump_translation_ratio * range;
 }
 
-int Tracker::AssociateDense(const std::vector<const RefMatch*>& used,
-                            const std::vector<GraphVertex>& vertices, const PreprocessedFrame& pre,
-                            const Eigen::Matrix3d& K, std::vector<GraphEdge>& edges) const {
+void Tracker::SetFrameEdges(const FrameWindow& window, bool dense) {
+  graph_.RemoveEdges(window.frame);
+  for (const WindowEdge& e : window.edges) {
+    if (dense) {
+      graph_.AddEdge(e.ref_frame, window.frame, {}, e.plane);
+    } else {
+      graph_.AddEdge(e.ref_frame, window.frame, e.inliers, {});
+    }
+  }
+}
+
+int Tracker::AssociateDense(FrameWindow& window, const PreprocessedFrame& pre,
+                            const Eigen::Matrix3d& K) const {
   int total = 0;
-  for (size_t a = 0; a < used.size(); ++a) {
-    std::vector<PointMatch>& plane = edges[a].plane_matches;
-    plane.clear();
-    const Keyframe& kf = *used[a]->ref.keyframe;
-    if (!used[a]->ref.in_pool || kf.p_cam.empty()) continue;
-    const RansacConfig& r = used[a]->thresholds.ransac;
+  const SE3 T_cur = graph_.Pose(window.frame);
+  for (WindowEdge& e : window.edges) {
+    e.plane.clear();
+    const Keyframe& kf = *e.match->ref.keyframe;
+    if (!e.match->ref.in_pool || kf.p_cam.empty()) continue;
+    const RansacConfig& r = e.match->thresholds.ransac;
     const double threshold = r.inlier_threshold + r.inlier_threshold_per_metre * kf.median_depth;
     const DenseGates gates{config_.dense.distance_gate_factor * threshold,
                            config_.dense.plane_gate_factor * threshold};
-    plane = AssociateProjective(kf.p_cam, kf.n_cam,
-                                vertices[0].T_cam_srf * vertices[a + 1].T_cam_srf.Inverse(), pre, K,
-                                gates, config_.dense);
-    if (static_cast<int>(plane.size()) < config_.dense.min_matches) plane.clear();
-    total += static_cast<int>(plane.size());
+    e.plane = AssociateProjective(kf.p_cam, kf.n_cam, T_cur * graph_.Pose(kf.frame_index).Inverse(),
+                                  pre, K, gates, config_.dense);
+    if (static_cast<int>(e.plane.size()) < config_.dense.min_matches) e.plane.clear();
+    total += static_cast<int>(e.plane.size());
   }
   return total;
 }
 
-PoseGraphResult Tracker::DenseRounds(const std::vector<const RefMatch*>& used,
-                                     std::vector<GraphVertex>& vertices,
-                                     const std::vector<GraphEdge>& edges_in,
-                                     const PreprocessedFrame& pre, const Eigen::Matrix3d& K,
-                                     FrameResult& result) const {
-  std::vector<GraphEdge> edges = edges_in;
+SolveReport Tracker::DenseRounds(FrameWindow& window, const PreprocessedFrame& pre,
+                                 const Eigen::Matrix3d& K, FrameResult& result) {
   // Dense refinement (ICP rounds): associate each memory keyframe's cloud with this frame under
   // the current estimate, and solve with the current frame held by those point-to-plane edges
   // alone; the feature matches located the frame and chose the associations, the geometry
@@ -193,61 +204,28 @@ PoseGraphResult Tracker::DenseRounds(const std::vector<const RefMatch*>& used,
   // the silhouette, see dense_association.h; with them in the solve the mean E_R on
   // hubble_large_motion seeds 1-3 was 2.20/0.19/13.7 deg, without 0.10/0.06/5.09). Directions
   // the geometry leaves free keep the feature estimate (the solve starts there and has no
-  // gradient along them). Without any dense edge: the feature graph.
-  for (size_t a = 0; a < used.size(); ++a) edges[a].matches.clear();
-  PoseGraphResult best;
-  best.report.usable = false;
+  // gradient along them). A round that fails leaves the graph at the last usable one.
+  SolveReport best;
+  best.usable = false;
   result.dense_matches = 0;
+  std::vector<std::vector<PointMatch>> solved_plane(window.edges.size());
   const int rounds = config_.dense.enabled ? config_.dense.iterations : 0;
   for (int round = 0; round < rounds; ++round) {
-    const int dense = AssociateDense(used, vertices, pre, K, edges);
+    const int dense = AssociateDense(window, pre, K);
     if (dense == 0) break;
-    PoseGraphResult solved = OptimizePoseGraph(vertices, edges, config_.graph);
-    if (!solved.report.usable) break;
-    for (size_t v = 0; v < vertices.size(); ++v) vertices[v].T_cam_srf = solved.T_cam_srf[v];
+    SetFrameEdges(window, /*dense=*/true);
+    SolveReport solved = graph_.Solve(window.FreeFrames());
+    if (!solved.usable) break;
     result.dense_matches = dense;
+    for (size_t e = 0; e < window.edges.size(); ++e) solved_plane[e] = window.edges[e].plane;
     best = std::move(solved);
   }
+  for (size_t e = 0; e < window.edges.size(); ++e) window.edges[e].plane = solved_plane[e];
   return best;
 }
 
-bool Tracker::LocaliseDense(const Keyframe& current_frame, const PreprocessedFrame& pre,
-                            const Eigen::Matrix3d& K, const SE3& T_pred, FrameResult& result) {
-  const auto graph_start = std::chrono::steady_clock::now();
-  std::vector<RefMatch> refs;
-  for (const auto& kf : pool_.Select(T_pred, config_.tracking.memory_frames)) {
-    const bool free =
-        config_.graph.optimize_memory_poses && !kf->fixed && kf.get() != &pool_.anchor();
-    if (free || kf->p_cam.empty()) continue;
-    RefMatch m;
-    m.ref = {kf, true};
-    m.thresholds = PairThresholds(*kf, current_frame);
-    refs.push_back(std::move(m));
-  }
-  std::vector<GraphVertex> vertices{{current_frame.frame_index, T_pred, false}};
-  std::vector<GraphEdge> edges;
-  std::vector<const RefMatch*> used;
-  for (const RefMatch& m : refs) {
-    edges.push_back({static_cast<int>(vertices.size()), 0, {}, {}});
-    vertices.push_back({m.ref.keyframe->frame_index, m.ref.keyframe->T_cam_srf, true});
-    used.push_back(&m);
-  }
-  const PoseGraphResult solved = DenseRounds(used, vertices, edges, pre, K, result);
-  result.timings.graph_ms += MsSince(graph_start);
-  result.graph_vertices = static_cast<int>(vertices.size());
-  result.graph_edges = static_cast<int>(edges.size());
-  if (result.dense_matches < config_.dense.min_tracking_matches || !solved.report.usable ||
-      IsJump(solved.T_cam_srf[0], T_pred)) {
-    return false;
-  }
-  result.T_cam_srf = solved.T_cam_srf[0];
-  result.has_pose = true;
-  return true;
-}
-
-bool Tracker::Localise(const std::vector<RefMatch>& matched, const FrameFeatures& current,
-                       const PreprocessedFrame& pre, const Eigen::Matrix3d& K, const SE3& T_pred,
-                       bool check_jump, int min_inliers, FrameResult& result) {
+const Tracker::RefMatch* Tracker::BestReference(const std::vector<RefMatch>& matched,
+                                                int min_inliers, FrameResult& result) const {
   const RefMatch* best = nullptr;
   for (const RefMatch& m : matched) {
     if (!m.ransac.success) continue;
@@ -256,93 +234,159 @@ bool Tracker::Localise(const std::vector<RefMatch>& matched, const FrameFeatures
   result.inliers = best ? static_cast<int>(best->ransac.inliers.size()) : 0;
   if (!best || result.inliers < min_inliers) {
     result.note = "too few inliers (" + std::to_string(result.inliers) + ")";
-    return false;
+    return nullptr;
   }
+  return best;
+}
+
+Tracker::FrameWindow Tracker::BuildWindow(const std::vector<RefMatch>& matched, int frame,
+                                          const SE3& T_coarse) const {
+  // Every reference with enough inliers under the coarse pose joins, and every fixed keyframe
+  // with its cloud: at 10 deg of baseline and 40 m, feature matches thin out long before the
+  // surfaces stop overlapping, and without such edges the frame is held by the previous frame
+  // alone.
+  FrameWindow window;
+  window.frame = frame;
+  for (const RefMatch& m : matched) {
+    const SE3 T_cur_ref = T_coarse * m.ref.keyframe->T_cam_srf.Inverse();
+    WindowEdge edge;
+    edge.match = &m;
+    edge.ref_frame = m.ref.keyframe->frame_index;
+    edge.in_pool = m.ref.in_pool;
+    edge.inliers = Select(m.matches, RansacInliers(m.matches, T_cur_ref, m.thresholds.ransac));
+    edge.free = config_.graph.optimize_memory_poses && m.ref.in_pool && !m.ref.keyframe->fixed;
+    if (static_cast<int>(edge.inliers.size()) < config_.ransac.min_inliers) {
+      const bool dense_only = config_.dense.enabled && config_.dense.iterations > 0 &&
+                              m.ref.in_pool && !edge.free && !m.ref.keyframe->p_cam.empty();
+      if (!dense_only) continue;
+      edge.inliers.clear();
+    }
+    window.edges.push_back(std::move(edge));
+  }
+  return window;
+}
+
+void Tracker::ChooseGauge(FrameWindow& window) const {
+  // The gauge: a fixed reference with feature matches (the anchor, the keyframes), else the
+  // reference with the most inliers; dense-only references count only when dense edges exist.
+  if (window.edges.empty()) return;
+  for (const WindowEdge& e : window.edges) {
+    if (!e.free && !e.inliers.empty()) return;
+  }
+  WindowEdge* best = &window.edges.front();
+  for (WindowEdge& e : window.edges) {
+    if (e.inliers.size() > best->inliers.size()) best = &e;
+  }
+  best->free = false;
+}
+
+void Tracker::AddMemoryEdges(const FrameWindow& window) {
+  if (!config_.graph.memory_edges) return;
+  for (size_t a = 0; a < window.edges.size(); ++a) {
+    for (size_t b = a + 1; b < window.edges.size(); ++b) {
+      const WindowEdge& ea = window.edges[a];
+      const WindowEdge& eb = window.edges[b];
+      if (!ea.match->ref.in_pool || !eb.match->ref.in_pool) continue;
+      if (!ea.free && !eb.free) continue;  // constrains nothing in this window
+      EnsureKeyframeEdge(*ea.match->ref.keyframe, *eb.match->ref.keyframe);
+    }
+  }
+}
+
+SolveReport Tracker::Refine(FrameWindow& window, const PreprocessedFrame& pre,
+                            const Eigen::Matrix3d& K, FrameResult& result) {
+  SolveReport solved = DenseRounds(window, pre, K, result);
+  if (result.dense_matches == 0) {
+    SetFrameEdges(window, /*dense=*/false);
+    solved = graph_.Solve(window.FreeFrames());
+  }
+  result.graph_vertices = solved.parameter_blocks / 2;  // a pose is two blocks
+  result.graph_edges = solved.residual_blocks;
+  return solved;
+}
+
+bool Tracker::Localise(const std::vector<RefMatch>& matched, const PreprocessedFrame& pre,
+                       const Eigen::Matrix3d& K, int frame, const SE3& T_pred, bool check_jump,
+                       int min_inliers, FrameResult& result) {
+  const RefMatch* best = BestReference(matched, min_inliers, result);
+  if (!best) return false;
   const SE3 T_coarse = best->ransac.T_j_i * best->ref.keyframe->T_cam_srf;
   if (check_jump && IsJump(T_coarse, T_pred)) {
     result.note = "coarse pose jumps from the prediction";
     return false;
   }
-
-  // Vertices: the current frame (0) and every reference with enough inliers under the coarse
-  // pose; edges to the current frame, and between memory keyframes.
   const auto graph_start = std::chrono::steady_clock::now();
-  std::vector<GraphVertex> vertices{{current.index, T_coarse, false}};
-  std::vector<GraphEdge> edges;
-  std::vector<const RefMatch*> used;
-  for (const RefMatch& m : matched) {
-    const SE3 T_cur_ref = T_coarse * m.ref.keyframe->T_cam_srf.Inverse();
-    std::vector<PointMatch> inliers =
-        Select(m.matches, RansacInliers(m.matches, T_cur_ref, m.thresholds.ransac));
-    const bool free = config_.graph.optimize_memory_poses && m.ref.in_pool &&
-                      !m.ref.keyframe->fixed && m.ref.keyframe.get() != &pool_.anchor();
-    if (static_cast<int>(inliers.size()) < config_.ransac.min_inliers) {
-      // A fixed keyframe with its cloud can still hold the frame by the dense term: at 10 deg
-      // of baseline and 40 m, feature matches thin out long before the surfaces stop
-      // overlapping, and without such edges the frame is held by the previous frame alone.
-      const bool dense_only = config_.dense.enabled && config_.dense.iterations > 0 &&
-                              m.ref.in_pool && !free && !m.ref.keyframe->p_cam.empty();
-      if (!dense_only) continue;
-      inliers.clear();
-    }
-    const int v = static_cast<int>(vertices.size());
-    vertices.push_back({m.ref.keyframe->frame_index, m.ref.keyframe->T_cam_srf, !free});
-    edges.push_back({v, 0, std::move(inliers)});
-    used.push_back(&m);
-  }
-  // The gauge: a fixed reference with feature matches (the anchor, the keyframes), else the
-  // reference with the most inliers; dense-only references count only when dense edges exist.
-  bool gauge = false;
-  for (size_t v = 1; v < vertices.size(); ++v) {
-    gauge |= vertices[v].fixed && !edges[v - 1].matches.empty();
-  }
-  if (!gauge) {
-    size_t best_v = 1;
-    for (size_t v = 1; v < vertices.size(); ++v) {
-      if (edges[v - 1].matches.size() > edges[best_v - 1].matches.size()) best_v = v;
-    }
-    vertices[best_v].fixed = true;
-  }
-  if (config_.graph.memory_edges) {
-    for (size_t a = 0; a < used.size(); ++a) {
-      for (size_t b = a + 1; b < used.size(); ++b) {
-        if (!used[a]->ref.in_pool || !used[b]->ref.in_pool) continue;
-        if (vertices[a + 1].fixed && vertices[b + 1].fixed) continue;  // constrains nothing
-        const auto& matches = KeyframeMatches(*used[a]->ref.keyframe, *used[b]->ref.keyframe);
-        if (!matches.empty()) {
-          edges.push_back({static_cast<int>(a) + 1, static_cast<int>(b) + 1, matches});
-        }
-      }
-    }
-  }
-  PoseGraphResult solved = DenseRounds(used, vertices, edges, pre, K, result);
-  if (result.dense_matches == 0) solved = OptimizePoseGraph(vertices, edges, config_.graph);
+  FrameWindow window = BuildWindow(matched, frame, T_coarse);
+  ChooseGauge(window);
+  AddMemoryEdges(window);
+  graph_.SetPose(frame, T_coarse);
+  const SolveReport solved = Refine(window, pre, K, result);
   result.timings.graph_ms += MsSince(graph_start);
-  result.graph_vertices = static_cast<int>(vertices.size());
-  result.graph_edges = static_cast<int>(edges.size());
-  const SE3& T_refined = solved.T_cam_srf[0];
-  if (!solved.report.usable || (check_jump && IsJump(T_refined, T_pred))) {
-    result.note = solved.report.usable ? "refined pose jumps from the prediction"
-                                       : "pose graph failed: " + solved.report.message;
+  const SE3 T_refined = graph_.Pose(frame);
+  if (!solved.usable || (check_jump && IsJump(T_refined, T_pred))) {
+    result.note = solved.usable ? "refined pose jumps from the prediction"
+                                : "pose graph failed: " + solved.message;
     return false;
   }
-  for (size_t v = 1; v < vertices.size(); ++v) {
-    if (!vertices[v].fixed) used[v - 1]->ref.keyframe->T_cam_srf = solved.T_cam_srf[v];
+  for (WindowEdge& e : window.edges) {
+    if (e.free) e.match->ref.keyframe->T_cam_srf = graph_.Pose(e.ref_frame);
+    e.match = nullptr;  // `matched` ends with the caller; Accept needs the edges alone
   }
+  accepted_ = std::move(window);
   result.T_cam_srf = T_refined;
   result.has_pose = true;
   return true;
 }
 
-FrameResult Tracker::Track(const RgbdFrame& frame) {
-  const auto start = std::chrono::steady_clock::now();
-  FrameResult result;
-  result.frame_index = frame.index;
+bool Tracker::HoldByDenseTerm(const Keyframe& current, const PreprocessedFrame& pre,
+                              const Eigen::Matrix3d& K, const SE3& T_pred, FrameResult& result) {
+  const auto graph_start = std::chrono::steady_clock::now();
+  std::vector<RefMatch> refs;
+  for (const auto& kf : pool_.Select(T_pred, config_.tracking.memory_frames)) {
+    const bool free = config_.graph.optimize_memory_poses && !kf->fixed;
+    if (free || kf->p_cam.empty()) continue;
+    RefMatch m;
+    m.ref = {kf, true};
+    m.thresholds = PairThresholds(*kf, current);
+    refs.push_back(std::move(m));
+  }
+  FrameWindow window;
+  window.frame = current.frame_index;
+  for (const RefMatch& m : refs) {
+    WindowEdge edge;
+    edge.match = &m;
+    edge.ref_frame = m.ref.keyframe->frame_index;
+    edge.in_pool = true;
+    window.edges.push_back(std::move(edge));
+  }
+  graph_.SetPose(current.frame_index, T_pred);
+  const SolveReport solved = DenseRounds(window, pre, K, result);
+  result.timings.graph_ms += MsSince(graph_start);
+  result.graph_vertices = solved.parameter_blocks / 2;
+  result.graph_edges = solved.residual_blocks;
+  const SE3 T = graph_.Pose(current.frame_index);
+  if (result.dense_matches < config_.dense.min_tracking_matches || !solved.usable ||
+      IsJump(T, T_pred)) {
+    return false;
+  }
+  for (WindowEdge& e : window.edges) e.match = nullptr;  // `refs` ends here
+  accepted_ = std::move(window);
+  result.T_cam_srf = T;
+  result.has_pose = true;
+  return true;
+}
 
-  auto t = std::chrono::steady_clock::now();
-  const PreprocessedFrame pre = Preprocess(frame, config_.preprocess);
-  result.timings.preprocess_ms = MsSince(t);
-  t = std::chrono::steady_clock::now();
+void Tracker::SyncPoolFromGraph() {
+  for (const auto& kf : pool_.keyframes()) {
+    kf->T_cam_srf = graph_.Pose(kf->frame_index);
+    kf->fixed = graph_.IsFixed(kf->frame_index);
+  }
+}
+
+std::shared_ptr<Keyframe> Tracker::PrepareFrame(const RgbdFrame& frame,
+                                                const PreprocessedFrame& pre,
+                                                FrameResult& result) const {
+  const auto t = std::chrono::steady_clock::now();
   auto keyframe = std::make_shared<Keyframe>();
   keyframe->frame_index = frame.index;
   keyframe->features = ExtractFeatures(frame, pre, config_.features);
@@ -351,93 +395,154 @@ FrameResult Tracker::Track(const RgbdFrame& frame) {
   keyframe->median_depth = pre.stats.median_depth;
   keyframe->focal = frame.K(0, 0);
   result.timings.features_ms = MsSince(t);
+  return keyframe;
+}
+
+void Tracker::Initialise(std::shared_ptr<Keyframe> keyframe, const PreprocessedFrame& pre,
+                         FrameResult& result) {
+  if (pre.num_points == 0 || keyframe->features.size() < config_.tracking.min_inliers) {
+    result.state = TrackingState::kWaiting;
+    result.note = pre.num_points == 0 ? "no target depth" : "too few features";
+    return;
+  }
+  // The SRF: identity rotation, origin at the target's centroid. The anchor is the graph's
+  // gauge: fixed for every module.
+  keyframe->T_cam_srf = SE3(Eigen::Quaterniond::Identity(), pre.centroid_cam);
+  keyframe->fixed = true;
+  const OrientedCloud cloud = ExtractCloud(pre, config_.pool.cloud_stride);
+  keyframe->p_cam = cloud.p_cam;
+  keyframe->n_cam = cloud.n_cam;
+  graph_.AddFrame(keyframe->frame_index, keyframe->T_cam_srf);
+  graph_.SetFixed(keyframe->frame_index, true);
+  pool_.Insert(keyframe);
+  previous_ = keyframe;
+  previous_in_pool_ = true;
+  previous_index_ = keyframe->frame_index;
+  result.state = TrackingState::kInitialised;
+  result.has_pose = true;
+  result.T_cam_srf = keyframe->T_cam_srf;
+  result.keyframe = true;
+}
+
+bool Tracker::TrackWithFeatures(const Keyframe& current, const PreprocessedFrame& pre,
+                                const Eigen::Matrix3d& K, const SE3& T_pred, bool lost_before,
+                                FrameResult& result) {
+  const std::vector<RefMatch> matched =
+      MatchReferences(References(T_pred), current, result.timings);
+  result.references = static_cast<int>(matched.size());
+  result.state = lost_before ? TrackingState::kRelocalised : TrackingState::kTracking;
+  if (Localise(matched, pre, K, current.frame_index, T_pred, velocity_.has_value() && !lost_before,
+               config_.tracking.min_inliers, result)) {
+    return true;
+  }
+  // Re-localisation against the whole pool, without the prediction.
+  std::vector<Reference> everything;
+  for (const auto& kf : pool_.keyframes()) everything.push_back({kf, true});
+  const std::vector<RefMatch> all = MatchReferences(everything, current, result.timings);
+  const std::string why = result.note;
+  const bool ok = Localise(all, pre, K, current.frame_index, T_pred, false,
+                           config_.tracking.relocalize_min_inliers, result);
+  result.state = TrackingState::kRelocalised;
+  result.note = ok ? "relocalised after: " + why : why;
+  return ok;
+}
+
+void Tracker::MarkLost(int frame, const SE3& T_pred, FrameResult& result) {
+  // Nothing is learnt from a lost frame: its variable and edges leave the graph.
+  graph_.RemoveFrame(frame);
+  result.state = TrackingState::kLost;
+  result.has_pose = true;
+  result.T_cam_srf = T_pred;
+}
+
+void Tracker::Accept(std::shared_ptr<Keyframe> keyframe, const PreprocessedFrame& pre,
+                     FrameResult& result) {
+  const int frame = keyframe->frame_index;
+  velocity_ = frame - previous_index_ == 1
+                  ? std::optional<SE3>(result.T_cam_srf * previous_->T_cam_srf.Inverse())
+                  : std::nullopt;
+  keyframe->T_cam_srf = result.T_cam_srf;
+  graph_.RemoveEdges(frame);
+  const bool insert = pool_.ShouldInsert(result.T_cam_srf);
+  if (insert) {
+    const OrientedCloud cloud = ExtractCloud(pre, config_.pool.cloud_stride);
+    keyframe->p_cam = cloud.p_cam;
+    keyframe->n_cam = cloud.n_cam;
+    // The new keyframe's edges to the keyframes it was solved against stay in the graph.
+    if (config_.graph.memory_edges) {
+      for (const WindowEdge& e : accepted_.edges) {
+        if (e.in_pool && graph_.HasFrame(e.ref_frame)) {
+          graph_.AddEdge(e.ref_frame, frame, e.inliers, e.plane);
+          keyframe_pairs_.insert({e.ref_frame, frame});
+        }
+      }
+    }
+    const int evicted = pool_.Insert(keyframe);
+    if (evicted >= 0) {
+      graph_.RemoveFrame(evicted);
+      for (auto it = keyframe_pairs_.begin(); it != keyframe_pairs_.end();) {
+        it = (it->first == evicted || it->second == evicted) ? keyframe_pairs_.erase(it)
+                                                             : std::next(it);
+      }
+    }
+    result.keyframe = true;
+  }
+  // The previous frame stays in the graph only as a keyframe.
+  if (!previous_in_pool_ && previous_->frame_index != frame) {
+    graph_.RemoveFrame(previous_->frame_index);
+  }
+  accepted_ = {};
+  previous_ = std::move(keyframe);
+  previous_in_pool_ = insert;
+  previous_index_ = frame;
+}
+
+FrameResult Tracker::Track(const RgbdFrame& frame) {
+  const auto start = std::chrono::steady_clock::now();
+  if (previous_ && frame.index <= previous_index_) {
+    throw std::invalid_argument("Tracker::Track: frame " + std::to_string(frame.index) +
+                                " after frame " + std::to_string(previous_index_) +
+                                " (frames must come in increasing index order)");
+  }
+  FrameResult result;
+  result.frame_index = frame.index;
   auto finish = [&]() {
     result.timings.total_ms = MsSince(start);
     return result;
   };
-
+  auto t = std::chrono::steady_clock::now();
+  const PreprocessedFrame pre = Preprocess(frame, config_.preprocess);
+  result.timings.preprocess_ms = MsSince(t);
+  std::shared_ptr<Keyframe> keyframe = PrepareFrame(frame, pre, result);
   if (!previous_) {
-    // Initialisation: the SRF (identity rotation, origin at the target's centroid).
-    if (pre.num_points == 0 || keyframe->features.size() < config_.tracking.min_inliers) {
-      result.state = TrackingState::kWaiting;
-      result.note = pre.num_points == 0 ? "no target depth" : "too few features";
-      return finish();
-    }
-    keyframe->T_cam_srf = SE3(Eigen::Quaterniond::Identity(), pre.centroid_cam);
-    const OrientedCloud cloud = ExtractCloud(pre, config_.pool.cloud_stride);
-    keyframe->p_cam = cloud.p_cam;
-    keyframe->n_cam = cloud.n_cam;
-    pool_.Insert(keyframe);
-    previous_ = keyframe;
-    previous_index_ = frame.index;
-    result.state = TrackingState::kInitialised;
-    result.has_pose = true;
-    result.T_cam_srf = keyframe->T_cam_srf;
-    result.keyframe = true;
+    Initialise(std::move(keyframe), pre, result);
     return finish();
   }
 
+  SyncPoolFromGraph();
   const SE3 T_pred = Predict(frame.index);
   const bool lost_before = frame.index - previous_index_ > 1;
+  graph_.AddFrame(frame.index, T_pred);
   bool ok = false;
   if (pre.num_points == 0 || keyframe->features.size() < 3) {
     result.note = pre.num_points == 0 ? "no target depth" : "too few features";
   } else {
-    const std::vector<RefMatch> matched =
-        MatchReferences(References(T_pred), *keyframe, result.timings);
-    result.references = static_cast<int>(matched.size());
-    ok = Localise(matched, keyframe->features, pre, frame.K, T_pred,
-                  velocity_.has_value() && !lost_before, config_.tracking.min_inliers, result);
-    result.state = lost_before ? TrackingState::kRelocalised : TrackingState::kTracking;
-    if (!ok) {
-      // Re-localisation against the whole pool, without the prediction.
-      std::vector<Reference> everything;
-      for (const auto& kf : pool_.keyframes()) everything.push_back({kf, true});
-      const std::vector<RefMatch> all = MatchReferences(everything, *keyframe, result.timings);
-      const std::string why = result.note;
-      ok = Localise(all, keyframe->features, pre, frame.K, T_pred, false,
-                    config_.tracking.relocalize_min_inliers, result);
-      result.state = TrackingState::kRelocalised;
-      if (ok) result.note = "relocalised after: " + why;
-      if (!ok) result.note = why;
-    }
+    ok = TrackWithFeatures(*keyframe, pre, frame.K, T_pred, lost_before, result);
   }
   // Features failed (too few of them, or too few inliers even against the whole pool): the
   // dense term alone from the prediction, while the track is fresh (ICP through a feature-poor
   // view, e.g. a CubeSat face seen head-on, or a blinded camera).
   if (!ok && pre.num_points > 0 && velocity_.has_value() && !lost_before &&
-      LocaliseDense(*keyframe, pre, frame.K, T_pred, result)) {
+      HoldByDenseTerm(*keyframe, pre, frame.K, T_pred, result)) {
     ok = true;
     result.state = TrackingState::kTracking;
     result.note = "dense only (features: " + result.note + ")";
   }
   if (!ok) {
-    result.state = TrackingState::kLost;
-    result.has_pose = true;
-    result.T_cam_srf = T_pred;
+    MarkLost(frame.index, T_pred, result);
     return finish();
   }
-
-  velocity_ = frame.index - previous_index_ == 1
-                  ? std::optional<SE3>(result.T_cam_srf * previous_->T_cam_srf.Inverse())
-                  : std::nullopt;
-  keyframe->T_cam_srf = result.T_cam_srf;
-  if (pool_.ShouldInsert(result.T_cam_srf)) {
-    const OrientedCloud cloud = ExtractCloud(pre, config_.pool.cloud_stride);
-    keyframe->p_cam = cloud.p_cam;
-    keyframe->n_cam = cloud.n_cam;
-    const int evicted = pool_.Insert(keyframe);
-    if (evicted >= 0) {
-      for (auto it = keyframe_matches_.begin(); it != keyframe_matches_.end();) {
-        it = (it->first.first == evicted || it->first.second == evicted)
-                 ? keyframe_matches_.erase(it)
-                 : std::next(it);
-      }
-    }
-    result.keyframe = true;
-  }
-  previous_ = keyframe;
-  previous_index_ = frame.index;
+  Accept(std::move(keyframe), pre, result);
   return finish();
 }
 

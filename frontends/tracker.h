@@ -1,8 +1,9 @@
-// The pose tracker (paper III-A, docs/ARCHITECTURE.md 1.1): per frame, preprocessing, features, matching
-// against the previous frame and up to K memory keyframes, the 3D filter, RANSAC for the coarse
-// pose, the sliding-window pose graph for the refined pose, and the memory pool's keyframe
-// rules. Poses are T_cam_srf: the SRF is fixed by frame 0 (identity rotation with respect to
-// camera 0, origin at the centroid of frame 0's target points).
+// The pose tracker (paper III-A, docs/ARCHITECTURE.md "One frame"): per frame, preprocessing,
+// features, matching against the previous frame and up to K memory keyframes, the 3D filter,
+// RANSAC for the coarse pose, the refined pose from a window of the keyframe graph
+// (keyframe_graph.h: the current frame and its references, eq. 2-4), and the memory pool's
+// keyframe rules. Poses are T_cam_srf: the SRF is fixed by frame 0 (identity rotation with
+// respect to camera 0, origin at the centroid of frame 0's target points).
 //
 // States, per frame:
 //   initialised   the first frame with enough target features; it defines the SRF
@@ -19,11 +20,15 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
+#include "ncslam/frontends/consistency_filter.h"
+#include "ncslam/frontends/keyframe_graph.h"
 #include "ncslam/frontends/memory_pool.h"
-#include "ncslam/frontends/pose_graph.h"
+#include "ncslam/frontends/preprocess.h"
+#include "ncslam/frontends/ransac.h"
 #include "ncslam/frontends/rgbd_frame.h"
 #include "ncslam/frontends/tracker_config.h"
 
@@ -70,10 +75,16 @@ class Tracker {
   // Throws std::invalid_argument for an invalid config (ValidateTrackerConfig).
   explicit Tracker(const TrackerConfig& config);
 
+  // Frames come in increasing index order (std::invalid_argument otherwise).
   FrameResult Track(const RgbdFrame& frame);
 
   const MemoryPool& pool() const { return pool_; }
   const TrackerConfig& config() const { return config_; }
+  // The keyframe graph: the pool's keyframe poses and their edges. Other modules add their own
+  // variables and factors to it and solve their own windows (docs/ARCHITECTURE.md); keyframe
+  // poses they commit, and the keyframes they fix, reach the pool at the next frame.
+  KeyframeGraph& graph() { return graph_; }
+  const KeyframeGraph& graph() const { return graph_; }
 
  private:
   struct Reference {
@@ -90,6 +101,54 @@ class Tracker {
     std::vector<PointMatch> matches;  // p_i in the reference, p_j in the current frame
     RansacResult ransac;
   };
+  // One reference of the current frame's graph window and its edge to the current frame.
+  struct WindowEdge {
+    const RefMatch* match = nullptr;  // valid while the frame is localised
+    int ref_frame = -1;
+    bool in_pool = false;
+    bool free = false;                // the reference moves in the solve
+    std::vector<PointMatch> inliers;  // feature matches consistent with the coarse pose
+    std::vector<PointMatch> plane;    // dense associations of the last usable round
+  };
+  struct FrameWindow {
+    int frame = -1;  // the current frame
+    std::vector<WindowEdge> edges;
+    std::vector<int> FreeFrames() const;
+  };
+
+  // The stages of Track, in the order of the method.
+  std::shared_ptr<Keyframe> PrepareFrame(const RgbdFrame& frame, const PreprocessedFrame& pre,
+                                         FrameResult& result) const;
+  void Initialise(std::shared_ptr<Keyframe> keyframe, const PreprocessedFrame& pre,
+                  FrameResult& result);
+  // Features against the predicted references, then against the whole pool (re-localisation).
+  bool TrackWithFeatures(const Keyframe& current, const PreprocessedFrame& pre,
+                         const Eigen::Matrix3d& K, const SE3& T_pred, bool lost_before,
+                         FrameResult& result);
+  // The dense term alone from the prediction, against the selected fixed keyframes; false when
+  // fewer than dense.min_tracking_matches associations or a jump.
+  bool HoldByDenseTerm(const Keyframe& current, const PreprocessedFrame& pre,
+                       const Eigen::Matrix3d& K, const SE3& T_pred, FrameResult& result);
+  void MarkLost(int frame, const SE3& T_pred, FrameResult& result);
+  // Velocity, keyframe decision, the graph's bookkeeping (edges kept between keyframes, the
+  // previous frame's variable released, the evicted keyframe removed).
+  void Accept(std::shared_ptr<Keyframe> keyframe, const PreprocessedFrame& pre,
+              FrameResult& result);
+
+  // The steps of Localise: coarse pose from the best reference, the graph window, its gauge,
+  // the memory edges, the refinement, the checks.
+  bool Localise(const std::vector<RefMatch>& matched, const PreprocessedFrame& pre,
+                const Eigen::Matrix3d& K, int frame, const SE3& T_pred, bool check_jump,
+                int min_inliers, FrameResult& result);
+  const RefMatch* BestReference(const std::vector<RefMatch>& matched, int min_inliers,
+                                FrameResult& result) const;
+  FrameWindow BuildWindow(const std::vector<RefMatch>& matched, int frame,
+                          const SE3& T_coarse) const;
+  void ChooseGauge(FrameWindow& window) const;
+  void AddMemoryEdges(const FrameWindow& window);
+  // Dense rounds, or the feature graph when no round had associations.
+  SolveReport Refine(FrameWindow& window, const PreprocessedFrame& pre, const Eigen::Matrix3d& K,
+                     FrameResult& result);
 
   SE3 Predict(int frame_index) const;
   std::vector<Reference> References(const SE3& T_pred) const;
@@ -100,37 +159,33 @@ class Tracker {
   // MatchReference for every reference, in parallel; the stage times are summed into timings.
   std::vector<RefMatch> MatchReferences(const std::vector<Reference>& refs, const Keyframe& current,
                                         StageTimings& timings) const;
-  // Matches between two memory keyframes (cached): inliers of their RANSAC.
-  const std::vector<PointMatch>& KeyframeMatches(const Keyframe& a, const Keyframe& b);
-  // Coarse pose from the best reference, then the pose graph. Returns false when too few
-  // inliers or the result jumps from the prediction.
-  bool Localise(const std::vector<RefMatch>& matched, const FrameFeatures& current,
-                const PreprocessedFrame& pre, const Eigen::Matrix3d& K, const SE3& T_pred,
-                bool check_jump, int min_inliers, FrameResult& result);
-  // The point-to-plane associations of each memory reference's edge (edges[a] belongs to
-  // used[a], vertex a + 1) under the vertices' poses; returns their total.
-  int AssociateDense(const std::vector<const RefMatch*>& used,
-                     const std::vector<GraphVertex>& vertices, const PreprocessedFrame& pre,
-                     const Eigen::Matrix3d& K, std::vector<GraphEdge>& edges) const;
+  // The feature edge between two memory keyframes, added to the graph once per pair: the
+  // matches consistent with their current poses.
+  void EnsureKeyframeEdge(const Keyframe& a, const Keyframe& b);
+  // The current frame's edges in the graph: the feature inliers, or the dense associations.
+  void SetFrameEdges(const FrameWindow& window, bool dense);
+  // The point-to-plane associations of each memory reference under the graph's poses; returns
+  // their total.
+  int AssociateDense(FrameWindow& window, const PreprocessedFrame& pre,
+                     const Eigen::Matrix3d& K) const;
+  // ICP rounds (dense_association.h): associate, solve with the current frame held by its
+  // dense edges alone, repeat. Returns the last usable solve; result.dense_matches is 0 (and the
+  // report unusable) when no round succeeded.
+  SolveReport DenseRounds(FrameWindow& window, const PreprocessedFrame& pre,
+                          const Eigen::Matrix3d& K, FrameResult& result);
   bool IsJump(const SE3& T, const SE3& T_pred) const;
-  // ICP rounds (dense_association.h): associate under the vertices' poses, solve with the
-  // current frame held by its dense edges alone, move the vertices there. Returns the last
-  // usable solve; result.dense_matches is 0 (and the result unusable) when no round succeeded.
-  PoseGraphResult DenseRounds(const std::vector<const RefMatch*>& used,
-                              std::vector<GraphVertex>& vertices,
-                              const std::vector<GraphEdge>& edges, const PreprocessedFrame& pre,
-                              const Eigen::Matrix3d& K, FrameResult& result) const;
-  // The frame from the prediction and the dense term alone, against the selected fixed
-  // keyframes; false when fewer than dense.min_tracking_matches associations or a jump.
-  bool LocaliseDense(const Keyframe& current, const PreprocessedFrame& pre,
-                     const Eigen::Matrix3d& K, const SE3& T_pred, FrameResult& result);
+  // The pool's cached poses and fixed flags from the graph (other modules may have moved them).
+  void SyncPoolFromGraph();
 
   TrackerConfig config_;
   MemoryPool pool_;
+  KeyframeGraph graph_;
   std::shared_ptr<Keyframe> previous_;  // last successfully tracked frame
-  std::optional<SE3> velocity_;         // T_c(k)_c(k-1) between the last two tracked frames
+  bool previous_in_pool_ = false;
+  std::optional<SE3> velocity_;  // T_c(k)_c(k-1) between the last two tracked frames
   int previous_index_ = -1;
-  std::map<std::pair<int, int>, std::vector<PointMatch>> keyframe_matches_;
+  std::set<std::pair<int, int>> keyframe_pairs_;  // keyframe pairs whose edge is settled
+  FrameWindow accepted_;  // the window of the frame just localised, for Accept
 };
 
 }  // namespace ncslam

@@ -67,7 +67,8 @@ trfe::CloudMatrix6f MergeKeyframeClouds(const MemoryPool& pool) {
 }
 
 TrfEstimate EstimateTrf(const MemoryPool& pool, const trfe::TrfePredictor& predictor,
-                        const TrfeConfig& config, int frame_index, const std::string& trigger) {
+                        const TrfeConfig& config, int frame_index, const std::string& trigger,
+                        FactorGraph& graph) {
   TrfEstimate estimate;
   estimate.frame_index = frame_index;
   estimate.trigger = trigger;
@@ -91,15 +92,20 @@ TrfEstimate EstimateTrf(const MemoryPool& pool, const trfe::TrfePredictor& predi
   options.sigma_rotation = config.sigma_rotation_deg * M_PI / 180.0;
   options.sigma_translation = std::max(1e-6, config.sigma_translation_ratio * radius);
 
-  // The TRF variable and its alignment factor in a graph of their own: the tracker's factors
-  // are relative poses in the SRF and do not constrain T_srf_trf (the reconstruction's will).
-  FactorGraph graph;
-  const Key key = MakeKey(kTrfKey, 0);
-  graph.AddVariable(key, std::make_unique<PoseVariable>(SE3(q_srf_trf, centroid)));
+  // The TRF variable of the keyframe graph, created at the first prediction; each prediction
+  // is one more alignment factor on it. The tracker's factors are relative poses in the SRF and
+  // do not constrain T_srf_trf, so its window holds the alignment factors alone.
+  const Key key = kTrfFrameKey;
+  if (!graph.HasVariable(key)) {
+    graph.AddVariable(key, std::make_unique<PoseVariable>(SE3(q_srf_trf, centroid)));
+  }
   graph.AddFactor(std::make_unique<TrfAlignmentFactor>(key, q_srf_trf, centroid, options));
-  CeresBackend backend;
-  backend.Solve(graph);
-  estimate.T_srf_trf = graph.Get<PoseVariable>(key).value();
+  const SolveReport report = CeresBackend().Solve(graph, GraphWindow{key});
+  if (!report.usable) {
+    throw std::runtime_error("TRFE: the T_srf_trf solve failed: " + report.message);
+  }
+  estimate.T_srf_trf = graph.PoseValue(key);
+  estimate.alignment_factors = static_cast<int>(graph.FactorsOf(key).size());
   estimate.solve_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return estimate;

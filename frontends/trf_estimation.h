@@ -1,8 +1,10 @@
-// Target reference frame estimation in the pipeline (paper section III-C, docs/ARCHITECTURE.md 1.3):
-// once the memory pool covers the target well enough, the keyframes' target points are merged
-// in the SRF, TRFE-Net predicts the body axes, and a TrfAlignmentFactor on T_srf_trf (the
-// predicted rotation, nearest accepted answer, and the merged cloud's centroid) is solved in a
-// factor graph. From then on poses are reported as T_cam_trf = T_cam_srf * T_srf_trf.
+// Target reference frame estimation in the pipeline (paper section III-C, docs/ARCHITECTURE.md
+// 1.3): once the memory pool covers the target well enough, the keyframes' target points are
+// merged in the SRF, TRFE-Net predicts the body axes, and a TrfAlignmentFactor (the predicted
+// rotation, nearest accepted answer, and the merged cloud's centroid) joins the one T_srf_trf
+// variable of the keyframe graph (key kTrfFrameKey); the window of that variable is solved, so
+// every prediction made so far is fused. From then on poses are reported as
+// T_cam_trf = T_cam_srf * T_srf_trf.
 //
 // Coverage: the fraction of kCoverageDirections directions, spread evenly over the sphere
 // around the target (SRF), that lie within coverage_angle_deg of the direction from the SRF
@@ -12,6 +14,7 @@
 
 #include <string>
 
+#include "ncslam/core/factor_graph.h"
 #include "ncslam/core/se3.h"
 #include "ncslam/frontends/memory_pool.h"
 #include "ncslam/frontends/trfe/trfe_predictor.h"
@@ -44,11 +47,15 @@ struct TrfEstimate {
   int cloud_points = 0;             // merged points (before resampling to the network's size)
   trfe::TrfePrediction prediction;  // in the SRF (R_cloud_trf = R_srf_trf as predicted)
   SE3 T_srf_trf;                    // after the factor-graph solve
+  int alignment_factors = 0;        // TRF alignment factors in the graph (predictions fused)
   double solve_ms = 0.0;
 };
 
-// Throws std::runtime_error when the pool has too few points for the network.
+// Adds the prediction to `graph` (the keyframe graph; T_srf_trf is created at the first
+// prediction) and solves T_srf_trf's window. Throws std::runtime_error when the pool has too few
+// points for the network.
 TrfEstimate EstimateTrf(const MemoryPool& pool, const trfe::TrfePredictor& predictor,
-                        const TrfeConfig& config, int frame_index, const std::string& trigger);
+                        const TrfeConfig& config, int frame_index, const std::string& trigger,
+                        FactorGraph& graph);
 
 }  // namespace ncslam

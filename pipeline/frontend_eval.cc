@@ -15,15 +15,15 @@
 #include <string>
 #include <vector>
 
-#include "ncslam/io/dataset_layout.h"
-#include "ncslam/io/pose_io.h"
 #include "ncslam/frontends/consistency_filter.h"
 #include "ncslam/frontends/descriptor_matching.h"
 #include "ncslam/frontends/feature_extraction.h"
-#include "ncslam/pipeline/heap_tuning.h"
 #include "ncslam/frontends/preprocess.h"
 #include "ncslam/frontends/ransac.h"
 #include "ncslam/frontends/sequence_reader.h"
+#include "ncslam/io/dataset_layout.h"
+#include "ncslam/io/pose_io.h"
+#include "ncslam/pipeline/heap_tuning.h"
 
 namespace {
 
@@ -98,8 +98,7 @@ int main(int argc, char** argv) {
 
   try {
     const SequenceReader reader(sequence);
-    const io::PoseMap truth =
-        io::ReadPoseDirectory(std::filesystem::path(sequence) / io::kPoseDir);
+    const io::PoseMap truth = io::ReadPoseDirectory(std::filesystem::path(sequence) / io::kPoseDir);
     const int frames =
         max_frames > 0 ? std::min(max_frames, reader.NumFrames()) : reader.NumFrames();
     std::vector<RgbdFrame> raw(frames);

@@ -9,14 +9,14 @@
 #include <stdexcept>
 #include <vector>
 
-#include "ncslam/io/dataset_layout.h"
 #include "ncslam/eval/evaluation_report.h"
+#include "ncslam/frontends/sequence_reader.h"
+#include "ncslam/io/dataset_layout.h"
 #include "ncslam/io/pose_io.h"
 #include "ncslam/io/symmetry_io.h"
 #include "ncslam/io/tum_trajectory.h"
 #include "ncslam/pipeline/axes_overlay.h"
 #include "ncslam/pipeline/pose_plot.h"
-#include "ncslam/frontends/sequence_reader.h"
 
 namespace ncslam {
 namespace fs = std::filesystem;
@@ -80,6 +80,7 @@ void WriteTrfeYaml(std::ostream& out, const TrackSummary& s) {
   const Eigen::Matrix3d R = e.T_srf_trf.rotation().toRotationMatrix();
   const Eigen::Vector3d t = e.T_srf_trf.translation();
   out << "]\n  inference_ms: " << p.milliseconds << "\n  solve_ms: " << e.solve_ms
+      << "\n  alignment_factors: " << e.alignment_factors
       << "\n  T_srf_trf:  # rows of the 4x4 transform\n";
   for (int i = 0; i < 3; ++i) {
     out << "    - [" << R(i, 0) << ", " << R(i, 1) << ", " << R(i, 2) << ", " << t(i) << "]\n";
@@ -103,6 +104,8 @@ void WriteRunYaml(const fs::path& path, const TrackOptions& options, const Track
   out << "tracking_seconds: " << s.tracking_seconds << "\n";
   out << "reading_seconds: " << s.reading_seconds << "\n";
   out << "keyframes: " << s.keyframes << "\n";
+  out << "keyframe_graph:  # at the end of the run (docs/ARCHITECTURE.md section 3)\n"
+      << "  variables: " << s.graph_variables << "\n  factors: " << s.graph_factors << "\n";
   out << "median_ms:\n";
   const StageTimings& m = s.median_ms;
   out << "  preprocess: " << m.preprocess_ms << "\n  features: " << m.features_ms
@@ -184,7 +187,8 @@ TrackSummary TrackSequence(const TrackOptions& options) {
   // Runs TRFE once; on success the poses written so far are rewritten in the TRF.
   auto run_trfe = [&](int frame_index, const std::string& trigger) {
     try {
-      summary.trf = EstimateTrf(tracker.pool(), *predictor, trfe_config, frame_index, trigger);
+      summary.trf = EstimateTrf(tracker.pool(), *predictor, trfe_config, frame_index, trigger,
+                                tracker.graph().graph());
     } catch (const std::exception& e) {
       summary.trfe_note = std::string("failed: ") + e.what();
       return;
@@ -223,7 +227,7 @@ TrackSummary TrackSequence(const TrackOptions& options) {
     const SE3 T_srf_out = summary.trf ? summary.trf->T_srf_trf : SE3();
     if (result.has_pose) {
       io::WritePoseFile(pose_dir / io::PoseFileName(result.frame_index),
-                          result.T_cam_srf * T_srf_out);
+                        result.T_cam_srf * T_srf_out);
     }
     if (options.draw_axes) {
       const std::string name = io::PoseFileName(result.frame_index);
@@ -250,6 +254,8 @@ TrackSummary TrackSequence(const TrackOptions& options) {
   summary.frames = total;
   summary.frame_rate_hz = summary.tracking_seconds > 0 ? total / summary.tracking_seconds : 0.0;
   summary.keyframes = tracker.pool().size();
+  summary.graph_variables = static_cast<int>(tracker.graph().graph().NumVariables());
+  summary.graph_factors = static_cast<int>(tracker.graph().graph().NumFactors());
   summary.median_ms = MedianTimings(results);
 
   io::WriteTumTrajectory(options.out / io::kTumTrajectoryFile, estimates, reader.meta().fps);

@@ -41,6 +41,8 @@ struct TrackSummary {
   double frame_rate_hz = 0.0;  // frames / tracking_seconds
   std::map<std::string, int> states;
   int keyframes = 0;
+  int graph_variables = 0;  // in the keyframe graph at the end: keyframes, T_srf_trf, ...
+  int graph_factors = 0;
   StageTimings median_ms;                             // per stage, median over frames
   std::optional<eval::RunEvaluation> evaluation;      // when the sequence has ground truth
   std::optional<eval::RunEvaluation> evaluation_trf;  // ... and TRFE ran: the trf scores

@@ -11,15 +11,15 @@
 
 #include "ncslam/io/camera_io.h"
 #include "ncslam/io/dataset_layout.h"
+#include "ncslam/io/ply_writer.h"
+#include "ncslam/io/pose_io.h"
+#include "ncslam/io/sequence_meta.h"
+#include "ncslam/io/symmetry_io.h"
 #include "ncslam/sim/mesh_model_loader.h"
 #include "ncslam/sim/presets.h"
 #include "ncslam/sim/procedural_spacecraft.h"
 #include "ncslam/sim/renderer.h"
 #include "ncslam/sim/trajectory.h"
-#include "ncslam/io/ply_writer.h"
-#include "ncslam/io/pose_io.h"
-#include "ncslam/io/sequence_meta.h"
-#include "ncslam/io/symmetry_io.h"
 
 namespace ncslam::sim {
 namespace fs = std::filesystem;
@@ -102,8 +102,7 @@ GenerateSummary GenerateSequence(const GenerateOptions& options) {
   summary.depth_scale = ChooseDepthScale(max_range + ModelRadius(model));
 
   const fs::path& out = options.out;
-  for (const char* dir :
-       {io::kRgbDir, io::kDepthDir, io::kMaskDir, io::kPoseDir, io::kModelDir}) {
+  for (const char* dir : {io::kRgbDir, io::kDepthDir, io::kMaskDir, io::kPoseDir, io::kModelDir}) {
     CreateDirectory(out / dir);
   }
   io::WriteCameraIntrinsics(out / io::kCameraFile, camera.K);

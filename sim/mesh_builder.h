@@ -44,7 +44,8 @@ class MeshBuilder {
 
 // The rotations about the body axes by multiples of 90 / 180 degrees used as symmetry sets.
 SE3 RotationAbout(const Eigen::Vector3d& axis, double angle);
-// {I, Rx(180), Ry(180), Rz(180)}: X or -X, Y or -Y (two-fold, the "X or -X" of docs/ARCHITECTURE.md 1.3).
+// {I, Rx(180), Ry(180), Rz(180)}: X or -X, Y or -Y (two-fold, the "X or -X" of
+// docs/ARCHITECTURE.md 1.3).
 std::vector<SE3> TwoFoldSymmetries();
 // Rotations about +X by k * 360 / steps degrees, k = 0 .. steps-1 (axial symmetry, sampled).
 std::vector<SE3> AxialSymmetries(int steps);

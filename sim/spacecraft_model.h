@@ -8,14 +8,14 @@
 #include <vector>
 
 #include "ncslam/core/se3.h"
-#include "ncslam/sim/material.h"
 #include "ncslam/io/mesh.h"
+#include "ncslam/sim/material.h"
 
 namespace ncslam::sim {
 
 struct SpacecraftModel {
   std::string name;
-  io::Mesh mesh;                     // body frame, metres; per-vertex colours optional
+  io::Mesh mesh;                       // body frame, metres; per-vertex colours optional
   std::vector<int> triangle_material;  // one index into `materials` per triangle
   std::vector<Material> materials;
   std::vector<SE3> symmetries;  // T_obj_objsym, identity first

@@ -1,7 +1,7 @@
-// Training and test clouds for TRFE-Net (docs/ARCHITECTURE.md 1.3): the network sees the merged keyframe
-// cloud, 2048 points with normals, in an arbitrary frame, and predicts the body frame's X and Y
-// axes in it. A cloud is made from a precomputed TrfeShape (trfe_shape.h) in these steps, all in
-// the body frame (TRF) until step 5:
+// Training and test clouds for TRFE-Net (docs/ARCHITECTURE.md 1.3): the network sees the merged
+// keyframe cloud, 2048 points with normals, in an arbitrary frame, and predicts the body frame's X
+// and Y axes in it. A cloud is made from a precomputed TrfeShape (trfe_shape.h) in these steps, all
+// in the body frame (TRF) until step 5:
 //
 //   1. visibility: 2..6 viewpoints in a cone around a random main direction, a few model radii
 //      away; a sample is kept when one of them sees it (facing it, segment unoccluded);

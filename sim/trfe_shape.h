@@ -23,10 +23,10 @@
 #include <vector>
 
 #include "ncslam/core/se3.h"
+#include "ncslam/io/mesh.h"
 #include "ncslam/sim/embree_scene.h"
 #include "ncslam/sim/procedural_spacecraft.h"
 #include "ncslam/sim/spacecraft_model.h"
-#include "ncslam/io/mesh.h"
 
 namespace ncslam::sim {
 

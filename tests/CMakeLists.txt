@@ -32,3 +32,6 @@ add_subdirectory(training)
 # Every document a source file cites is in the repository.
 add_test(NAME repository.DocumentReferencesResolve
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-doc-references.sh ${PROJECT_SOURCE_DIR})
+
+# The installed package and what the core libraries link (docs/API.md).
+add_subdirectory(install)

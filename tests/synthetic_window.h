@@ -54,7 +54,8 @@ inline void AddMatches(const WindowSpec& spec, int i, int j, std::mt19937& rng, 
     w.graph.AddFactor(
         std::make_unique<PointToPointFactor>(PoseKey(i), PoseKey(j), p_i, p_j, spec.huber_width));
     w.graph.AddFactor(std::make_unique<NormalAngleFactor>(
-        PoseKey(i), PoseKey(j), p_i, n_i, p_j, n_j, RobustKernel::Huber(spec.huber_width)));
+        PoseKey(i), PoseKey(j), p_i, n_i, p_j, n_j,
+        NoiseModel::Unit(3).Robust(RobustKernel::Huber(spec.huber_width))));
   }
   if (spec.match_sets) {
     MatchSetOptions options;

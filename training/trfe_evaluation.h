@@ -9,8 +9,8 @@
 #include <functional>
 #include <vector>
 
-#include "ncslam/sim/trfe_dataset.h"
 #include "ncslam/frontends/trfe/trfe_net.h"
+#include "ncslam/sim/trfe_dataset.h"
 #include "ncslam/training/trfe_scores.h"
 
 namespace ncslam::trfe {

@@ -10,9 +10,9 @@
 #include <stdexcept>
 
 #include "ncslam/frontends/trfe/trfe_categories.h"
-#include "ncslam/training/trfe_evaluation.h"
 #include "ncslam/frontends/trfe/trfe_inference.h"
 #include "ncslam/frontends/trfe/trfe_weights.h"
+#include "ncslam/training/trfe_evaluation.h"
 
 namespace ncslam::trfe {
 namespace {

@@ -10,9 +10,9 @@
 #include <filesystem>
 #include <functional>
 
+#include "ncslam/frontends/trfe/trfe_net.h"
 #include "ncslam/sim/trfe_dataset.h"
 #include "ncslam/training/trfe_loss.h"
-#include "ncslam/frontends/trfe/trfe_net.h"
 
 namespace ncslam::trfe {
 

@@ -1,6 +1,6 @@
 // Farthest-point sampling and k-nearest-neighbour grouping for TRFE-Net's two grouping layers
-// (docs/ARCHITECTURE.md 1.3; the sample-and-group step of PointNet++/PCT). Indices are not learned, so they
-// are computed without autograd; the gathers that use them are differentiable.
+// (docs/ARCHITECTURE.md 1.3; the sample-and-group step of PointNet++/PCT). Indices are not learned,
+// so they are computed without autograd; the gathers that use them are differentiable.
 //
 // Hand-written because libtorch ships no FPS/kNN kernels (those live in torch_cluster /
 // pytorch3d, which Debian does not package).

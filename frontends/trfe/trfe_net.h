@@ -1,5 +1,5 @@
-// TRFE-Net (paper section III-C, docs/ARCHITECTURE.md 1.3): from a cloud of points with normals (B, N, 6),
-// in any orientation, predict the shape category and the target's body axes X and Y.
+// TRFE-Net (paper section III-C, docs/ARCHITECTURE.md 1.3): from a cloud of points with normals (B,
+// N, 6), in any orientation, predict the shape category and the target's body axes X and Y.
 //
 //   embedding   1x1 conv + BN + ReLU (x2), per point
 //   grouping    two sample-and-group layers: FPS centres (512, then 256), kNN neighbours,

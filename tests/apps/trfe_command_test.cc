@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "ncslam/eval/primitive_meshes.h"
 #include "ncslam/io/mesh.h"
 #include "ncslam/io/ply_writer.h"
-#include "ncslam/eval/primitive_meshes.h"
 #include "tests/apps/run_ncslam.h"
 #include "tests/file_test_util.h"
 

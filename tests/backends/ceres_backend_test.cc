@@ -73,31 +73,6 @@ TEST(CeresBackend, EmptyGraphIsANoOp) {
   EXPECT_EQ(report.termination, "NO_FACTORS");
 }
 
-// A factor whose cost does not fit its variable: 2 blocks expected (4, 3), it declares one of 6.
-struct WrongSizeCost {
-  template <typename T>
-  bool operator()(const T* x, T* r) const {
-    r[0] = x[0];
-    return true;
-  }
-};
-class WrongSizeFactor : public Factor {
- public:
-  explicit WrongSizeFactor(Key key) : Factor({key}, RobustKernel::None()) {}
-  std::string TypeName() const override { return "WrongSize"; }
-  int ResidualSize() const override { return 1; }
-  std::unique_ptr<ceres::CostFunction> CreateCost() const override {
-    return std::make_unique<ceres::AutoDiffCostFunction<WrongSizeCost, 1, 6>>(new WrongSizeCost);
-  }
-};
-
-TEST(CeresBackend, RejectsCostThatDoesNotFitItsVariables) {
-  FactorGraph graph;
-  graph.AddPose(PoseKey(0), SE3());
-  graph.AddFactor(std::make_unique<WrongSizeFactor>(PoseKey(0)));
-  EXPECT_THROW(CeresBackend().Solve(graph), std::invalid_argument);
-}
-
 TEST(CeresBackend, RejectsBadOptions) {
   CeresBackendOptions options;
   options.num_threads = 0;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <ceres/autodiff_cost_function.h>
+
 #include "ncslam/factors/pose_prior_factor.h"
 
 namespace ncslam {
@@ -64,6 +66,56 @@ TEST(FactorGraph, FixedFlagsAndEliminationGroups) {
   EXPECT_EQ(graph.EliminationGroup(PoseKey(0)), 0);
   EXPECT_THROW(graph.SetEliminationGroup(PoseKey(0), -1), std::invalid_argument);
   EXPECT_THROW(graph.SetFixed(PoseKey(9)), std::invalid_argument);
+}
+
+// A factor whose cost does not fit its variable: a pose is 2 blocks (4, 3), it declares one of 6.
+struct WrongSizeCost {
+  template <typename T>
+  bool operator()(const T* x, T* r) const {
+    r[0] = x[0];
+    return true;
+  }
+};
+class WrongSizeFactor : public Factor {
+ public:
+  explicit WrongSizeFactor(Key key) : Factor({key}, NoiseModel::Unit(1)) {}
+  std::string TypeName() const override { return "WrongSize"; }
+  int ResidualSize() const override { return 1; }
+
+ protected:
+  std::unique_ptr<ceres::CostFunction> CreateResidualCost() const override {
+    return std::make_unique<ceres::AutoDiffCostFunction<WrongSizeCost, 1, 6>>(new WrongSizeCost);
+  }
+};
+
+// The mismatch is found where the factor is added, not at the first solve, and named.
+TEST(FactorGraph, RejectsACostThatDoesNotFitItsVariablesWhenAdded) {
+  FactorGraph graph;
+  graph.AddPose(PoseKey(0), SE3());
+  try {
+    graph.AddFactor(std::make_unique<WrongSizeFactor>(PoseKey(0)));
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("WrongSize's cost takes blocks of sizes (6) but its "
+                                         "variables have (4, 3)"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(graph.NumFactors(), 0u);
+}
+
+TEST(FactorGraph, FactorsBetweenTwoVariables) {
+  FactorGraph graph;
+  for (int i = 0; i < 3; ++i) graph.AddPose(PoseKey(i), SE3());
+  graph.AddFactor(Prior(PoseKey(0)));
+  EXPECT_TRUE(graph.FactorsBetween(PoseKey(0), PoseKey(1)).empty());
+  EXPECT_EQ(graph.PoseValue(PoseKey(2)).Matrix(), SE3().Matrix());
+  graph.SetPoseValue(PoseKey(2), SE3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(1, 2, 3)));
+  EXPECT_EQ(graph.BlockValues(PoseKey(2), PoseVariable::kTranslationBlock),
+            (std::vector<double>{1, 2, 3}));
+  FactorGraph moved(std::move(graph));
+  EXPECT_EQ(moved.NumVariables(), 3u);
+  EXPECT_EQ(moved.NumFactors(), 1u);
 }
 
 }  // namespace

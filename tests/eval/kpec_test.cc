@@ -157,7 +157,7 @@ TEST(KpecTest, MissingFramesAndIgnoredEstimatesAreCounted) {
 TEST(KpecTest, MeanOverFrames) {
   const Eigen::Vector3d t(0.0, 0.0, 10.0);
   const io::PoseMap gt = {{0, SE3(Eigen::Quaterniond::Identity(), t)},
-                      {1, SE3(Eigen::Quaterniond::Identity(), t)}};
+                          {1, SE3(Eigen::Quaterniond::Identity(), t)}};
   const io::PoseMap est = {
       {0, SE3(Eigen::Quaterniond(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ())), t)},
       {1, SE3(Eigen::Quaterniond::Identity(), t + Eigen::Vector3d(0.5, 0.0, 0.0))}};

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <random>
 
+#include "ncslam/eval/primitive_meshes.h"
 #include "ncslam/io/mesh_io.h"
 #include "ncslam/io/pose_io.h"
-#include "ncslam/eval/primitive_meshes.h"
 #include "ncslam/io/symmetry_io.h"
 #include "tests/file_test_util.h"
 #include "tests/test_util.h"

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "ncslam/backends/ceres_backend.h"
@@ -60,8 +61,9 @@ TEST(MatchSetFactor, CostEqualsPerMatchFactors) {
   for (const PointMatch& m : matches) {
     per_match.AddFactor(
         std::make_unique<PointToPointFactor>(PoseKey(0), PoseKey(1), m.p_i, m.p_j, 0.02));
-    per_match.AddFactor(std::make_unique<NormalAngleFactor>(
-        PoseKey(0), PoseKey(1), m.p_i, m.n_i, m.p_j, m.n_j, RobustKernel::Huber(0.02)));
+    per_match.AddFactor(
+        std::make_unique<NormalAngleFactor>(PoseKey(0), PoseKey(1), m.p_i, m.n_i, m.p_j, m.n_j,
+                                            NoiseModel::Unit(3).Robust(RobustKernel::Huber(0.02))));
   }
   const CeresBackend backend;
   const double expected = backend.EvaluateCost(per_match);
@@ -103,7 +105,8 @@ TEST(MatchSetFactor, LinearizationEqualsPerMatchFactors) {
             std::make_unique<PointToPointFactor>(PoseKey(0), PoseKey(1), m.p_i, m.p_j, 0.02));
         if (form != Form::kPointAndNormal) continue;
         per_match.AddFactor(std::make_unique<NormalAngleFactor>(
-            PoseKey(0), PoseKey(1), m.p_i, m.n_i, m.p_j, m.n_j, RobustKernel::Huber(0.02)));
+            PoseKey(0), PoseKey(1), m.p_i, m.n_i, m.p_j, m.n_j,
+            NoiseModel::Unit(3).Robust(RobustKernel::Huber(0.02))));
       }
       const CeresBackend backend;
       const Linearization a = backend.Linearize(aggregated), b = backend.Linearize(per_match);
@@ -116,6 +119,91 @@ TEST(MatchSetFactor, LinearizationEqualsPerMatchFactors) {
       EXPECT_LT((a.hessian - b.hessian).cwiseAbs().maxCoeff(), 1e-9 * h_scale);
     }
   }
+}
+
+// With noise models instead of the default Huber widths -- a full 3x3 point noise under
+// Cauchy, the normal term under its own Huber width and weight -- the factor still equals the
+// per-match factors built with the same models: PointToPointFactor(point_noise),
+// NormalAngleFactor(Isotropic(1 / w).Robust(normal_kernel)) and, for point-to-plane,
+// PointToPlaneFactor(Isotropic(sigma_m)) with the point noise projected on the normal,
+// sigma_m^2 = n^T Sigma n (computed here from the covariance, independently of the factor).
+TEST(MatchSetFactor, NoiseModelsEqualPerMatchFactors) {
+  enum class Form { kPointAndNormal, kPointOnly, kPointToPlane };
+  std::mt19937 rng(66);
+  Eigen::Matrix3d L;
+  L << 80.0, 30.0, -20.0,  //
+      0.0, 50.0, 10.0,     //
+      0.0, 0.0, 120.0;     // 1 / metres: sigmas of about 1-2 cm, correlated
+  const Eigen::Matrix3d covariance = (L.transpose() * L).inverse();
+  const NoiseModel point_noise = NoiseModel::SqrtInformation(L).Robust(RobustKernel::Cauchy(1.5));
+  const double weight = 0.5;
+  const RobustKernel normal_kernel = RobustKernel::Huber(0.03);
+  for (Form form : {Form::kPointAndNormal, Form::kPointOnly, Form::kPointToPlane}) {
+    for (int trial = 0; trial < 5; ++trial) {
+      const SE3 T_i = test::RandomPose(rng, 3.0, 5.0), T_j = test::RandomPose(rng, 3.0, 5.0);
+      const std::vector<PointMatch> matches = BoxMatches(T_i, T_j, 20, 0.3, rng);
+      const SE3 T_i_off = T_i * test::RandomPose(rng, 0.05, 0.03);
+      MatchSetOptions options;
+      options.point_noise = point_noise;
+      options.normal_kernel = normal_kernel;
+      options.normal_weight = weight;
+      options.use_normals = form == Form::kPointAndNormal;
+      options.point_to_plane = form == Form::kPointToPlane;
+      FactorGraph aggregated, per_match;
+      for (FactorGraph* g : {&aggregated, &per_match}) {
+        g->AddPose(PoseKey(0), T_i_off);
+        g->AddPose(PoseKey(1), T_j);
+      }
+      aggregated.AddFactor(
+          std::make_unique<MatchSetFactor>(PoseKey(0), PoseKey(1), matches, options));
+      for (const PointMatch& m : matches) {
+        if (form == Form::kPointToPlane) {
+          const Eigen::Vector3d n = m.n_j.normalized();
+          const double sigma = std::sqrt(n.dot(covariance * n));
+          per_match.AddFactor(std::make_unique<PointToPlaneFactor>(
+              PoseKey(0), PoseKey(1), m.p_i, m.p_j, m.n_j,
+              NoiseModel::Isotropic(1, sigma).Robust(point_noise.kernel())));
+          continue;
+        }
+        per_match.AddFactor(std::make_unique<PointToPointFactor>(PoseKey(0), PoseKey(1), m.p_i,
+                                                                 m.p_j, point_noise));
+        if (form != Form::kPointAndNormal) continue;
+        per_match.AddFactor(std::make_unique<NormalAngleFactor>(
+            PoseKey(0), PoseKey(1), m.p_i, m.n_i, m.p_j, m.n_j,
+            NoiseModel::Isotropic(3, 1.0 / weight).Robust(normal_kernel)));
+      }
+      const CeresBackend backend;
+      const Linearization a = backend.Linearize(aggregated), b = backend.Linearize(per_match);
+      EXPECT_NEAR(a.cost, b.cost, 1e-10 * b.cost);
+      const MatchSetFactor factor(PoseKey(0), PoseKey(1), matches, options);
+      EXPECT_NEAR(factor.Cost(T_i_off, T_j), b.cost, 1e-10 * b.cost);
+      EXPECT_EQ(factor.CreateLoss(), nullptr);  // the kernels are inside the cost
+      const double g_scale = b.gradient.cwiseAbs().maxCoeff();
+      EXPECT_LT((a.gradient - b.gradient).cwiseAbs().maxCoeff(), 1e-9 * g_scale);
+      const double h_scale = b.hessian.cwiseAbs().maxCoeff();
+      EXPECT_LT((a.hessian - b.hessian).cwiseAbs().maxCoeff(), 1e-9 * h_scale);
+      test::ExpectGradientMatches(factor, aggregated);
+    }
+  }
+}
+
+// The default options are the unit point noise under Huber(huber_width), the normal term under
+// the same width; the options' fields keep that meaning.
+TEST(MatchSetFactor, DefaultNoiseIsUnitUnderHuberWidth) {
+  MatchSetOptions options;
+  options.huber_width = 0.02;
+  const NoiseModel noise = options.PointNoise();
+  EXPECT_TRUE(noise.IsUnit());
+  EXPECT_EQ(noise.dim(), 3);
+  EXPECT_EQ(noise.kernel().type, RobustKernel::Type::kHuber);
+  EXPECT_EQ(noise.kernel().width, 0.02);
+  EXPECT_EQ(options.NormalKernel().width, 0.02);
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitX();
+  const MatchSetFactor factor(PoseKey(0), PoseKey(1), {{x, x, x, x}}, options);
+  EXPECT_TRUE(factor.noise().IsUnit());
+  EXPECT_EQ(factor.noise().kernel().width, 0.02);
+  EXPECT_EQ(factor.CreateLoss(), nullptr);
+  EXPECT_EQ(factor.CreateCost()->num_residuals(), 7);
 }
 
 // The gradient is also checked against central differences of the cost itself.
@@ -189,6 +277,14 @@ TEST(MatchSetFactor, RejectsBadInput) {
   MatchSetOptions no_normals;
   no_normals.use_normals = false;
   EXPECT_NO_THROW(MatchSetFactor(PoseKey(0), PoseKey(1), {{x, z, x, z}}, no_normals));
+  MatchSetOptions wrong_dim;
+  wrong_dim.point_noise = NoiseModel::Unit(1);
+  EXPECT_THROW(MatchSetFactor(PoseKey(0), PoseKey(1), {{x, x, x, x}}, wrong_dim),
+               std::invalid_argument);
+  MatchSetOptions bad_normal_kernel;
+  bad_normal_kernel.normal_kernel = RobustKernel::Huber(-1.0);
+  EXPECT_THROW(MatchSetFactor(PoseKey(0), PoseKey(1), {{x, x, x, x}}, bad_normal_kernel),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -101,7 +101,8 @@ TEST(NormalAngleFactor, RecoversRelativeRotationWithOutliers) {
         SO3Exp(Eigen::Vector3d(noise(rng), noise(rng), noise(rng))) * (T_j.rotation() * n_obj);
     if (is_outlier(rng)) n_j = test::RandomUnit(rng);
     graph.AddFactor(std::make_unique<NormalAngleFactor>(
-        PoseKey(0), PoseKey(1), T_i * p_obj, n_i, T_j * p_obj, n_j, RobustKernel::Huber(0.02)));
+        PoseKey(0), PoseKey(1), T_i * p_obj, n_i, T_j * p_obj, n_j,
+        NoiseModel::Unit(3).Robust(RobustKernel::Huber(0.02))));
   }
   const SolveReport report = CeresBackend().Solve(graph);
   ASSERT_TRUE(report.usable) << report.message;

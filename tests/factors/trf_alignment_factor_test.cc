@@ -62,8 +62,8 @@ TEST(TrfAlignmentFactor, ZeroAtTruthAndAtEverySymmetricAnswer) {
   // Not an answer of the non-symmetric shape, nor of the discrete set.
   const SE3 T_turned(q_m * Rx(0.4), t_m);
   const TrfAlignmentOptions none = Options({Eigen::Quaterniond::Identity()}, false);
-  EXPECT_NEAR(TrfAlignmentFactor::Residual(T_turned, q_m, t_m, none).norm(), 0.4 / 0.05, 1e-9);
-  EXPECT_NEAR(TrfAlignmentFactor::Residual(T_turned, q_m, t_m, two_fold).norm(), 0.4 / 0.05, 1e-9);
+  EXPECT_NEAR(TrfAlignmentFactor::Residual(T_turned, q_m, t_m, none).norm(), 0.4, 1e-9);
+  EXPECT_NEAR(TrfAlignmentFactor::Residual(T_turned, q_m, t_m, two_fold).norm(), 0.4, 1e-9);
 }
 
 TEST(TrfAlignmentFactor, PicksTheNearestAnswer) {
@@ -73,10 +73,12 @@ TEST(TrfAlignmentFactor, PicksTheNearestAnswer) {
   const Eigen::Vector3d d(0.02, -0.03, 0.01), dt(0.01, 0.0, -0.02);
   TrfAlignmentFactor two_fold(kTrf, q_m, T_m.translation(), Options(TwoFold(), false));
   const SE3 T(q_m * TwoFold()[2] * SO3Exp(d), T_m.translation() + dt);
-  Vector6d expected;
-  expected << dt / 0.02, d / 0.05;
+  Vector6d expected, expected_whitened;
+  expected << dt, d;
+  expected_whitened << dt / 0.02, d / 0.05;  // the sigmas of Options()
   const Vector6d r = TrfAlignmentFactor::Residual(T, q_m, T_m.translation(), two_fold.options());
   EXPECT_LT((r - expected).norm(), 1e-9) << r.transpose();
+  EXPECT_LT((two_fold.noise().Whiten(r) - expected_whitened).norm(), 1e-9);
   const TrfAnswer answer = two_fold.NearestAnswer(T.rotation());
   EXPECT_EQ(answer.symmetry, 2);
   EXPECT_NEAR(answer.angle, d.norm(), 1e-12);
@@ -92,7 +94,7 @@ TEST(TrfAlignmentFactor, PicksTheNearestAnswer) {
     const Vector6d r_axial =
         TrfAlignmentFactor::Residual(T_axial, q_m, T_m.translation(), Cylinder());
     EXPECT_LT(r_axial.head<3>().norm(), 1e-12);
-    EXPECT_LT((r_axial.tail<3>() - d_yz / 0.05).norm(), 1e-9) << r_axial.transpose();
+    EXPECT_LT((r_axial.tail<3>() - d_yz).norm(), 1e-9) << r_axial.transpose();
     const TrfAnswer a = cylinder.NearestAnswer(T_axial.rotation());
     EXPECT_EQ(a.symmetry, 1);
     EXPECT_NEAR(a.theta, 1.1 + turn, 1e-12);
@@ -127,6 +129,28 @@ TEST(TrfAlignmentFactor, RejectsBadInput) {
   EXPECT_THROW(TrfAlignmentFactor(kTrf, I, t, bad_kernel), std::invalid_argument);
   EXPECT_THROW(TrfAlignmentFactor::Residual(SE3(), I, t, Options({}, false)),
                std::invalid_argument);
+  TrfAlignmentOptions wrong_dim;
+  wrong_dim.noise = NoiseModel::Unit(3);
+  EXPECT_THROW(TrfAlignmentFactor(kTrf, I, t, wrong_dim), std::invalid_argument);
+}
+
+// The options' sigmas and kernel are a diagonal noise model; an explicit one replaces them.
+TEST(TrfAlignmentFactor, NoiseModelFromSigmasOrGiven) {
+  const TrfAlignmentFactor from_sigmas(kTrf, Eigen::Quaterniond::Identity(),
+                                       Eigen::Vector3d::Zero(), Options(TwoFold(), false));
+  Vector6d inverse_sigmas;
+  inverse_sigmas << Eigen::Vector3d::Constant(1 / 0.02), Eigen::Vector3d::Constant(1 / 0.05);
+  EXPECT_TRUE(from_sigmas.noise().IsDiagonal());
+  EXPECT_LT((from_sigmas.noise().sqrt_information().diagonal() - inverse_sigmas).norm(), 1e-12);
+  EXPECT_EQ(from_sigmas.noise().kernel().type, RobustKernel::Type::kNone);
+  TrfAlignmentOptions given = Options(TwoFold(), false);
+  Matrix6d L = Matrix6d::Identity() * 7.0;
+  L(0, 4) = 2.0;
+  given.noise = NoiseModel::SqrtInformation(L).Robust(RobustKernel::Cauchy(1.0));
+  const TrfAlignmentFactor explicit_noise(kTrf, Eigen::Quaterniond::Identity(),
+                                          Eigen::Vector3d::Zero(), given);
+  EXPECT_TRUE(explicit_noise.noise().sqrt_information().isApprox(L));
+  EXPECT_EQ(explicit_noise.noise().kernel().type, RobustKernel::Type::kCauchy);
 }
 
 TEST(TrfAlignmentFactor, JacobiansMatchNumericAtRandomStates) {

@@ -8,9 +8,9 @@ ncslam_add_test_suite(ncslam_frontend_tests
     feature_extraction_test.cc
     flying_pixels_test.cc
     frontend_pipeline_test.cc
+    keyframe_graph_test.cc
     memory_pool_test.cc
     normal_map_test.cc
-    pose_graph_test.cc
     preprocess_test.cc
     ransac_test.cc
     rigid_fit_test.cc

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "ncslam/frontends/pose_graph.h"
+#include "ncslam/frontends/keyframe_graph.h"
 #include "ncslam/frontends/preprocess.h"
 #include "tests/frontends/frontend_test_util.h"
 
@@ -63,30 +63,31 @@ TEST(DenseAssociation, GatesRejectFarPointsAndOpposedNormals) {
   EXPECT_TRUE(AssociateProjective(cloud.p_cam, flipped, SE3(), pre, K, kGates, {}).empty());
 }
 
-// ICP rounds with the pose graph: association under the estimate, point-to-plane solve, repeat;
-// from 2 degrees and 4 cm off, the relative pose of the two views is recovered.
+// ICP rounds in the keyframe graph: association under the estimate, point-to-plane solve of the
+// current frame's window, repeat; from 2 degrees and 4 cm off, the relative pose of the two
+// views is recovered.
 TEST(DenseAssociation, IcpRoundsRecoverTheRelativePose) {
   const SE3 motion(SO3Exp(Eigen::Vector3d(0.02, -0.03, 0.04)), Eigen::Vector3d(0.05, -0.03, 0.1));
   const PreprocessedFrame ref = Frame(SE3()), cur = Frame(motion);
   const OrientedCloud cloud = ExtractCloud(ref, 4);
-  std::vector<GraphVertex> vertices{
-      {1,
-       motion * SE3(SO3Exp(Eigen::Vector3d(0.02, 0.02, -0.02)), Eigen::Vector3d(0.03, 0.02, -0.02)),
-       false},
-      {0, SE3(), true}};
   GraphConfig config;
   config.huber_width = 0.005;
+  KeyframeGraph graph(config);
+  graph.AddFrame(0, SE3());
+  graph.SetFixed(0, true);
+  graph.AddFrame(1, motion * SE3(SO3Exp(Eigen::Vector3d(0.02, 0.02, -0.02)),
+                                 Eigen::Vector3d(0.03, 0.02, -0.02)));
   for (int round = 0; round < 10; ++round) {
-    std::vector<GraphEdge> edges{{1, 0, {}, {}}};
-    edges[0].plane_matches = AssociateProjective(
-        cloud.p_cam, cloud.n_cam, vertices[0].T_cam_srf * vertices[1].T_cam_srf.Inverse(), cur,
-        test::TestK(), {0.2, 0.1}, {});
-    ASSERT_GT(edges[0].plane_matches.size(), 100u);
-    const PoseGraphResult solved = OptimizePoseGraph(vertices, edges, config);
-    ASSERT_TRUE(solved.report.usable) << solved.report.message;
-    vertices[0].T_cam_srf = solved.T_cam_srf[0];
+    const std::vector<PointMatch> plane =
+        AssociateProjective(cloud.p_cam, cloud.n_cam, graph.Pose(1) * graph.Pose(0).Inverse(), cur,
+                            test::TestK(), {0.2, 0.1}, {});
+    ASSERT_GT(plane.size(), 100u);
+    graph.RemoveEdges(1);
+    graph.AddEdge(0, 1, {}, plane);
+    const SolveReport solved = graph.Solve({1});
+    ASSERT_TRUE(solved.usable) << solved.message;
   }
-  const SE3& T = vertices[0].T_cam_srf;
+  const SE3 T = graph.Pose(1);
   EXPECT_LT(RotationGeodesicDistance(T.rotation(), motion.rotation()) * 180 / M_PI, 0.1);
   EXPECT_LT((T.translation() - motion.translation()).norm(), 0.003);
 }

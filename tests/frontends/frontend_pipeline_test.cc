@@ -4,15 +4,15 @@
 
 #include <opencv2/core.hpp>
 
-#include "ncslam/io/dataset_layout.h"
-#include "ncslam/sim/generate_sequence.h"
-#include "ncslam/io/pose_io.h"
 #include "ncslam/frontends/consistency_filter.h"
 #include "ncslam/frontends/descriptor_matching.h"
 #include "ncslam/frontends/feature_extraction.h"
 #include "ncslam/frontends/preprocess.h"
 #include "ncslam/frontends/ransac.h"
 #include "ncslam/frontends/sequence_reader.h"
+#include "ncslam/io/dataset_layout.h"
+#include "ncslam/io/pose_io.h"
+#include "ncslam/sim/generate_sequence.h"
 #include "tests/file_test_util.h"
 
 namespace ncslam {

@@ -12,8 +12,8 @@
 #include <random>
 #include <string>
 
-#include "ncslam/io/camera_io.h"
 #include "ncslam/frontends/rgbd_frame.h"
+#include "ncslam/io/camera_io.h"
 #include "tests/file_test_util.h"
 
 namespace ncslam::test {

@@ -4,13 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <set>
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "ncslam/sim/generate_sequence.h"
-#include "ncslam/io/pose_io.h"
 #include "ncslam/frontends/sequence_reader.h"
+#include "ncslam/io/pose_io.h"
 #include "ncslam/pipeline/track_sequence.h"
+#include "ncslam/sim/generate_sequence.h"
 #include "tests/file_test_util.h"
 
 namespace ncslam {
@@ -87,6 +88,42 @@ TEST_F(TrackerTest, FrameZeroDefinesTheSrf) {
   EXPECT_TRUE(r.T_cam_srf.rotation().isApprox(Eigen::Quaterniond::Identity()));
   EXPECT_GT(r.T_cam_srf.translation().z(), 5.0);  // the target's centroid, ~10 m away
   EXPECT_TRUE(r.keyframe);
+}
+
+// The keyframe graph follows the pool: it holds the pool's keyframes (and the previous frame
+// when that is not one), the anchor fixed; keyframes the bounded pool evicts leave the graph with
+// their edges, and every edge joins two frames still there.
+TEST_F(TrackerTest, TheKeyframeGraphFollowsThePool) {
+  const SequenceReader reader(Sequence());
+  TrackerConfig config;
+  config.pool.max_keyframes = 2;
+  config.pool.keyframe_rotation_deg = 0.5;  // a keyframe every few frames, so the pool evicts
+  Tracker tracker(config);
+  int keyframes = 0;
+  for (int k = 0; k < reader.NumFrames(); ++k) {
+    const FrameResult r = tracker.Track(reader.Read(k));
+    keyframes += r.keyframe ? 1 : 0;
+    std::set<Key> expected;
+    for (const auto& kf : tracker.pool().keyframes()) expected.insert(PoseKey(kf->frame_index));
+    const int last_tracked = r.state == TrackingState::kLost ? -1 : r.frame_index;
+    if (last_tracked >= 0) expected.insert(PoseKey(last_tracked));
+    const std::vector<Key> keys = tracker.graph().graph().Keys();
+    if (r.state != TrackingState::kLost) {
+      ASSERT_EQ(std::set<Key>(keys.begin(), keys.end()), expected) << "frame " << k;
+    }
+    for (const auto& [id, factor] : tracker.graph().graph().factors()) {
+      for (Key key : factor->keys()) {
+        ASSERT_TRUE(tracker.graph().graph().HasVariable(key)) << KeyString(key);
+      }
+    }
+  }
+  EXPECT_GT(keyframes, config.pool.max_keyframes);  // the pool did evict
+  EXPECT_EQ(tracker.pool().size(), config.pool.max_keyframes);
+  EXPECT_TRUE(tracker.graph().IsFixed(tracker.pool().anchor().frame_index));
+  EXPECT_GT(tracker.graph().NumEdges(), 0u);  // edges between the keyframes left
+  Tracker other{TrackerConfig{}};
+  other.Track(reader.Read(3));
+  EXPECT_THROW(other.Track(reader.Read(2)), std::invalid_argument);  // frames out of order
 }
 
 // Frames with empty depth (the target out of range, a sensor dropout) are lost with the

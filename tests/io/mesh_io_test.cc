@@ -69,7 +69,7 @@ TEST(MeshIoTest, AsciiStl) {
 TEST(MeshIoTest, PlyGoesThroughThePlyReaderWhateverTheCase) {
   TempDir dir;
   Mesh cloud;
-  cloud.vertices = MakeIcosphere(1.0, 1).vertices;
+  cloud.vertices = eval::MakeIcosphere(1.0, 1).vertices;
   WritePly(dir / "CLOUD.PLY", cloud);
   const Mesh back = ReadMesh(dir / "CLOUD.PLY");
   EXPECT_TRUE(back.IsPointCloud());

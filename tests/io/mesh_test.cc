@@ -33,7 +33,7 @@ TEST(MeshTest, AreaAndBoundingBox) {
 }
 
 TEST(MeshTest, TransformMovesEveryVertex) {
-  const Mesh mesh_a = MakeBox(Eigen::Vector3d(1.0, 2.0, 3.0));
+  const Mesh mesh_a = eval::MakeBox(Eigen::Vector3d(1.0, 2.0, 3.0));
   const SE3 T_b_a(Eigen::Quaterniond(Eigen::AngleAxisd(0.8, Eigen::Vector3d(1, 1, 0).normalized())),
                   Eigen::Vector3d(0.5, -1.0, 2.0));
   const Mesh mesh_b = TransformMesh(T_b_a, mesh_a);
@@ -48,7 +48,7 @@ TEST(MeshTest, TransformMovesEveryVertex) {
 }
 
 TEST(MeshTest, TransformRotatesNormalsWithoutTranslatingThem) {
-  Mesh mesh_a = MakeIcosphere(1.0, 1);
+  Mesh mesh_a = eval::MakeIcosphere(1.0, 1);
   mesh_a.normals = mesh_a.vertices.rowwise().normalized();
   mesh_a.normals.row(0).setZero();  // a zero normal stays zero
   EXPECT_TRUE(mesh_a.HasNormals());
@@ -71,7 +71,7 @@ TEST(MeshTest, TransformRotatesNormalsWithoutTranslatingThem) {
     const Eigen::Vector3d n_b = mesh_b.normals.row(i);
     EXPECT_LT((n_b - (p_b - centre_b).normalized()).norm(), 1e-12);
   }
-  EXPECT_FALSE(TransformMesh(T_b_a, MakeBox({1, 1, 1})).HasNormals());
+  EXPECT_FALSE(TransformMesh(T_b_a, eval::MakeBox({1, 1, 1})).HasNormals());
 }
 
 TEST(MeshTest, ValidateRejectsInconsistentMeshes) {

@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include "ncslam/io/ply_reader.h"
 #include "ncslam/eval/primitive_meshes.h"
+#include "ncslam/io/ply_reader.h"
 #include "tests/file_test_util.h"
 
 namespace ncslam::io {
@@ -14,7 +14,7 @@ using test::ErrorOf;
 using test::TempDir;
 
 Mesh ColouredSphere() {
-  Mesh mesh = MakeIcosphere(0.75, 2);
+  Mesh mesh = eval::MakeIcosphere(0.75, 2);
   mesh.colors.resize(mesh.NumVertices(), 3);
   for (int i = 0; i < mesh.NumVertices(); ++i) {
     mesh.colors.row(i) << static_cast<uint8_t>(i % 256), static_cast<uint8_t>(255 - i % 256),
@@ -113,7 +113,7 @@ TEST(PlyWriterTest, BinaryFileWithNormalsHasTheExpectedSize) {
 TEST(PlyWriterTest, PointCloudHasNoFaces) {
   TempDir dir;
   Mesh cloud;
-  cloud.vertices = MakeIcosphere(1.0, 1).vertices;
+  cloud.vertices = eval::MakeIcosphere(1.0, 1).vertices;
   WritePly(dir / "cloud.ply", cloud);
   EXPECT_FALSE(Contains(test::ReadFile(dir / "cloud.ply"), "element face"));
   const Mesh back = ReadPly(dir / "cloud.ply");
@@ -124,16 +124,16 @@ TEST(PlyWriterTest, PointCloudHasNoFaces) {
 
 TEST(PlyWriterTest, InvalidMeshOrPathIsAnError) {
   TempDir dir;
-  Mesh mesh = MakeBox(Eigen::Vector3d::Ones());
+  Mesh mesh = eval::MakeBox(Eigen::Vector3d::Ones());
   mesh.triangles(0, 0) = 100;
   EXPECT_TRUE(Contains(ErrorOf([&] { WritePly(dir / "bad.ply", mesh); }), "bad.ply"));
   EXPECT_FALSE(std::filesystem::exists(dir / "bad.ply"));
-  mesh = MakeBox(Eigen::Vector3d::Ones());
+  mesh = eval::MakeBox(Eigen::Vector3d::Ones());
   mesh.normals = PointMatrix::Zero(mesh.NumVertices() - 1, 3);
   EXPECT_TRUE(Contains(ErrorOf([&] { WritePly(dir / "bad.ply", mesh); }), "normals for"));
   EXPECT_FALSE(std::filesystem::exists(dir / "bad.ply"));
   EXPECT_TRUE(Contains(ErrorOf([&] {
-                         WritePly(dir / "no" / "x.ply", MakeBox({1, 1, 1}));
+                         WritePly(dir / "no" / "x.ply", eval::MakeBox({1, 1, 1}));
                        }),
                        "cannot be written"));
 }

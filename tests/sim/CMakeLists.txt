@@ -11,5 +11,5 @@ ncslam_add_test_suite(ncslam_sim_tests
     trfe_augment_test.cc
     trfe_dataset_test.cc
     trfe_shape_test.cc
-  LIBS ncslam_sim opencv_core opencv_imgcodecs
+  LIBS ncslam_sim ncslam_eval opencv_core opencv_imgcodecs
 )

@@ -5,11 +5,11 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "ncslam/io/camera_io.h"
-#include "ncslam/sim/presets.h"
 #include "ncslam/io/mesh_io.h"
 #include "ncslam/io/pose_io.h"
 #include "ncslam/io/sequence_meta.h"
 #include "ncslam/io/symmetry_io.h"
+#include "ncslam/sim/presets.h"
 #include "tests/file_test_util.h"
 
 namespace ncslam::sim {

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <utility>
 
+#include "ncslam/io/mesh.h"
 #include "ncslam/sim/renderer.h"
 #include "ncslam/sim/spacecraft_model.h"
-#include "ncslam/io/mesh.h"
 
 namespace ncslam::test {
 

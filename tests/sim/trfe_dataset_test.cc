@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <set>
 
-#include "ncslam/io/mesh_io.h"
 #include "ncslam/eval/nearest_neighbour_index.h"
+#include "ncslam/io/mesh_io.h"
 
 namespace ncslam::sim {
 namespace {

@@ -5,9 +5,9 @@
 
 #include <vector>
 
-#include "ncslam/training/trfe_evaluation.h"
 #include "ncslam/frontends/trfe/trfe_predictor.h"
 #include "ncslam/frontends/trfe/trfe_weights.h"
+#include "ncslam/training/trfe_evaluation.h"
 
 namespace ncslam::trfe {
 namespace {

@@ -104,7 +104,8 @@ TEST(EstimateTrf, SolvesTheAlignmentFactorAtThePredictionAndTheCentroid) {
   trfe::SaveTrfeWeights(net, dir.path() / "w.pt");
   const trfe::TrfePredictor predictor(dir.path() / "w.pt");
   const MemoryPool pool = BoxPool();
-  const TrfEstimate e = EstimateTrf(pool, predictor, TrfeConfig{}, 41, "coverage");
+  FactorGraph graph;
+  const TrfEstimate e = EstimateTrf(pool, predictor, TrfeConfig{}, 41, "coverage", graph);
   EXPECT_EQ(e.frame_index, 41);
   EXPECT_EQ(e.trigger, "coverage");
   EXPECT_EQ(e.keyframes, 3);
@@ -117,6 +118,31 @@ TEST(EstimateTrf, SolvesTheAlignmentFactorAtThePredictionAndTheCentroid) {
   const Eigen::Vector3d centroid =
       MergeKeyframeClouds(pool).leftCols<3>().cast<double>().colwise().mean();
   EXPECT_LT((e.T_srf_trf.translation() - centroid).norm(), 1e-5);
+  // The estimate is the keyframe graph's T_srf_trf variable, held by one alignment factor.
+  EXPECT_EQ(e.alignment_factors, 1);
+  EXPECT_TRUE(graph.PoseValue(kTrfFrameKey).Matrix().isApprox(e.T_srf_trf.Matrix()));
+}
+
+// Each run adds one alignment factor to the same T_srf_trf: a second prediction is fused with
+// the first (here the same cloud, so the estimate stays), not started afresh, and the frame
+// variable is not re-created.
+TEST(EstimateTrf, EveryPredictionJoinsTheOneTrfVariable) {
+  test::ScopedTempDir dir;
+  trfe::TrfeNet net(test::SmallNetOptions());
+  trfe::SaveTrfeWeights(net, dir.path() / "w.pt");
+  const trfe::TrfePredictor predictor(dir.path() / "w.pt");
+  const MemoryPool pool = BoxPool();
+  FactorGraph graph;
+  graph.AddPose(PoseKey(0), SE3());  // a keyframe: untouched by the TRF's window
+  const TrfEstimate first = EstimateTrf(pool, predictor, TrfeConfig{}, 41, "coverage", graph);
+  const TrfEstimate second = EstimateTrf(pool, predictor, TrfeConfig{}, 60, "coverage", graph);
+  EXPECT_EQ(second.alignment_factors, 2);
+  EXPECT_EQ(graph.NumVariables(), 2u);
+  EXPECT_EQ(graph.FactorsOf(kTrfFrameKey).size(), 2u);
+  EXPECT_LT(RotationGeodesicDistance(first.T_srf_trf.rotation(), second.T_srf_trf.rotation()),
+            1e-6);
+  EXPECT_LT((first.T_srf_trf.translation() - second.T_srf_trf.translation()).norm(), 1e-6);
+  EXPECT_EQ(graph.PoseValue(PoseKey(0)).Matrix(), SE3().Matrix());
 }
 
 TEST(EstimateTrf, AnEmptyPoolIsAClearError) {
@@ -127,7 +153,8 @@ TEST(EstimateTrf, AnEmptyPoolIsAClearError) {
   MemoryPool pool(MemoryPoolConfig{});
   pool.Insert(KeyframeAt(0, LookingAt(Eigen::Vector3d::UnitZ(), 5.0), {{0, 0, 0}}, {{0, 0, 1}}));
   try {
-    EstimateTrf(pool, predictor, TrfeConfig{}, 0, "end of sequence");
+    FactorGraph graph;
+    EstimateTrf(pool, predictor, TrfeConfig{}, 0, "end of sequence", graph);
     FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("target points"), std::string::npos) << e.what();
