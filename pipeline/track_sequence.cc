@@ -174,9 +174,32 @@ void RewritePoses(const fs::path& pose_dir, const io::PoseMap& estimates, const 
   }
 }
 
+// The run directory may not be the sequence, nor inside its folders: the run's ob_in_cam/ would
+// overwrite the ground truth (and every later eval would score the estimate against itself).
+void CheckRunDirectory(const fs::path& data, const fs::path& out) {
+  std::error_code ec;
+  const fs::path seq = fs::weakly_canonical(data, ec);
+  const fs::path run = fs::weakly_canonical(out, ec);
+  const auto inside = [](const fs::path& dir, const fs::path& root) {
+    auto r = root.begin(), d = dir.begin();
+    for (; r != root.end() && d != dir.end(); ++r, ++d) {
+      if (*r != *d) return false;
+    }
+    return r == root.end();
+  };
+  if (!seq.empty() && !run.empty() && inside(run, seq)) {
+    throw std::runtime_error(
+        out.string() + ": the run directory is the sequence directory " + data.string() +
+        (run == seq ? "" : " or inside it") +
+        "; the run's ob_in_cam/ would overwrite the ground truth. Choose another --out "
+        "(e.g. runs/NAME).");
+  }
+}
+
 }  // namespace
 
 TrackSummary TrackSequence(const TrackOptions& options) {
+  CheckRunDirectory(options.data, options.out);
   const SequenceReader reader(options.data);
   Tracker tracker(options.config);
   TrackSummary summary;

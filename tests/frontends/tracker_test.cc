@@ -237,6 +237,21 @@ TEST_F(TrackerTest, ATargetLeavingTheViewIsLostThenFoundAgain) {
 }
 
 // Before the target is seen there is nothing to track: no pose, no SRF.
+// A run written into the sequence would overwrite its ground truth: refused before anything is
+// written, naming the directory; the sequence's files are untouched.
+TEST_F(TrackerTest, RefusesToWriteTheRunIntoTheSequence) {
+  const std::string before = test::ReadFile(Sequence() / "ob_in_cam" / "000005.txt");
+  for (const fs::path& out : {Sequence(), Sequence() / "run", Sequence() / "." / "ob_in_cam"}) {
+    TrackOptions options;
+    options.data = Sequence();
+    options.out = out;
+    const std::string e = test::ErrorOf([&] { TrackSequence(options); });
+    EXPECT_NE(e.find("would overwrite the ground truth"), std::string::npos) << out << ": " << e;
+  }
+  EXPECT_EQ(test::ReadFile(Sequence() / "ob_in_cam" / "000005.txt"), before);
+  EXPECT_FALSE(fs::exists(Sequence() / "run"));
+}
+
 TEST_F(TrackerTest, WaitsForTheTarget) {
   const SequenceReader reader(Sequence());
   Tracker tracker{TrackerConfig{}};
