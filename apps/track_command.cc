@@ -38,7 +38,7 @@ TrackerConfig ConfigFrom(const TrackArgs& args) {
   return config;
 }
 
-void PrintSummary(const TrackSummary& s, const std::string& out) {
+void PrintSummary(const TrackSummary& s, const std::string& out, bool plot) {
   std::string states;
   for (const auto& [name, count] : s.states) states += fmt::format(" {} {},", name, count);
   if (!states.empty()) states.pop_back();
@@ -61,9 +61,11 @@ void PrintSummary(const TrackSummary& s, const std::string& out) {
   }
   if (s.evaluation) std::cout << "\n" << eval::FormatEvaluationTable(*s.evaluation) << "\n";
   if (s.evaluation_trf) std::cout << eval::FormatEvaluationTable(*s.evaluation_trf) << "\n";
+  const bool has_poses = s.frames > static_cast<int>(s.skipped.size());
   std::cout << "Outputs in " << out << ": ob_in_cam/, trajectory_tum.txt, run.yaml"
-            << (s.evaluation ? ", report.txt, euler_angles.png" : ", euler_angles.png")
-            << (s.evaluation && s.trf ? ", euler_angles_trf.png" : "") << "\n";
+            << (s.evaluation ? ", report.txt" : "")
+            << (plot && has_poses ? ", euler_angles.png" : "")
+            << (plot && s.evaluation && s.trf ? ", euler_angles_trf.png" : "") << "\n";
 }
 
 TrackSummary RunTracking(const std::string& data, const std::string& out,
@@ -128,9 +130,17 @@ void AddTrackCommand(CLI::App& app) {
     if (args->data.empty() || args->out.empty()) {
       throw std::invalid_argument("--data SEQ_DIR and --out RUN_DIR are required");
     }
-    PrintSummary(RunTracking(args->data, args->out, config, args->max_frames, !args->no_plot,
-                             args->draw_axes, args->trfe_weights),
-                 args->out);
+    const TrackSummary summary = RunTracking(args->data, args->out, config, args->max_frames,
+                                             !args->no_plot, args->draw_axes, args->trfe_weights);
+    PrintSummary(summary, args->out, !args->no_plot);
+    if (!summary.skipped.empty()) {
+      // Everything else is written; the exit status tells scripts that frames are missing.
+      std::cerr << fmt::format(
+          "ncslam track: warning: {} frame(s) could not be read and were "
+          "skipped (run.yaml lists them); the first: frame {}: {}\n",
+          summary.skipped.size(), summary.skipped.front().first, summary.skipped.front().second);
+      throw CLI::RuntimeError(2);
+    }
   });
 }
 
@@ -153,7 +163,7 @@ void AddDemoCommand(CLI::App& app) {
     bar.Finish();
     std::cout << fmt::format("Generated {} frames of the demo sequence in {:.1f} s: {}\n", g.frames,
                              g.seconds, sequence);
-    PrintSummary(RunTracking(sequence, run, TrackerConfig{}, 0, true, false), run);
+    PrintSummary(RunTracking(sequence, run, TrackerConfig{}, 0, true, false), run, true);
   });
 }
 

@@ -38,6 +38,8 @@ std::string TrackingStateName(TrackingState state) {
       return "relocalised";
     case TrackingState::kLost:
       return "lost";
+    case TrackingState::kSkipped:
+      return "skipped";
   }
   return "unknown";
 }

@@ -15,6 +15,8 @@
 //                 from the frame (no keyframe, no velocity update). Frames without target
 //                 depth (the target out of view, empty depth) are lost with that reason.
 //   waiting       before initialisation (no target seen yet): no pose
+//   skipped       the frame's files could not be read (set by the pipeline, which goes on with
+//                 the next frame; the note names the file): no pose, nothing learnt
 #pragma once
 
 #include <map>
@@ -40,7 +42,7 @@ namespace ncslam {
 double NoiseMatchThreshold(const TrackingConfig& config, double depth_noise, double z,
                            double focal);
 
-enum class TrackingState { kWaiting, kInitialised, kTracking, kRelocalised, kLost };
+enum class TrackingState { kWaiting, kInitialised, kTracking, kRelocalised, kLost, kSkipped };
 std::string TrackingStateName(TrackingState state);
 
 struct StageTimings {

@@ -4,6 +4,7 @@
 # types alone.
 find_package(Threads REQUIRED)
 ncslam_add_library(ncslam_io io INSTALL SOURCES
+  atomic_file.cc
   camera_io.cc
   matrix_text.cc
   mesh.cc

@@ -1,5 +1,7 @@
 #include "ncslam/io/matrix_text.h"
 
+#include "ncslam/io/atomic_file.h"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -28,10 +30,7 @@ std::string ReadTextFile(const std::filesystem::path& path) {
 }
 
 void WriteTextFile(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.close();
-  if (!out) throw std::runtime_error(fmt::format("{}: cannot be written", path.string()));
+  WriteFileAtomically(path, text);
 }
 
 std::vector<TokenLine> TokenLines(const std::string& text) {

@@ -20,8 +20,8 @@ inline constexpr double kRigidTolerance = 1e-4;
 // a directory, or cannot be read.
 std::string ReadTextFile(const std::filesystem::path& path);
 
-// Writes `text` to the file (creating or truncating it). Throws std::runtime_error naming the
-// file when it cannot be written.
+// Writes `text` to the file, whole or not at all (io/atomic_file.h: a temporary renamed over
+// it). Throws std::runtime_error naming the file when it cannot be written.
 void WriteTextFile(const std::filesystem::path& path, const std::string& text);
 
 // The non-empty lines of a text in the dataset's number-file style: '#' starts a comment to the

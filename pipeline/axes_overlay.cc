@@ -1,6 +1,7 @@
 #include "ncslam/pipeline/axes_overlay.h"
 
-#include <opencv2/imgcodecs.hpp>
+#include "ncslam/pipeline/png_file.h"
+
 #include <opencv2/imgproc.hpp>
 
 #include <stdexcept>
@@ -34,13 +35,7 @@ void WriteAxesOverlay(const std::filesystem::path& path, const RgbdFrame& frame,
   }
   cv::putText(image, label, {10, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {255, 255, 255}, 1,
               cv::LINE_AA);
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path.string(), image);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(path.string() + ": cannot write the overlay: " + e.what());
-  }
-  if (!ok) throw std::runtime_error(path.string() + ": cannot write the overlay");
+  WritePngAtomically(path, image, "the overlay");
 }
 
 }  // namespace ncslam

@@ -1,6 +1,7 @@
 #include "ncslam/pipeline/pose_plot.h"
 
-#include <opencv2/imgcodecs.hpp>
+#include "ncslam/pipeline/png_file.h"
+
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
@@ -115,13 +116,7 @@ void WriteEulerPlot(const std::filesystem::path& path, const std::map<int, SE3>&
   }
   cv::putText(image, cv::format("frame %d .. %d", first, last), {kLeft, height - 12},
               cv::FONT_HERSHEY_SIMPLEX, 0.45, kTruthColour, 1, cv::LINE_AA);
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path.string(), image);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(path.string() + ": cannot write the plot: " + e.what());
-  }
-  if (!ok) throw std::runtime_error(path.string() + ": cannot write the plot");
+  WritePngAtomically(path, image, "the plot");
 }
 
 }  // namespace ncslam

@@ -12,6 +12,7 @@
 #include "ncslam/eval/evaluation_report.h"
 #include "ncslam/frontends/sequence_reader.h"
 #include "ncslam/io/dataset_layout.h"
+#include "ncslam/io/matrix_text.h"
 #include "ncslam/io/pose_io.h"
 #include "ncslam/io/symmetry_io.h"
 #include "ncslam/io/tum_trajectory.h"
@@ -23,6 +24,27 @@ namespace fs = std::filesystem;
 namespace {
 
 // Removes the pose files (NNNNNN.txt, io::PoseFileName) in `dir`; nothing else.
+void RemoveFile(const fs::path& path) {
+  std::error_code ec;
+  fs::remove(path, ec);
+  if (ec) throw std::runtime_error(path.string() + ": cannot remove: " + ec.message());
+}
+
+// The outputs an earlier run may have left in RUN (docs/RELIABILITY.md): a run directory holds
+// one run's files, never a mix of two.
+void RemoveEarlierRunOutputs(const fs::path& out) {
+  for (const char* name : {io::kRunYamlFile, io::kTumTrajectoryFile, io::kReportFile,
+                           "euler_angles.png", "euler_angles_trf.png", "model.ply"}) {
+    RemoveFile(out / name);
+  }
+  std::error_code ec;
+  if (fs::is_directory(out / "overlay", ec)) {
+    for (const fs::directory_entry& entry : fs::directory_iterator(out / "overlay", ec)) {
+      if (entry.is_regular_file() && entry.path().extension() == ".png") RemoveFile(entry.path());
+    }
+  }
+}
+
 void RemoveEarlierPoseFiles(const fs::path& dir) {
   std::error_code ec;
   for (const fs::directory_entry& entry : fs::directory_iterator(dir, ec)) {
@@ -88,11 +110,30 @@ void WriteTrfeYaml(std::ostream& out, const TrackSummary& s) {
   out << "    - [0, 0, 0, 1]\n";
 }
 
+// A double-quoted YAML scalar (notes hold file names and error messages).
+std::string YamlQuoted(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c == '\n' ? ' ' : c;
+  }
+  return out + "\"";
+}
+
+// Written at the start of a run, replaced by the full run.yaml at its end: a directory whose
+// run.yaml says `state: running` holds a run that did not finish (killed, or failed).
+void WriteRunningYaml(const fs::path& path, const TrackOptions& options) {
+  io::WriteTextFile(path,
+                    "# ncslam track: this run has not finished (killed, or failed)\nstate: "
+                    "running\nsequence: " +
+                        fs::absolute(options.data).string() + "\n");
+}
+
 void WriteRunYaml(const fs::path& path, const TrackOptions& options, const TrackSummary& s,
                   const std::vector<FrameResult>& results) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path.string() + ": cannot write");
+  std::ostringstream out;
   out << "# ncslam track: the run's settings, timings and per-frame states\n";
+  out << "state: complete\n";
   out << "sequence: " << fs::absolute(options.data).string() << "\n";
   out << "frames: " << s.frames << "\n";
   if (s.trf) {
@@ -123,13 +164,13 @@ void WriteRunYaml(const fs::path& path, const TrackOptions& options, const Track
         << ", vertices: " << r.graph_vertices << ", edges: " << r.graph_edges
         << ", dense: " << r.dense_matches << ", keyframe: " << (r.keyframe ? "true" : "false")
         << ", ms: " << r.timings.total_ms;
-    if (!r.note.empty()) out << ", note: \"" << r.note << "\"";
+    if (!r.note.empty()) out << ", note: " << YamlQuoted(r.note);
     out << "}\n";
   }
   out << "config:\n";
   std::istringstream config(TrackerConfigYaml(options.config, false));
   for (std::string line; std::getline(config, line);) out << "  " << line << "\n";
-  if (!out) throw std::runtime_error(path.string() + ": write failed");
+  io::WriteTextFile(path, out.str());
 }
 
 // TRFE-Net when enabled and weights exist; the reason otherwise.
@@ -228,13 +269,30 @@ TrackSummary TrackSequence(const TrackOptions& options) {
   // Pose files of an earlier run into the same directory would be scored as this run's for
   // frames it does not write (lost frames keep no file): the run replaces them.
   RemoveEarlierPoseFiles(pose_dir);
+  RemoveEarlierRunOutputs(options.out);
+  WriteRunningYaml(options.out / io::kRunYamlFile, options);
 
   int total = reader.NumFrames();
   if (options.max_frames) total = std::min(total, *options.max_frames);
   std::vector<FrameResult> results;
   for (int k = 0; k < total; ++k) {
     auto start = std::chrono::steady_clock::now();
-    const RgbdFrame frame = reader.Read(k);
+    RgbdFrame frame;
+    try {
+      frame = reader.Read(k);
+    } catch (const std::runtime_error& e) {
+      // One unreadable frame does not cost the run: it is skipped, said so, and the others
+      // are tracked and written as usual (docs/RELIABILITY.md).
+      FrameResult skipped;
+      skipped.frame_index = reader.FrameIndex(k);
+      skipped.state = TrackingState::kSkipped;
+      skipped.note = e.what();
+      summary.skipped.emplace_back(skipped.frame_index, e.what());
+      ++summary.states[TrackingStateName(skipped.state)];
+      results.push_back(skipped);
+      if (options.progress) options.progress(k + 1, total, skipped);
+      continue;
+    }
     summary.reading_seconds +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     start = std::chrono::steady_clock::now();
@@ -289,15 +347,13 @@ TrackSummary TrackSequence(const TrackOptions& options) {
     eval_options.sequence_dir = options.data;
     eval_options.run_dir = options.out;
     summary.evaluation = eval::EvaluateRun(eval_options);
-    const fs::path report = options.out / io::kReportFile;
-    std::ofstream out(report);
-    out << eval::FormatEvaluationTable(*summary.evaluation);
+    std::string report = eval::FormatEvaluationTable(*summary.evaluation);
     if (summary.trf) {
       eval_options.alignment = eval::Alignment::kTrf;
       summary.evaluation_trf = eval::EvaluateRun(eval_options);
-      out << "\n" << eval::FormatEvaluationTable(*summary.evaluation_trf);
+      report += "\n" + eval::FormatEvaluationTable(*summary.evaluation_trf);
     }
-    if (!out) throw std::runtime_error(report.string() + ": cannot write");
+    io::WriteTextFile(options.out / io::kReportFile, report);
     if (options.plot) {
       // The estimate in the true object frame: T_cam_srf * T_srf_obj (first-frame alignment).
       const io::PoseMap truth = io::ReadPoseDirectory(options.data / io::kPoseDir);

@@ -17,6 +17,8 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "ncslam/eval/run_evaluation.h"
 #include "ncslam/frontends/tracker.h"
@@ -40,6 +42,9 @@ struct TrackSummary {
   double reading_seconds = 0.0;
   double frame_rate_hz = 0.0;  // frames / tracking_seconds
   std::map<std::string, int> states;
+  // Frames whose files could not be read (frame index, the error naming the file): skipped,
+  // the rest of the run goes on.
+  std::vector<std::pair<int, std::string>> skipped;
   int keyframes = 0;
   int graph_variables = 0;  // in the keyframe graph at the end: keyframes, T_srf_trf, ...
   int graph_factors = 0;
@@ -50,7 +55,12 @@ struct TrackSummary {
   std::string trfe_note;                              // why it did not (disabled, no weights, ...)
 };
 
-// Throws std::runtime_error naming the file for unreadable inputs or unwritable outputs.
+// Throws std::runtime_error naming the file for an unreadable sequence (cam_K.txt, meta.yaml,
+// rgb/), a run directory inside the sequence, or unwritable outputs. A frame whose images cannot
+// be read is skipped (state `skipped`, listed in TrackSummary::skipped) and the run goes on.
+// The run directory holds this run's files only: an earlier run's outputs are removed first,
+// run.yaml says `state: running` until the run completes, every file is written whole (a
+// temporary renamed over it), so a run killed at any moment leaves complete files.
 TrackSummary TrackSequence(const TrackOptions& options);
 
 }  // namespace ncslam

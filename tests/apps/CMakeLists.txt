@@ -4,6 +4,7 @@ ncslam_add_test_suite(ncslam_apps_tests
     eval_command_test.cc
     generate_command_test.cc
     track_command_test.cc
+    track_reliability_test.cc
     trfe_command_test.cc
   LIBS ncslam_eval
 )

@@ -263,17 +263,26 @@ TEST_F(TrackerTest, WaitsForTheTarget) {
   EXPECT_EQ(tracker.Track(reader.Read(1)).state, TrackingState::kInitialised);
 }
 
-TEST_F(TrackerTest, UnreadableFramesAreErrorsNamingTheFile) {
+// An unreadable frame is skipped and named; the frames before and after it are tracked and
+// written, and the run completes.
+TEST_F(TrackerTest, UnreadableFramesAreSkippedNamingTheFile) {
   test::TempDir copy;
   fs::copy(Sequence(), copy / "seq", fs::copy_options::recursive);
   test::WriteFile(copy / "seq" / "depth" / "000003.png", "not a png");
   TrackOptions options;
   options.data = copy / "seq";
   options.out = copy / "run";
-  const std::string e = test::ErrorOf([&] { TrackSequence(options); });
-  EXPECT_NE(e.find("000003.png"), std::string::npos) << e;
-  // What was tracked before the bad frame is on disk.
+  const TrackSummary s = TrackSequence(options);
+  ASSERT_EQ(s.skipped.size(), 1u);
+  EXPECT_EQ(s.skipped[0].first, 3);
+  EXPECT_NE(s.skipped[0].second.find("000003.png"), std::string::npos) << s.skipped[0].second;
+  EXPECT_EQ(s.states.at("skipped"), 1);
   EXPECT_TRUE(fs::exists(copy / "run" / "ob_in_cam" / "000002.txt"));
+  EXPECT_FALSE(fs::exists(copy / "run" / "ob_in_cam" / "000003.txt"));
+  EXPECT_TRUE(fs::exists(copy / "run" / "ob_in_cam" / "000039.txt"));
+  EXPECT_EQ(s.states.count("lost"), 0u);
+  ASSERT_TRUE(s.evaluation.has_value());
+  EXPECT_LT(s.evaluation->kpec.e_r * 180 / M_PI, 3.0);
 }
 
 // Stereo at 9 m (sigma 6 cm) and lidar at 40 m (2 cm, but 5.8 cm per pixel at f = 686).

@@ -1,0 +1,117 @@
+// `ncslam track` on damaged sequences and re-used run directories: the user's data is never lost
+// (docs/RELIABILITY.md).
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include "ncslam/io/pose_io.h"
+#include "tests/apps/run_ncslam.h"
+#include "tests/file_test_util.h"
+
+namespace ncslam {
+namespace {
+
+namespace fs = std::filesystem;
+using test::Contains;
+using test::TempDir;
+
+class TrackReliabilityTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir();
+    const CommandResult r =
+        RunNcslam("generate --preset demo --frames 20 --out " + (dir_->path() / "seq").string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  // A copy of the 20-frame sequence to damage.
+  static fs::path CopyOfSequence(const TempDir& where) {
+    const fs::path copy = where / "seq";
+    fs::copy(dir_->path() / "seq", copy, fs::copy_options::recursive);
+    return copy;
+  }
+  static TempDir* dir_;
+};
+TempDir* TrackReliabilityTest::dir_ = nullptr;
+
+// A corrupt colour image in the middle, a missing depth image at the end and an extra colour
+// image without depth: the three frames are skipped and named, the other 18 are tracked and
+// every output is written; the exit status (2) tells a script that frames are missing.
+TEST_F(TrackReliabilityTest, UnreadableFramesAreSkippedAndTheRestIsWritten) {
+  TempDir dir;
+  const fs::path seq = CopyOfSequence(dir);
+  test::WriteFile(seq / "rgb" / "000007.png", "not a png");
+  fs::remove(seq / "depth" / "000019.png");
+  fs::copy_file(seq / "rgb" / "000019.png", seq / "rgb" / "000020.png");
+  const fs::path run = dir / "run";
+  const CommandResult r =
+      RunNcslam("track --no-trfe --data " + seq.string() + " --out " + run.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_TRUE(Contains(r.output, "3 frame(s) could not be read")) << r.output;
+  EXPECT_TRUE(Contains(r.output, "000007.png")) << r.output;
+  const std::string yaml = test::ReadFile(run / "run.yaml");
+  EXPECT_TRUE(Contains(yaml, "state: complete"));
+  EXPECT_TRUE(Contains(yaml, "skipped: 3"));
+  EXPECT_TRUE(Contains(yaml, "depth/000019.png")) << yaml;
+  const io::PoseMap poses = io::ReadPoseDirectory(run / "ob_in_cam");
+  EXPECT_EQ(poses.size(), 18u);
+  EXPECT_EQ(poses.count(7), 0u);
+  EXPECT_EQ(poses.count(19), 0u);
+  for (const char* f : {"trajectory_tum.txt", "report.txt", "euler_angles.png"}) {
+    EXPECT_TRUE(fs::exists(run / f)) << f;
+  }
+}
+
+// A second run into the same directory leaves only its own files: no plot or report of the
+// first beside the second's run.yaml, no pose of a frame the second did not track.
+TEST_F(TrackReliabilityTest, ARerunLeavesOnlyItsOwnOutputs) {
+  TempDir run;
+  const std::string args =
+      "track --no-trfe --data " + (dir_->path() / "seq").string() + " --out " + run.path().string();
+  ASSERT_EQ(RunNcslam(args).exit_code, 0);
+  ASSERT_TRUE(fs::exists(run / "euler_angles.png"));
+  const CommandResult r = RunNcslam(args + " --no-plot --max-frames 5");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(run / "euler_angles.png"));
+  EXPECT_FALSE(Contains(r.stdout_only, "euler_angles.png")) << r.stdout_only;
+  EXPECT_EQ(io::ReadPoseDirectory(run / "ob_in_cam").size(), 5u);
+  EXPECT_TRUE(Contains(test::ReadFile(run / "run.yaml"), "frames: 5"));
+}
+
+// A run killed in the middle: run.yaml says it did not finish, and every pose file there is
+// whole (each is written under a temporary name and renamed).
+TEST_F(TrackReliabilityTest, AKilledRunLeavesCompleteFilesAndSaysSo) {
+  TempDir dir;
+  const fs::path seq = dir / "long";
+  const CommandResult g = RunNcslam("generate --preset demo --frames 60 --out " + seq.string());
+  ASSERT_EQ(g.exit_code, 0) << g.output;
+  const fs::path run = dir / "run";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl(NCSLAM_BINARY, NCSLAM_BINARY, "track", "--no-trfe", "--draw-axes", "--data", seq.c_str(),
+          "--out", run.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!fs::exists(run / "ob_in_cam" / "000005.txt") &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed";
+  EXPECT_TRUE(Contains(test::ReadFile(run / "run.yaml"), "state: running"));
+  const io::PoseMap poses = io::ReadPoseDirectory(run / "ob_in_cam");  // throws on a torn file
+  EXPECT_GE(poses.size(), 6u);
+  EXPECT_LT(poses.size(), 60u);
+}
+
+}  // namespace
+}  // namespace ncslam
