@@ -53,12 +53,13 @@ struct GraphConfig {
   double normal_weight = 0.05;  // its weight (factors/match_set_factor.h): the lambda-scaled
                                 // angle of noisy normals outweighs the points at w = 1
   int max_iterations = 10;      // Ceres iterations per frame
-  // Free the memory keyframes in the graph (else only the current frame moves, against fixed
-  // references). Off by default: re-optimising the keyframes with every new frame let each
-  // frame's matching errors leak into the pool, and the pool drifted with them; holding them
-  // fixed lowered the mean E_R over the five presets (before the dense term) from 2.43/3.72/7.57
-  // deg to 2.07/1.89/5.77 deg on seeds 1/2/3 (12 of 15 sequences better). Keyframes refined by the
-  // reconstruction (xi_nerf) are held fixed either way.
+  // Free the current frame's memory references in its window of the keyframe graph (else only
+  // the current frame moves, against fixed references). Off by default. Measured with the
+  // persistent keyframe graph (docs/TRACKING.md, five presets x seeds 1-3): freeing them lowers
+  // the mean E_R on seeds 1 and 2 (0.46 -> 0.30, 0.24 -> 0.16 deg) but not on seed 3 (0.245 ->
+  // 0.283), is worse on 7 of the 15 sequences (cubesat_symmetric seed 3: 0.22 -> 0.75 deg) and
+  // loses 5 frames of cubesat_symmetric seed 1 where the fixed pool loses none. Keyframes refined
+  // by the reconstruction (xi_nerf) and the anchor are held fixed either way.
   bool optimize_memory_poses = false;
   bool memory_edges = true;  // edges between memory keyframes too (all pairs), not only to
                              // the current frame
