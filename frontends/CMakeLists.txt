@@ -15,6 +15,7 @@ ncslam_add_library(ncslam_frontends frontends SOURCES
   flying_pixels.cc
   memory_pool.cc
   normal_map.cc
+  parameter_ranges.cc
   keyframe_graph.cc
   preprocess.cc
   ransac.cc

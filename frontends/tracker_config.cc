@@ -1,5 +1,7 @@
 #include "ncslam/frontends/tracker_config.h"
 
+#include "ncslam/frontends/parameter_ranges.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <map>
@@ -71,7 +73,12 @@ struct Writer {
   void Add(const std::string& name, const T& value, const char* description) {
     std::ostringstream text;
     text << value;
-    if (comments) text << "  # " << description;
+    if (comments) {
+      text << "  # " << description;
+      if (const ParameterRange* range = FindParameterRange(name)) {
+        text << "; range " << range->ToString();
+      }
+    }
     lines.emplace_back(name, text.str());
   }
   void operator()(const std::string& n, double& f, const char* d) {
@@ -122,41 +129,10 @@ TrackerConfig LoadTrackerConfig(const std::filesystem::path& path) {
 }
 
 void ValidateTrackerConfig(const TrackerConfig& c) {
-  Check(c.tracking.memory_frames >= 1, "tracking.memory_frames", "at least 1");
-  Check(c.tracking.min_inliers >= 3, "tracking.min_inliers", "at least 3");
-  Check(c.tracking.threshold_sigmas > 0, "tracking.threshold_sigmas", "positive");
-  Check(c.tracking.keypoint_sigma_px >= 0, "tracking.keypoint_sigma_px", "non-negative");
-  Check(c.tracking.relocalize_min_inliers >= 3, "tracking.relocalize_min_inliers", "at least 3");
-  Check(c.tracking.max_jump_rotation_deg > 0, "tracking.max_jump_rotation_deg", "positive");
-  Check(c.tracking.max_jump_translation_ratio > 0, "tracking.max_jump_translation_ratio",
-        "positive");
-  Check(c.graph.huber_width > 0, "graph.huber_width", "positive");
-  Check(c.graph.normal_weight >= 0, "graph.normal_weight", "non-negative");
-  Check(c.graph.max_iterations >= 0, "graph.max_iterations", "non-negative");
-  Check(c.dense.iterations >= 0, "dense.iterations", "non-negative");
-  Check(c.dense.distance_gate_factor > 0, "dense.distance_gate_factor", "positive");
-  Check(c.dense.plane_gate_factor > 0, "dense.plane_gate_factor", "positive");
-  Check(c.dense.max_normal_angle_deg > 0 && c.dense.max_normal_angle_deg <= 90,
-        "dense.max_normal_angle_deg", "in (0, 90]");
-  Check(c.dense.search_radius >= 0, "dense.search_radius", "non-negative");
-  Check(c.dense.min_matches >= 6, "dense.min_matches", "at least 6");
-  Check(c.dense.min_tracking_matches >= 6, "dense.min_tracking_matches", "at least 6");
-  Check(c.pool.max_keyframes >= 2, "pool.max_keyframes", "at least 2");
-  Check(c.pool.cloud_stride >= 1, "pool.cloud_stride", "at least 1");
-  Check(c.pool.keyframe_rotation_deg > 0, "pool.keyframe_rotation_deg", "positive");
-  Check(c.pool.keyframe_displacement_ratio > 0, "pool.keyframe_displacement_ratio", "positive");
-  Check(c.features.max_features > 0, "features.max_features", "positive");
-  Check(c.matching.ratio > 0 && c.matching.ratio <= 1, "matching.ratio", "in (0, 1]");
-  Check(c.ransac.inlier_threshold > 0, "ransac.inlier_threshold", "positive");
-  Check(c.ransac.confidence > 0 && c.ransac.confidence < 1, "ransac.confidence", "in (0, 1)");
-  Check(c.trfe.min_coverage >= 0 && c.trfe.min_coverage <= 1, "trfe.min_coverage", "in [0, 1]");
-  Check(c.trfe.min_keyframes >= 1, "trfe.min_keyframes", "at least 1");
-  Check(c.trfe.coverage_angle_deg > 0 && c.trfe.coverage_angle_deg <= 180,
-        "trfe.coverage_angle_deg", "in (0, 180]");
-  Check(c.trfe.sigma_rotation_deg > 0, "trfe.sigma_rotation_deg", "positive");
-  Check(c.trfe.sigma_translation_ratio > 0, "trfe.sigma_translation_ratio", "positive");
-  Check(c.preprocess.min_depth >= 0 && c.preprocess.max_depth > c.preprocess.min_depth,
-        "preprocess.min_depth/max_depth", "0 <= min_depth < max_depth");
+  // Every numeric parameter within its range (parameter_ranges.h), then the rules that join two.
+  CheckParameterRanges(c);
+  Check(c.preprocess.max_depth > c.preprocess.min_depth, "preprocess.min_depth/max_depth",
+        "0 <= min_depth < max_depth");
 }
 
 std::string TrackerConfigYaml(const TrackerConfig& config, bool comments) {
