@@ -21,7 +21,8 @@ INTRO = {
     'ransac': 'RANSAC over 3-point samples with the closed-form Umeyama fit: the coarse pose.',
     'pool': 'The memory pool of keyframes: insertion rules, bound, visibility test for the '
             'K-selection.',
-    'graph': 'The sliding-window pose graph (eq. 2-4) solved by Ceres.',
+    'graph': 'The current frame\'s window of the keyframe graph (eq. 2-4, docs/ARCHITECTURE.md '
+             'section 3) solved by Ceres.',
 }
 
 HEADER = """# Tracker configuration
@@ -45,6 +46,10 @@ parameter. Units: metres, radians unless the name says `_deg`; pixels for image 
 The command-line flags `--no-temporal` and `--no-3d-filter` set `tracking.temporal` and
 `tracking.use_3d_filter` to false (the paper's two ablations).
 
+Every numeric parameter has an accepted range (the table is in
+`frontends/parameter_ranges.cc`): a value outside it, or not a number, is an error naming the
+file, the parameter, its range and the value, before anything runs.
+
 This file is generated: `build/apps/ncslam track --print-config | scripts/make-config-doc.py`.
 """
 
@@ -65,12 +70,14 @@ def main():
         if section not in rows:
             rows[section] = []
             order.append(section)
-        rows[section].append(('.'.join(stack + [key]), value.strip(), meaning.strip()))
+        meaning, _, accepted = meaning.partition('; range ')
+        rows[section].append(('.'.join(stack + [key]), value.strip(), meaning.strip(),
+                              accepted.strip() or '—'))
     out = [HEADER]
     for section in order:
         out += ['## `%s`' % section, '', INTRO.get(section, ''), '',
-                '| parameter | default | meaning |', '|---|---|---|']
-        out += ['| `%s` | %s | %s |' % row for row in rows[section]]
+                '| parameter | default | meaning | range |', '|---|---|---|---|']
+        out += ['| `%s` | %s | %s | %s |' % row for row in rows[section]]
         out.append('')
     sys.stdout.write('\n'.join(out))
 
