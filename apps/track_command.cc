@@ -8,6 +8,7 @@
 #include "apps/commands.h"
 #include "apps/progress_bar.h"
 #include "ncslam/eval/evaluation_report.h"
+#include "ncslam/frontends/sequence_reader.h"
 #include "ncslam/pipeline/track_sequence.h"
 #include "ncslam/sim/generate_sequence.h"
 
@@ -79,6 +80,11 @@ TrackSummary RunTracking(const std::string& data, const std::string& out,
   if (max_frames > 0) options.max_frames = max_frames;
   options.plot = plot;
   options.draw_axes = draw_axes;
+  // What the reader assumed (no meta.yaml) or passed over, before the run starts.
+  const SequenceReader reader(data);
+  for (const std::string& note : reader.notes()) {
+    std::cerr << "ncslam track: note: " << note << "\n";
+  }
   ProgressBar bar("track");
   options.progress = [&bar](int done, int total, const FrameResult&) { bar.Update(done, total); };
   TrackSummary summary = TrackSequence(options);

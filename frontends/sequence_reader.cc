@@ -101,13 +101,26 @@ SequenceReader::SequenceReader(const fs::path& directory, const SequenceReaderCo
                     rgb_dir.string()));
   }
   K_ = io::ReadCameraIntrinsics(directory_ / io::kCameraFile);
-  meta_ = io::ReadSequenceMeta(directory_ / io::kMetaFile);
+  const fs::path meta_file = directory_ / io::kMetaFile;
+  if (fs::exists(meta_file, ec)) {
+    meta_ = io::ReadSequenceMeta(meta_file);
+  } else {
+    // BundleSDF's own layout has no meta.yaml: its depth PNGs are millimetres.
+    notes_.push_back(fmt::format(
+        "{}: not found; using depth_scale {} (depth in millimetres, as BundleSDF writes it) and "
+        "{} fps",
+        meta_file.string(), meta_.depth_scale, meta_.fps));
+  }
   has_masks_ = config_.use_masks && fs::is_directory(directory_ / io::kMaskDir, ec);
 
   std::map<int, std::string> by_index;
+  std::vector<std::string> ignored;
   for (const fs::directory_entry& entry : fs::directory_iterator(rgb_dir)) {
     const int index = ParseFrameIndex(entry.path().filename());
-    if (index < 0) continue;
+    if (index < 0) {
+      ignored.push_back(entry.path().filename().string());
+      continue;
+    }
     const std::string name = entry.path().filename().string();
     const auto [it, inserted] = by_index.emplace(index, name);
     if (!inserted) {
@@ -121,6 +134,29 @@ SequenceReader::SequenceReader(const fs::path& directory, const SequenceReaderCo
         "{}: no frames (expected files named by frame index, 000000.png, ...)", rgb_dir.string()));
   }
   for (const auto& [index, name] : by_index) frames_.push_back({index, name});
+  // Nothing is skipped without a word: files that are not frames, and gaps in the numbering.
+  if (!ignored.empty()) {
+    std::sort(ignored.begin(), ignored.end());
+    notes_.push_back(fmt::format("{}: {} file(s) ignored, frames are named NNNNNN.png: {}{}",
+                                 rgb_dir.string(), ignored.size(), ignored.front(),
+                                 ignored.size() > 1 ? ", ..." : ""));
+  }
+  int missing = 0;
+  std::string first_gap;
+  for (size_t k = 1; k < frames_.size(); ++k) {
+    const int gap = frames_[k].index - frames_[k - 1].index - 1;
+    if (gap <= 0) continue;
+    if (missing == 0) {
+      first_gap = gap == 1
+                      ? fmt::format("frame {}", frames_[k - 1].index + 1)
+                      : fmt::format("frames {}-{}", frames_[k - 1].index + 1, frames_[k].index - 1);
+    }
+    missing += gap;
+  }
+  if (missing > 0) {
+    notes_.push_back(fmt::format("{}: {} frame(s) missing from the numbering (first: {})",
+                                 rgb_dir.string(), missing, first_gap));
+  }
 }
 
 int SequenceReader::FrameIndex(int k) const {

@@ -27,9 +27,11 @@ struct SequenceReaderConfig {
 class SequenceReader {
  public:
   // Reads cam_K.txt and meta.yaml and lists the frames of rgb/ (files NNNNNN.png, any number of
-  // digits, sorted by frame index; other files are ignored). Throws std::runtime_error naming
-  // the path when the directory, rgb/, cam_K.txt or meta.yaml is missing or malformed, rgb/ has
-  // no frame, or two files give the same frame index (12.png and 000012.png).
+  // digits, sorted by frame index; other files are ignored and said so in notes()). Without
+  // meta.yaml (BundleSDF's own layout) the defaults are used: depth_scale 0.001, 30 fps, with a
+  // note. Throws std::runtime_error naming the path when the directory, rgb/ or cam_K.txt is
+  // missing, a file is malformed, rgb/ has no frame, or two files give the same frame index
+  // (12.png and 000012.png).
   explicit SequenceReader(const std::filesystem::path& directory,
                           const SequenceReaderConfig& config = {});
 
@@ -44,6 +46,9 @@ class SequenceReader {
   bool has_masks() const { return has_masks_; }
   const Eigen::Matrix3d& K() const { return K_; }
   const io::SequenceMeta& meta() const { return meta_; }
+  // What the reader assumed or passed over, one line each, for the user to see: meta.yaml
+  // missing (defaults used), files in rgb/ that are not frames, gaps in the frame numbering.
+  const std::vector<std::string>& notes() const { return notes_; }
   const std::filesystem::path& directory() const { return directory_; }
 
  private:
@@ -56,6 +61,7 @@ class SequenceReader {
   SequenceReaderConfig config_;
   Eigen::Matrix3d K_;
   io::SequenceMeta meta_;
+  std::vector<std::string> notes_;
   bool has_masks_ = false;
   std::vector<FrameFile> frames_;
 };

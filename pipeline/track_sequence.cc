@@ -135,6 +135,10 @@ void WriteRunYaml(const fs::path& path, const TrackOptions& options, const Track
   out << "# ncslam track: the run's settings, timings and per-frame states\n";
   out << "state: complete\n";
   out << "sequence: " << fs::absolute(options.data).string() << "\n";
+  if (!s.notes.empty()) {
+    out << "notes:  # what the sequence reader assumed or passed over\n";
+    for (const std::string& note : s.notes) out << "  - " << YamlQuoted(note) << "\n";
+  }
   out << "frames: " << s.frames << "\n";
   if (s.trf) {
     out << "pose_frame: trf  # poses are T_cam_trf = T_cam_srf * T_srf_trf (spacecraft-centric)\n";
@@ -244,6 +248,7 @@ TrackSummary TrackSequence(const TrackOptions& options) {
   const SequenceReader reader(options.data);
   Tracker tracker(options.config);
   TrackSummary summary;
+  summary.notes = reader.notes();
   const std::unique_ptr<trfe::TrfePredictor> predictor = LoadPredictor(options, &summary.trfe_note);
   const TrfeConfig& trfe_config = options.config.trfe;
   const fs::path pose_dir = options.out / io::kPoseDir;
@@ -325,7 +330,9 @@ TrackSummary TrackSequence(const TrackOptions& options) {
     if (trfe_config.run_at_end && !tracker.pool().empty()) {
       run_trfe(total - 1, "end of sequence");
     } else {
-      summary.trfe_note = "the pool never reached the coverage (trfe.run_at_end: false)";
+      summary.trfe_note = trfe_config.run_at_end
+                              ? "no keyframe: the target was never initialised"
+                              : "the pool never reached the coverage (trfe.run_at_end: false)";
     }
   }
   // From here on the estimates are in the output frame.

@@ -42,6 +42,8 @@ struct TrackSummary {
   double reading_seconds = 0.0;
   double frame_rate_hz = 0.0;  // frames / tracking_seconds
   std::map<std::string, int> states;
+  // What the sequence reader assumed or passed over (SequenceReader::notes()).
+  std::vector<std::string> notes;
   // Frames whose files could not be read (frame index, the error naming the file): skipped,
   // the rest of the run goes on.
   std::vector<std::pair<int, std::string>> skipped;

@@ -67,6 +67,23 @@ TEST_F(TrackReliabilityTest, UnreadableFramesAreSkippedAndTheRestIsWritten) {
   }
 }
 
+// A sequence in BundleSDF's own layout (no meta.yaml, depth in millimetres) is tracked, with one
+// line saying what was assumed.
+TEST_F(TrackReliabilityTest, ASequenceWithoutMetaYamlIsTrackedWithTheDefaultsSaid) {
+  TempDir dir;
+  const fs::path seq = CopyOfSequence(dir);
+  fs::remove(seq / "meta.yaml");
+  const CommandResult r = RunNcslam("track --no-trfe --max-frames 10 --data " + seq.string() +
+                                    " --out " + (dir / "run").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(Contains(
+      r.output, "note: " + (seq / "meta.yaml").string() + ": not found; using depth_scale 0.001"))
+      << r.output;
+  EXPECT_TRUE(Contains(r.stdout_only, "Tracked 10 frames")) << r.stdout_only;
+  EXPECT_TRUE(Contains(test::ReadFile(dir / "run" / "run.yaml"), "notes:"));
+  EXPECT_EQ(io::ReadPoseDirectory(dir / "run" / "ob_in_cam").size(), 10u);
+}
+
 // A second run into the same directory leaves only its own files: no plot or report of the
 // first beside the second's run.yaml, no pose of a frame the second did not track.
 TEST_F(TrackReliabilityTest, ARerunLeavesOnlyItsOwnOutputs) {

@@ -48,11 +48,37 @@ TEST(SequenceReaderTest, FrameIndicesComeFromFileNames) {
   }
   test::WriteFile(dir / "rgb" / "notes.txt", "not a frame");
   test::WriteFile(dir / "rgb" / "left.png", "not a frame either");
+  fs::copy_file(dir / "rgb" / "000000.png", dir / "rgb" / "000013.PNG");
   SequenceReader reader(dir.path());
   ASSERT_EQ(reader.NumFrames(), 3);
   EXPECT_EQ(reader.FrameIndex(0), 0);
   EXPECT_EQ(reader.FrameIndex(1), 7);
   EXPECT_EQ(reader.Read(2).index, 12);
+  // Nothing passed over without a word: the files that are not frames, the gaps.
+  ASSERT_EQ(reader.notes().size(), 2u);
+  EXPECT_TRUE(Contains(reader.notes()[0],
+                       "3 file(s) ignored, frames are named NNNNNN.png: "
+                       "000013.PNG"));
+  EXPECT_TRUE(Contains(reader.notes()[1],
+                       "10 frame(s) missing from the numbering (first: "
+                       "frames 1-6)"));
+}
+
+// BundleSDF's own layout has no meta.yaml: depth in millimetres and 30 fps are assumed, and
+// said so.
+TEST(SequenceReaderTest, WithoutMetaYamlTheBundleSdfDefaultsAreUsedAndSaid) {
+  TempDir dir;
+  test::WriteTestSequence(dir.path(), 2, false);
+  const SequenceReader with_meta(dir.path());
+  EXPECT_TRUE(with_meta.notes().empty());
+  fs::remove(dir / "meta.yaml");
+  const SequenceReader reader(dir.path());
+  EXPECT_EQ(reader.meta().depth_scale, 0.001);
+  EXPECT_EQ(reader.meta().fps, 30.0);
+  ASSERT_EQ(reader.notes().size(), 1u);
+  EXPECT_TRUE(Contains(reader.notes()[0], (dir / "meta.yaml").string() + ": not found; using "
+                                                                         "depth_scale 0.001"));
+  EXPECT_EQ(reader.NumFrames(), 2);
 }
 
 TEST(SequenceReaderTest, ConvertsGreyAndRgbaColourAndMultiChannelMasks) {
@@ -100,7 +126,7 @@ TEST(SequenceReaderTest, OpeningErrorsNameThePath) {
   EXPECT_TRUE(
       Contains(ErrorOf([&] { SequenceReader reader(dir.path()); }), (dir / "cam_K.txt").string()));
   test::WriteTestSequence(dir.path(), 1, false);
-  fs::remove(dir / "meta.yaml");
+  test::WriteFile(dir / "meta.yaml", "depth_scale: -1\n");
   EXPECT_TRUE(
       Contains(ErrorOf([&] { SequenceReader reader(dir.path()); }), (dir / "meta.yaml").string()));
   test::WriteTestSequence(dir.path(), 1, false);
