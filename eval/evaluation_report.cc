@@ -39,10 +39,15 @@ std::string FormatEvaluationTable(const RunEvaluation& evaluation) {
   row("estimate", evaluation.options.run_dir.string());
   row("alignment", alignment);
   row("frames scored", fmt::format("{} of {} ground-truth frames", kpec.frames.size(), num_gt));
+  std::string why;
+  for (const auto& [state, count] : evaluation.missing_by_state) {
+    why += fmt::format("{}{} {}", why.empty() ? " (" : ", ", state, count);
+  }
+  if (!why.empty()) why += ")";
   row("frames missing", kpec.missing_frames.empty()
                             ? std::string("0")
-                            : fmt::format("{}: {}", kpec.missing_frames.size(),
-                                          FrameList(kpec.missing_frames, kMaxListedFrames)));
+                            : fmt::format("{}: {}{}", kpec.missing_frames.size(),
+                                          FrameList(kpec.missing_frames, kMaxListedFrames), why));
   if (kpec.num_ignored_estimates > 0) {
     row("ignored",
         fmt::format("{} estimates of frames without ground truth", kpec.num_ignored_estimates));
@@ -67,6 +72,13 @@ std::string FormatEvaluationJson(const RunEvaluation& evaluation) {
       AlignmentName(kpec.alignment), kpec.e_t, kpec.e_r * kRadToDeg, kpec.e_p, kpec.frames.size(),
       kpec.missing_frames.size(), FrameList(kpec.missing_frames, kpec.missing_frames.size()),
       kpec.num_ignored_estimates);
+  if (!evaluation.missing_by_state.empty()) {
+    std::string by_state;
+    for (const auto& [state, count] : evaluation.missing_by_state) {
+      by_state += fmt::format("{}\"{}\": {}", by_state.empty() ? "" : ", ", state, count);
+    }
+    json += ", \"missing_by_state\": {" + by_state + "}";
+  }
   if (kpec.alignment == Alignment::kFirstFrame) {
     json += fmt::format(", \"reference_frame\": {}", kpec.reference_frame);
   }

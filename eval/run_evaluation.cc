@@ -1,5 +1,7 @@
 #include "ncslam/eval/run_evaluation.h"
 
+#include "ncslam/io/run_states.h"
+
 #include <fmt/format.h>
 
 #include <stdexcept>
@@ -58,6 +60,14 @@ RunEvaluation EvaluateRun(const RunEvaluationOptions& options) {
     kpec_options.symmetries = io::ReadSequenceSymmetries(options.sequence_dir);
   }
   evaluation.kpec = ScoreKpec(T_cam_obj_gt, T_cam_est, kpec_options);
+  const std::map<int, std::string> states =
+      io::ReadRunFrameStates(options.run_dir / io::kRunYamlFile);
+  if (!states.empty()) {
+    for (int frame : evaluation.kpec.missing_frames) {
+      const auto it = states.find(frame);
+      ++evaluation.missing_by_state[it == states.end() ? "not in the run" : it->second];
+    }
+  }
   if (options.gt_mesh) evaluation.chamfer = ScoreMeshes(options, evaluation.kpec.T_est_obj);
   return evaluation;
 }

@@ -1,10 +1,13 @@
 // Scores a run's output directory against a sequence's ground truth, reading only the files of
-// docs/DATASET.md: SEQ/ob_in_cam/, RUN/ob_in_cam/, SEQ/model/symmetries.txt (trf only, when
-// present) and, for the chamfer distance, the two given mesh files. What `ncslam eval` runs.
+// docs/DATASET.md: SEQ/ob_in_cam/, RUN/ob_in_cam/, RUN/run.yaml (the states of missing frames,
+// when present), SEQ/model/symmetries.txt (trf only, when present) and, for the chamfer distance,
+// the two given mesh files. What `ncslam eval` runs.
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <optional>
+#include <string>
 
 #include "ncslam/eval/chamfer.h"
 #include "ncslam/eval/kpec.h"
@@ -25,6 +28,10 @@ struct RunEvaluationOptions {
 struct RunEvaluation {
   RunEvaluationOptions options;
   KpecResult kpec;
+  // Why the missing frames have no pose, from RUN/run.yaml when it lists per-frame states:
+  // state name ("lost", "skipped", "waiting"; "not in the run" for frames it does not list) ->
+  // how many. Empty without run.yaml.
+  std::map<std::string, int> missing_by_state;
   std::optional<ChamferResult> chamfer;
 };
 

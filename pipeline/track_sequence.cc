@@ -304,14 +304,16 @@ TrackSummary TrackSequence(const TrackOptions& options) {
     const FrameResult result = tracker.Track(frame);
     summary.tracking_seconds +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (result.has_pose) estimates[result.frame_index] = result.T_cam_srf;
+    // Lost frames get no pose file (docs/DATASET.md): their pose is only the prediction.
+    const bool tracked = result.has_pose && result.state != TrackingState::kLost;
+    if (tracked) estimates[result.frame_index] = result.T_cam_srf;
     if (predictor && !summary.trf && summary.trfe_note.empty() &&
         tracker.pool().size() >= trfe_config.min_keyframes &&
         ViewCoverage(tracker.pool(), trfe_config.coverage_angle_deg) >= trfe_config.min_coverage) {
       run_trfe(result.frame_index, "coverage");
     }
     const SE3 T_srf_out = summary.trf ? summary.trf->T_srf_trf : SE3();
-    if (result.has_pose) {
+    if (tracked) {
       io::WritePoseFile(pose_dir / io::PoseFileName(result.frame_index),
                         result.T_cam_srf * T_srf_out);
     }

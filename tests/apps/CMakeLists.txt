@@ -6,7 +6,7 @@ ncslam_add_test_suite(ncslam_apps_tests
     track_command_test.cc
     track_reliability_test.cc
     trfe_command_test.cc
-  LIBS ncslam_eval
+  LIBS ncslam_eval opencv_core opencv_imgcodecs
 )
 target_compile_definitions(ncslam_apps_tests PRIVATE NCSLAM_BINARY="$<TARGET_FILE:ncslam>")
 add_dependencies(ncslam_apps_tests ncslam)

@@ -7,6 +7,8 @@
 
 #include <chrono>
 #include <filesystem>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <thread>
 
 #include "ncslam/io/pose_io.h"
@@ -82,6 +84,30 @@ TEST_F(TrackReliabilityTest, ASequenceWithoutMetaYamlIsTrackedWithTheDefaultsSai
   EXPECT_TRUE(Contains(r.stdout_only, "Tracked 10 frames")) << r.stdout_only;
   EXPECT_TRUE(Contains(test::ReadFile(dir / "run" / "run.yaml"), "notes:"));
   EXPECT_EQ(io::ReadPoseDirectory(dir / "run" / "ob_in_cam").size(), 10u);
+}
+
+// Frames lost while the depth is empty get no pose file, and eval says why they are missing.
+TEST_F(TrackReliabilityTest, LostFramesHaveNoPoseAndEvalSaysTheyWereLost) {
+  TempDir dir;
+  const fs::path seq = CopyOfSequence(dir);
+  const cv::Mat depth = cv::imread((seq / "depth" / "000010.png").string(), cv::IMREAD_UNCHANGED);
+  for (const char* name : {"000010.png", "000011.png"}) {
+    ASSERT_TRUE(
+        cv::imwrite((seq / "depth" / name).string(), cv::Mat::zeros(depth.size(), CV_16UC1)));
+  }
+  const fs::path run = dir / "run";
+  ASSERT_EQ(
+      RunNcslam("track --no-trfe --data " + seq.string() + " --out " + run.string()).exit_code, 0);
+  const io::PoseMap poses = io::ReadPoseDirectory(run / "ob_in_cam");
+  EXPECT_EQ(poses.size(), 18u);
+  EXPECT_EQ(poses.count(10) + poses.count(11), 0u);
+  const CommandResult e =
+      RunNcslam("eval --gt " + seq.string() + " --est " + run.string() + " --json");
+  ASSERT_EQ(e.exit_code, 0) << e.output;
+  EXPECT_TRUE(Contains(e.stdout_only, "\"missing\": 2")) << e.stdout_only;
+  EXPECT_TRUE(Contains(e.stdout_only, "\"missing_by_state\": {\"lost\": 2}")) << e.stdout_only;
+  const CommandResult table = RunNcslam("eval --gt " + seq.string() + " --est " + run.string());
+  EXPECT_TRUE(Contains(table.stdout_only, "2: 10, 11 (lost 2)")) << table.stdout_only;
 }
 
 // A second run into the same directory leaves only its own files: no plot or report of the
