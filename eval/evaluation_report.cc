@@ -20,6 +20,10 @@ std::string FrameList(const std::vector<int>& frames, size_t max_listed) {
   return list;
 }
 
+// A JSON number, or null for NaN and infinities (JSON has no such numbers; printing them would
+// make the whole output unreadable to a JSON parser).
+std::string JsonNumber(double v) { return std::isfinite(v) ? fmt::format("{}", v) : "null"; }
+
 }  // namespace
 
 std::string FormatEvaluationTable(const RunEvaluation& evaluation) {
@@ -69,9 +73,9 @@ std::string FormatEvaluationJson(const RunEvaluation& evaluation) {
   std::string json = fmt::format(
       "{{\"align\": \"{}\", \"E_T\": {}, \"E_R_deg\": {}, \"E_P\": {}, \"frames\": {}, "
       "\"missing\": {}, \"missing_frames\": [{}], \"ignored_estimates\": {}",
-      AlignmentName(kpec.alignment), kpec.e_t, kpec.e_r * kRadToDeg, kpec.e_p, kpec.frames.size(),
-      kpec.missing_frames.size(), FrameList(kpec.missing_frames, kpec.missing_frames.size()),
-      kpec.num_ignored_estimates);
+      AlignmentName(kpec.alignment), JsonNumber(kpec.e_t), JsonNumber(kpec.e_r * kRadToDeg),
+      JsonNumber(kpec.e_p), kpec.frames.size(), kpec.missing_frames.size(),
+      FrameList(kpec.missing_frames, kpec.missing_frames.size()), kpec.num_ignored_estimates);
   if (!evaluation.missing_by_state.empty()) {
     std::string by_state;
     for (const auto& [state, count] : evaluation.missing_by_state) {

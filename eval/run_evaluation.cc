@@ -32,9 +32,24 @@ io::PoseMap ReadPoses(const std::filesystem::path& dir, const char* role) {
   return poses;
 }
 
+// Meshes larger than this are not a spacecraft in metres (a units error, or garbage); sampling
+// them every 5 mm would take the run hours.
+constexpr double kMaxMeshDiagonal = 1e4;
+
+io::Mesh ReadTargetMesh(const std::filesystem::path& path) {
+  io::Mesh mesh = io::ReadMesh(path);
+  const double diagonal = io::BoundingBoxDiagonal(mesh);
+  if (!(diagonal <= kMaxMeshDiagonal)) {
+    throw std::runtime_error(fmt::format(
+        "{}: the mesh's bounding box is {:g} m across, beyond {:g} m (meshes are in metres)",
+        path.string(), diagonal, kMaxMeshDiagonal));
+  }
+  return mesh;
+}
+
 ChamferResult ScoreMeshes(const RunEvaluationOptions& options, const SE3& T_est_obj) {
-  const io::Mesh gt_mesh_obj = io::ReadMesh(*options.gt_mesh);
-  const io::Mesh est_mesh_est = io::ReadMesh(*options.est_mesh);
+  const io::Mesh gt_mesh_obj = ReadTargetMesh(*options.gt_mesh);
+  const io::Mesh est_mesh_est = ReadTargetMesh(*options.est_mesh);
   const io::Mesh est_mesh_obj = io::TransformMesh(T_est_obj.Inverse(), est_mesh_est);
   try {
     return ComputeChamfer(est_mesh_obj, gt_mesh_obj, options.chamfer);

@@ -31,7 +31,14 @@ SE3 ReadPoseFile(const std::filesystem::path& path) {
         fmt::format("{}: expected 16 numbers (a 4x4 matrix T_cam_obj), found {}", path.string(),
                     values.size()));
   }
-  return RigidTransformFromRowMajor(values.data(), path.string());
+  const SE3 T = RigidTransformFromRowMajor(values.data(), path.string());
+  if (T.translation().stableNorm() > kMaxPoseTranslation) {
+    throw std::runtime_error(fmt::format(
+        "{}: translation of {:g} m, beyond {:g} m (poses are in metres; a target that far is not "
+        "tracked)",
+        path.string(), T.translation().stableNorm(), kMaxPoseTranslation));
+  }
+  return T;
 }
 
 void WritePoseFile(const std::filesystem::path& path, const SE3& T) {

@@ -11,6 +11,10 @@
 
 namespace ncslam::io {
 
+// Pose files with a longer translation are errors: metres beyond any rendezvous range, so a
+// value like 1e200 is a units or writing error, and scoring it would print NaN.
+inline constexpr double kMaxPoseTranslation = 1e6;
+
 // Frame index -> pose, ordered by frame.
 using PoseMap = std::map<int, SE3>;
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "tests/file_test_util.h"
 
@@ -25,6 +26,19 @@ RunEvaluation Example() {
   kpec.e_r = 2.0 * M_PI / 180.0;
   kpec.e_p = kpec.e_t + kpec.e_r;
   return evaluation;
+}
+
+// Scores that are not numbers (a ground-truth translation of zero makes E_T infinite) are null
+// in the JSON, which stays valid, never "nan".
+TEST(EvaluationReportTest, JsonStaysValidWhenAScoreIsNotANumber) {
+  RunEvaluation evaluation = Example();
+  evaluation.kpec.e_t = std::numeric_limits<double>::infinity();
+  evaluation.kpec.e_p = std::nan("");
+  const std::string json = FormatEvaluationJson(evaluation);
+  EXPECT_TRUE(Contains(json, "\"E_T\": null")) << json;
+  EXPECT_TRUE(Contains(json, "\"E_P\": null")) << json;
+  EXPECT_EQ(json.find("nan"), std::string::npos) << json;
+  EXPECT_EQ(json.find("inf"), std::string::npos) << json;
 }
 
 TEST(EvaluationReportTest, TableIsLabelled) {

@@ -111,6 +111,16 @@ TEST(RunEvaluationTest, MissingOrMalformedInputsAreNamed) {
   EXPECT_TRUE(Contains(ErrorOf([&] { EvaluateRun(options); }), "needs both meshes"));
   options.est_mesh = dir / "est.ply";
   EXPECT_TRUE(Contains(ErrorOf([&] { EvaluateRun(options); }), "model.ply: mesh file not found"));
+
+  // A mesh with coordinates of 1e20 (used to hang the chamfer for minutes): named at once.
+  io::Mesh huge = MakeBox(Eigen::Vector3d(1.0, 1.0, 1.0));
+  huge.vertices *= 1e20;
+  io::WritePly(dir / "model.ply", huge);
+  io::WritePly(dir / "est.ply", MakeBox(Eigen::Vector3d(1.0, 1.0, 1.0)));
+  error = ErrorOf([&] { EvaluateRun(options); });
+  EXPECT_TRUE(Contains(error, (dir / "model.ply").string() + ": the mesh's bounding box is"))
+      << error;
+  EXPECT_TRUE(Contains(error, "(meshes are in metres)")) << error;
 }
 
 }  // namespace

@@ -58,6 +58,7 @@ TEST(PoseIoTest, MalformedFilesNameTheFileAndTheProblem) {
       {"scaled.txt", "1.1 0 0 0\n0 1 0 0\n0 0 1 1\n0 0 0 1\n", "not orthonormal"},
       {"sheared.txt", "1 0.2 0 0\n0 1 0 0\n0 0 1 1\n0 0 0 1\n", "not orthonormal"},
       {"mirror.txt", "1 0 0 0\n0 1 0 0\n0 0 -1 1\n0 0 0 1\n", "reflection"},
+      {"far.txt", "1 0 0 0\n0 1 0 0\n0 0 1 1e200\n0 0 0 1\n", "translation of 1e+200 m, beyond"},
   };
   for (const Case& c : cases) {
     WriteFile(dir / c.name, c.text);
