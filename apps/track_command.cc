@@ -39,17 +39,28 @@ TrackerConfig ConfigFrom(const TrackArgs& args) {
   return config;
 }
 
+// Frames that got a pose: initialised, tracking or relocalised.
+int TrackedFrames(const TrackSummary& s) {
+  int tracked = 0;
+  for (const char* state : {"initialised", "tracking", "relocalised"}) {
+    const auto it = s.states.find(state);
+    if (it != s.states.end()) tracked += it->second;
+  }
+  return tracked;
+}
+
 void PrintSummary(const TrackSummary& s, const std::string& out, bool plot) {
   std::string states;
   for (const auto& [name, count] : s.states) states += fmt::format(" {} {},", name, count);
   if (!states.empty()) states.pop_back();
   const StageTimings& m = s.median_ms;
   std::cout << fmt::format(
-      "Tracked {} frames at {:.1f} Hz (tracking only; reading images took {:.1f} s more), {} "
-      "keyframes;{}\n  median ms per frame: preprocess {:.1f}, features {:.1f}, matching {:.1f}, "
-      "3D filter {:.1f}, RANSAC {:.1f}, graph {:.1f}, total {:.1f}\n",
-      s.frames, s.frame_rate_hz, s.reading_seconds, s.keyframes, states, m.preprocess_ms,
-      m.features_ms, m.matching_ms, m.filter_ms, m.ransac_ms, m.graph_ms, m.total_ms);
+      "Tracked {} of {} frames at {:.1f} Hz (tracking only; reading images took {:.1f} s more), "
+      "{} keyframes;{}\n  median ms per frame: preprocess {:.1f}, features {:.1f}, matching "
+      "{:.1f}, 3D filter {:.1f}, RANSAC {:.1f}, graph {:.1f}, total {:.1f}\n",
+      TrackedFrames(s), s.frames, s.frame_rate_hz, s.reading_seconds, s.keyframes, states,
+      m.preprocess_ms, m.features_ms, m.matching_ms, m.filter_ms, m.ransac_ms, m.graph_ms,
+      m.total_ms);
   if (s.trf) {
     const TrfEstimate& e = *s.trf;
     std::cout << fmt::format(
@@ -139,6 +150,12 @@ void AddTrackCommand(CLI::App& app) {
     const TrackSummary summary = RunTracking(args->data, args->out, config, args->max_frames,
                                              !args->no_plot, args->draw_axes, args->trfe_weights);
     PrintSummary(summary, args->out, !args->no_plot);
+    if (TrackedFrames(summary) == 0) {
+      // The run's files say what happened to each frame; the status says nothing was tracked.
+      std::cerr << "ncslam track: error: no frame could be tracked (run.yaml gives each frame's "
+                   "state and why)\n";
+      throw CLI::RuntimeError(3);
+    }
     if (!summary.skipped.empty()) {
       // Everything else is written; the exit status tells scripts that frames are missing.
       std::cerr << fmt::format(

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdint>
+#include <limits>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -189,7 +191,7 @@ RgbdFrame SequenceReader::Read(int k) const {
   }
 
   const fs::path depth_path = directory_ / io::kDepthDir / name;
-  const cv::Mat depth = ReadImage(depth_path, "depth");
+  cv::Mat depth = ReadImage(depth_path, "depth");
   if (depth.type() != CV_16UC1) {
     throw std::runtime_error(
         fmt::format("{}: depth image must be 16-bit single-channel (metres = value * depth_scale), "
@@ -197,6 +199,9 @@ RgbdFrame SequenceReader::Read(int k) const {
                     depth_path.string(), DescribeType(depth)));
   }
   CheckSize(depth_path, depth, frame.rgb, "depth");
+  // 65535, the largest 16-bit value, is a saturated or missing return on depth sensors, not a
+  // range: it is no measurement, like 0.
+  depth.setTo(0, depth == std::numeric_limits<std::uint16_t>::max());
   depth.convertTo(frame.depth, CV_32FC1, meta_.depth_scale);  // 0 stays 0: no measurement
 
   if (has_masks_) {

@@ -6,6 +6,7 @@ find_package(Threads REQUIRED)
 ncslam_add_library(ncslam_io io INSTALL SOURCES
   atomic_file.cc
   camera_io.cc
+  frame_files.cc
   matrix_text.cc
   mesh.cc
   mesh_io.cc

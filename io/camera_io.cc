@@ -26,9 +26,13 @@ Eigen::Matrix3d ReadCameraIntrinsics(const std::filesystem::path& path) {
     throw std::runtime_error(
         fmt::format("{}: K(1,0) must be 0 (upper-triangular K), found {}", path.string(), K(1, 0)));
   }
-  if (!(K(0, 0) > 0.0) || !(K(1, 1) > 0.0)) {
-    throw std::runtime_error(fmt::format("{}: focal lengths must be positive, found fx={} fy={}",
-                                         path.string(), K(0, 0), K(1, 1)));
+  // Focal lengths in pixels: below 1 the field of view would be nearly 180 degrees (fx = 1e-9
+  // is a units error), above 1e6 a pinhole camera of any real sensor is not.
+  const auto focal_ok = [](double f) { return f >= 1.0 && f <= 1e6; };
+  if (!focal_ok(K(0, 0)) || !focal_ok(K(1, 1))) {
+    throw std::runtime_error(
+        fmt::format("{}: focal lengths must be in [1, 1e6] pixels, found fx={} fy={}",
+                    path.string(), K(0, 0), K(1, 1)));
   }
   return K;
 }

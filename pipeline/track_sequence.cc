@@ -12,6 +12,7 @@
 #include "ncslam/eval/evaluation_report.h"
 #include "ncslam/frontends/sequence_reader.h"
 #include "ncslam/io/dataset_layout.h"
+#include "ncslam/io/frame_files.h"
 #include "ncslam/io/matrix_text.h"
 #include "ncslam/io/pose_io.h"
 #include "ncslam/io/symmetry_io.h"
@@ -37,27 +38,7 @@ void RemoveEarlierRunOutputs(const fs::path& out) {
                            "euler_angles.png", "euler_angles_trf.png", "model.ply"}) {
     RemoveFile(out / name);
   }
-  std::error_code ec;
-  if (fs::is_directory(out / "overlay", ec)) {
-    for (const fs::directory_entry& entry : fs::directory_iterator(out / "overlay", ec)) {
-      if (entry.is_regular_file() && entry.path().extension() == ".png") RemoveFile(entry.path());
-    }
-  }
-}
-
-void RemoveEarlierPoseFiles(const fs::path& dir) {
-  std::error_code ec;
-  for (const fs::directory_entry& entry : fs::directory_iterator(dir, ec)) {
-    if (!entry.is_regular_file() || entry.path().extension() != ".txt") continue;
-    const std::string stem = entry.path().stem().string();
-    if (stem.empty() || stem.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::error_code remove_ec;
-    fs::remove(entry.path(), remove_ec);
-    if (remove_ec) {
-      throw std::runtime_error(entry.path().string() + ": cannot remove: " + remove_ec.message());
-    }
-  }
-  if (ec) throw std::runtime_error(dir.string() + ": cannot list: " + ec.message());
+  io::RemoveFrameFiles(out / "overlay");
 }
 
 double Median(std::vector<double> v) {
@@ -273,7 +254,7 @@ TrackSummary TrackSequence(const TrackOptions& options) {
   }
   // Pose files of an earlier run into the same directory would be scored as this run's for
   // frames it does not write (lost frames keep no file): the run replaces them.
-  RemoveEarlierPoseFiles(pose_dir);
+  io::RemoveFrameFiles(pose_dir);
   RemoveEarlierRunOutputs(options.out);
   WriteRunningYaml(options.out / io::kRunYamlFile, options);
 

@@ -11,6 +11,7 @@
 
 #include "ncslam/io/camera_io.h"
 #include "ncslam/io/dataset_layout.h"
+#include "ncslam/io/frame_files.h"
 #include "ncslam/io/ply_writer.h"
 #include "ncslam/io/pose_io.h"
 #include "ncslam/io/sequence_meta.h"
@@ -104,6 +105,9 @@ GenerateSummary GenerateSequence(const GenerateOptions& options) {
   const fs::path& out = options.out;
   for (const char* dir : {io::kRgbDir, io::kDepthDir, io::kMaskDir, io::kPoseDir, io::kModelDir}) {
     CreateDirectory(out / dir);
+    // A sequence directory holds one generated sequence: frames of an earlier, longer one would
+    // be read as frames of this one, which meta.yaml no longer describes.
+    io::RemoveFrameFiles(out / dir);
   }
   io::WriteCameraIntrinsics(out / io::kCameraFile, camera.K);
   io::SequenceMeta meta;

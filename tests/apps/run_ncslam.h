@@ -2,11 +2,14 @@
 // would, for the end-to-end tests of the subcommands.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <array>
 #include <cstdio>
 #include <string>
+
+#include "tests/file_test_util.h"
 
 namespace ncslam {
 
@@ -34,5 +37,20 @@ inline CommandResult RunNcslam(const std::string& args) {
   }
   return result;
 }
+
+// A suite of tests sharing one generated `demo` sequence of kFrames frames (Seq()), made once.
+template <int kFrames>
+class DemoSequenceSuite : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new test::TempDir();
+    const CommandResult r =
+        RunNcslam("generate --preset demo --frames " + std::to_string(kFrames) + " --out " + Seq());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static std::string Seq() { return (dir_->path() / "seq").string(); }
+  static inline test::TempDir* dir_ = nullptr;
+};
 
 }  // namespace ncslam

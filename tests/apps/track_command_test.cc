@@ -14,25 +14,13 @@ namespace fs = std::filesystem;
 using test::Contains;
 using test::TempDir;
 
-class TrackCommandTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = new TempDir();
-    const CommandResult r =
-        RunNcslam("generate --preset demo --frames 20 --out " + (dir_->path() / "seq").string());
-    ASSERT_EQ(r.exit_code, 0) << r.output;
-  }
-  static void TearDownTestSuite() { delete dir_; }
-  static std::string Seq() { return (dir_->path() / "seq").string(); }
-  static TempDir* dir_;
-};
-TempDir* TrackCommandTest::dir_ = nullptr;
+using TrackCommandTest = DemoSequenceSuite<20>;
 
 TEST_F(TrackCommandTest, TracksAndScores) {
   TempDir run;
   const CommandResult r = RunNcslam("track --data " + Seq() + " --out " + run.path().string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_TRUE(Contains(r.stdout_only, "Tracked 20 frames")) << r.stdout_only;
+  EXPECT_TRUE(Contains(r.stdout_only, "Tracked 20 of 20 frames")) << r.stdout_only;
   EXPECT_TRUE(Contains(r.stdout_only, "first-frame")) << r.stdout_only;
   EXPECT_TRUE(Contains(r.stdout_only, "E_R")) << r.stdout_only;
   EXPECT_EQ(io::ReadPoseDirectory(run / "ob_in_cam").size(), 20u);

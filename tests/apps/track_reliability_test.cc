@@ -22,24 +22,15 @@ namespace fs = std::filesystem;
 using test::Contains;
 using test::TempDir;
 
-class TrackReliabilityTest : public ::testing::Test {
+class TrackReliabilityTest : public DemoSequenceSuite<20> {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = new TempDir();
-    const CommandResult r =
-        RunNcslam("generate --preset demo --frames 20 --out " + (dir_->path() / "seq").string());
-    ASSERT_EQ(r.exit_code, 0) << r.output;
-  }
-  static void TearDownTestSuite() { delete dir_; }
   // A copy of the 20-frame sequence to damage.
   static fs::path CopyOfSequence(const TempDir& where) {
     const fs::path copy = where / "seq";
-    fs::copy(dir_->path() / "seq", copy, fs::copy_options::recursive);
+    fs::copy(Seq(), copy, fs::copy_options::recursive);
     return copy;
   }
-  static TempDir* dir_;
 };
-TempDir* TrackReliabilityTest::dir_ = nullptr;
 
 // A corrupt colour image in the middle, a missing depth image at the end and an extra colour
 // image without depth: the three frames are skipped and named, the other 18 are tracked and
@@ -81,7 +72,7 @@ TEST_F(TrackReliabilityTest, ASequenceWithoutMetaYamlIsTrackedWithTheDefaultsSai
   EXPECT_TRUE(Contains(
       r.output, "note: " + (seq / "meta.yaml").string() + ": not found; using depth_scale 0.001"))
       << r.output;
-  EXPECT_TRUE(Contains(r.stdout_only, "Tracked 10 frames")) << r.stdout_only;
+  EXPECT_TRUE(Contains(r.stdout_only, "Tracked 10 of 10 frames")) << r.stdout_only;
   EXPECT_TRUE(Contains(test::ReadFile(dir / "run" / "run.yaml"), "notes:"));
   EXPECT_EQ(io::ReadPoseDirectory(dir / "run" / "ob_in_cam").size(), 10u);
 }
@@ -110,12 +101,31 @@ TEST_F(TrackReliabilityTest, LostFramesHaveNoPoseAndEvalSaysTheyWereLost) {
   EXPECT_TRUE(Contains(table.stdout_only, "2: 10, 11 (lost 2)")) << table.stdout_only;
 }
 
+// A sequence where the target is never seen (all depth empty) is not reported as tracked: the
+// summary says 0 of 20, the status is 3, and run.yaml gives every frame's state.
+TEST_F(TrackReliabilityTest, ARunThatTracksNothingSaysSoAndFails) {
+  TempDir dir;
+  const fs::path seq = CopyOfSequence(dir);
+  for (const fs::directory_entry& entry : fs::directory_iterator(seq / "depth")) {
+    const cv::Mat depth = cv::imread(entry.path().string(), cv::IMREAD_UNCHANGED);
+    ASSERT_TRUE(cv::imwrite(entry.path().string(), cv::Mat::zeros(depth.size(), CV_16UC1)));
+  }
+  const fs::path run = dir / "run";
+  const CommandResult r =
+      RunNcslam("track --no-trfe --data " + seq.string() + " --out " + run.string());
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_TRUE(Contains(r.stdout_only, "Tracked 0 of 20 frames")) << r.stdout_only;
+  EXPECT_TRUE(Contains(r.output, "no frame could be tracked")) << r.output;
+  const std::string yaml = test::ReadFile(run / "run.yaml");
+  EXPECT_TRUE(Contains(yaml, "waiting: 20")) << yaml;
+  EXPECT_TRUE(Contains(yaml, "no target depth")) << yaml;
+}
+
 // A second run into the same directory leaves only its own files: no plot or report of the
 // first beside the second's run.yaml, no pose of a frame the second did not track.
 TEST_F(TrackReliabilityTest, ARerunLeavesOnlyItsOwnOutputs) {
   TempDir run;
-  const std::string args =
-      "track --no-trfe --data " + (dir_->path() / "seq").string() + " --out " + run.path().string();
+  const std::string args = "track --no-trfe --data " + Seq() + " --out " + run.path().string();
   ASSERT_EQ(RunNcslam(args).exit_code, 0);
   ASSERT_TRUE(fs::exists(run / "euler_angles.png"));
   const CommandResult r = RunNcslam(args + " --no-plot --max-frames 5");

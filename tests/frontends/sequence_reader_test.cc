@@ -198,5 +198,23 @@ TEST(SequenceReaderTest, EmptyDepthIsADegradedFrameNotAnError) {
   EXPECT_EQ(cv::countNonZero(pre.mask), 0);
 }
 
+// 65535 is a saturated or missing return, not a range of 65.5 m (at depth_scale 0.001): a frame
+// saturated everywhere has no depth (it used to be tracked as a healthy target at 32.8 m), and
+// saturated pixels among good ones are holes.
+TEST(SequenceReaderTest, SaturatedDepthIsNoMeasurement) {
+  TempDir dir;
+  test::WriteTestSequence(dir.path(), 1, false);
+  cv::Mat depth = cv::imread((dir / "depth" / "000000.png").string(), cv::IMREAD_UNCHANGED);
+  const int valid_before = CountValidDepth(SequenceReader(dir.path()).Read(0).depth);
+  ASSERT_GT(valid_before, 100);
+  depth(cv::Rect(0, 0, 10, 10)).setTo(65535);
+  cv::imwrite((dir / "depth" / "000000.png").string(), depth);
+  const RgbdFrame partly = SequenceReader(dir.path()).Read(0);
+  EXPECT_EQ(cv::countNonZero(partly.depth(cv::Rect(0, 0, 10, 10))), 0);
+  cv::imwrite((dir / "depth" / "000000.png").string(),
+              cv::Mat(test::kHeight, test::kWidth, CV_16UC1, cv::Scalar(65535)));
+  EXPECT_EQ(CountValidDepth(SequenceReader(dir.path()).Read(0).depth), 0);
+}
+
 }  // namespace
 }  // namespace ncslam

@@ -2,6 +2,7 @@
 ncslam_add_test_suite(ncslam_io_tests
   SOURCES
     camera_io_test.cc
+    frame_files_test.cc
     matrix_text_test.cc
     mesh_io_test.cc
     mesh_test.cc

@@ -37,7 +37,8 @@ TEST(CameraIoTest, MalformedFilesNameTheFile) {
       {"600 0 320\n0 600 240\n", "found 6"},
       {"600 0 320\n0 600 240\n0 0 2\n", "last row of K must be 0 0 1"},
       {"600 0 320\n5 600 240\n0 0 1\n", "K(1,0) must be 0"},
-      {"-600 0 320\n0 600 240\n0 0 1\n", "focal lengths must be positive"},
+      {"-600 0 320\n0 600 240\n0 0 1\n", "focal lengths must be in [1, 1e6] pixels"},
+      {"1e-9 0 320\n0 1e-9 240\n0 0 1\n", "found fx=1e-09 fy=1e-09"},
       {"600 0 320\n0 nan 240\n0 0 1\n", "non-finite"},
   };
   for (const auto& [text, expected] : cases) {

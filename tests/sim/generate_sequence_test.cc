@@ -72,6 +72,26 @@ TEST(GenerateSequence, WritesTheSequenceFormat) {
   EXPECT_NE(test::ReadFile(dir / "frame_info.txt").find("# frame"), std::string::npos);
 }
 
+// Generating into an existing sequence replaces it: no frame of the earlier, longer sequence is
+// left beside the new meta.yaml; files that are not frames stay.
+TEST(GenerateSequence, RegeneratingReplacesTheEarlierFrames) {
+  test::TempDir dir;
+  GenerateOptions options = SmallDemo(dir.path(), 1);
+  GenerateSequence(options);
+  test::WriteFile(dir / "rgb" / "README.txt", "notes of the user");
+  options.frames = 2;
+  GenerateSequence(options);
+  for (const char* folder : {"rgb", "depth", "ob_in_cam"}) {
+    int frames = 0;
+    for (const auto& entry : fs::directory_iterator(dir / folder)) {
+      frames += entry.path().filename().string().rfind("00000", 0) == 0 ? 1 : 0;
+    }
+    EXPECT_EQ(frames, 2) << folder;
+  }
+  EXPECT_TRUE(fs::exists(dir / "rgb" / "README.txt"));
+  EXPECT_EQ(io::ReadPoseDirectory(dir / "ob_in_cam").size(), 2u);
+}
+
 TEST(GenerateSequence, SameSeedGivesByteIdenticalFiles) {
   test::TempDir a, b, c;
   GenerateSequence(SmallDemo(a.path(), 7));

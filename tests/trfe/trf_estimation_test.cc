@@ -98,11 +98,16 @@ MemoryPool BoxPool() {
   return pool;
 }
 
-TEST(EstimateTrf, SolvesTheAlignmentFactorAtThePredictionAndTheCentroid) {
+// A predictor with a small untrained network (its answers are arbitrary but deterministic).
+trfe::TrfePredictor SmallPredictor() {
   test::ScopedTempDir dir;
   trfe::TrfeNet net(test::SmallNetOptions());
   trfe::SaveTrfeWeights(net, dir.path() / "w.pt");
-  const trfe::TrfePredictor predictor(dir.path() / "w.pt");
+  return trfe::TrfePredictor(dir.path() / "w.pt");
+}
+
+TEST(EstimateTrf, SolvesTheAlignmentFactorAtThePredictionAndTheCentroid) {
+  const trfe::TrfePredictor predictor = SmallPredictor();
   const MemoryPool pool = BoxPool();
   FactorGraph graph;
   const TrfEstimate e = EstimateTrf(pool, predictor, TrfeConfig{}, 41, "coverage", graph);
@@ -127,10 +132,7 @@ TEST(EstimateTrf, SolvesTheAlignmentFactorAtThePredictionAndTheCentroid) {
 // the first (here the same cloud, so the estimate stays), not started afresh, and the frame
 // variable is not re-created.
 TEST(EstimateTrf, EveryPredictionJoinsTheOneTrfVariable) {
-  test::ScopedTempDir dir;
-  trfe::TrfeNet net(test::SmallNetOptions());
-  trfe::SaveTrfeWeights(net, dir.path() / "w.pt");
-  const trfe::TrfePredictor predictor(dir.path() / "w.pt");
+  const trfe::TrfePredictor predictor = SmallPredictor();
   const MemoryPool pool = BoxPool();
   FactorGraph graph;
   graph.AddPose(PoseKey(0), SE3());  // a keyframe: untouched by the TRF's window
@@ -146,10 +148,7 @@ TEST(EstimateTrf, EveryPredictionJoinsTheOneTrfVariable) {
 }
 
 TEST(EstimateTrf, AnEmptyPoolIsAClearError) {
-  test::ScopedTempDir dir;
-  trfe::TrfeNet net(test::SmallNetOptions());
-  trfe::SaveTrfeWeights(net, dir.path() / "w.pt");
-  const trfe::TrfePredictor predictor(dir.path() / "w.pt");
+  const trfe::TrfePredictor predictor = SmallPredictor();
   MemoryPool pool(MemoryPoolConfig{});
   pool.Insert(KeyframeAt(0, LookingAt(Eigen::Vector3d::UnitZ(), 5.0), {{0, 0, 0}}, {{0, 0, 1}}));
   try {
