@@ -72,6 +72,10 @@ void PrintSummary(const TrackSummary& s, const std::string& out, bool plot) {
     std::cout << "TRFE: not run (" << s.trfe_note << "); poses are T_cam_srf\n";
   }
   if (s.evaluation) std::cout << "\n" << eval::FormatEvaluationTable(*s.evaluation) << "\n";
+  if (!s.evaluation_error.empty()) {
+    std::cerr << "ncslam track: warning: no scores, the ground truth could not be read: "
+              << s.evaluation_error << "\n";
+  }
   if (s.evaluation_trf) std::cout << eval::FormatEvaluationTable(*s.evaluation_trf) << "\n";
   const bool has_poses = s.frames > static_cast<int>(s.skipped.size());
   std::cout << "Outputs in " << out << ": ob_in_cam/, trajectory_tum.txt, run.yaml"

@@ -222,6 +222,47 @@ void CheckRunDirectory(const fs::path& data, const fs::path& out) {
   }
 }
 
+// The scores against the sequence's ground truth: report.txt and, with plots, the Euler-angle
+// plots against the truth. A ground-truth file that cannot be read costs the scores, not the
+// run (whose outputs are written already): returns false with summary.evaluation_error set.
+bool ScoreRun(const TrackOptions& options, const io::PoseMap& estimates, TrackSummary& summary) {
+  eval::RunEvaluationOptions eval_options;
+  eval_options.sequence_dir = options.data;
+  eval_options.run_dir = options.out;
+  io::PoseMap truth;
+  try {
+    summary.evaluation = eval::EvaluateRun(eval_options);
+    if (summary.trf) {
+      eval_options.alignment = eval::Alignment::kTrf;
+      summary.evaluation_trf = eval::EvaluateRun(eval_options);
+    }
+    truth = io::ReadPoseDirectory(options.data / io::kPoseDir);
+  } catch (const std::runtime_error& e) {
+    summary.evaluation.reset();
+    summary.evaluation_trf.reset();
+    summary.evaluation_error = e.what();
+    return false;
+  }
+  std::string report = eval::FormatEvaluationTable(*summary.evaluation);
+  if (summary.evaluation_trf) {
+    report += "\n" + eval::FormatEvaluationTable(*summary.evaluation_trf);
+  }
+  io::WriteTextFile(options.out / io::kReportFile, report);
+  if (options.plot) {
+    // The estimate in the true object frame: T_cam_srf * T_srf_obj (first-frame alignment).
+    std::map<int, SE3> aligned;
+    for (const auto& [f, T] : estimates) aligned[f] = T * summary.evaluation->kpec.T_est_obj;
+    WriteEulerPlot(options.out / "euler_angles.png", aligned, truth,
+                   "ncslam track: " + options.data.filename().string() + " (first-frame aligned)");
+    if (summary.trf) {
+      WriteEulerPlot(options.out / "euler_angles_trf.png",
+                     InTrueSymmetry(estimates, truth, io::ReadSequenceSymmetries(options.data)),
+                     truth, "ncslam track: " + options.data.filename().string() + " (TRF)");
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 TrackSummary TrackSequence(const TrackOptions& options) {
@@ -332,33 +373,9 @@ TrackSummary TrackSequence(const TrackOptions& options) {
   io::WriteTumTrajectory(options.out / io::kTumTrajectoryFile, estimates, reader.meta().fps);
   WriteRunYaml(options.out / io::kRunYamlFile, options, summary, results);
 
-  if (fs::exists(options.data / io::kPoseDir) && !estimates.empty()) {
-    eval::RunEvaluationOptions eval_options;
-    eval_options.sequence_dir = options.data;
-    eval_options.run_dir = options.out;
-    summary.evaluation = eval::EvaluateRun(eval_options);
-    std::string report = eval::FormatEvaluationTable(*summary.evaluation);
-    if (summary.trf) {
-      eval_options.alignment = eval::Alignment::kTrf;
-      summary.evaluation_trf = eval::EvaluateRun(eval_options);
-      report += "\n" + eval::FormatEvaluationTable(*summary.evaluation_trf);
-    }
-    io::WriteTextFile(options.out / io::kReportFile, report);
-    if (options.plot) {
-      // The estimate in the true object frame: T_cam_srf * T_srf_obj (first-frame alignment).
-      const io::PoseMap truth = io::ReadPoseDirectory(options.data / io::kPoseDir);
-      std::map<int, SE3> aligned;
-      for (const auto& [f, T] : estimates) aligned[f] = T * summary.evaluation->kpec.T_est_obj;
-      WriteEulerPlot(
-          options.out / "euler_angles.png", aligned, truth,
-          "ncslam track: " + options.data.filename().string() + " (first-frame aligned)");
-      if (summary.trf) {
-        WriteEulerPlot(options.out / "euler_angles_trf.png",
-                       InTrueSymmetry(estimates, truth, io::ReadSequenceSymmetries(options.data)),
-                       truth, "ncslam track: " + options.data.filename().string() + " (TRF)");
-      }
-    }
-  } else if (options.plot && !estimates.empty()) {
+  const bool scored = fs::exists(options.data / io::kPoseDir) && !estimates.empty() &&
+                      ScoreRun(options, estimates, summary);
+  if (options.plot && !scored && !estimates.empty()) {
     WriteEulerPlot(options.out / "euler_angles.png", estimates, {},
                    "ncslam track: " + options.data.filename().string() + " (T_cam_srf)");
   }

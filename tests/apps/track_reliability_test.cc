@@ -121,6 +121,26 @@ TEST_F(TrackReliabilityTest, ARunThatTracksNothingSaysSoAndFails) {
   EXPECT_TRUE(Contains(yaml, "no target depth")) << yaml;
 }
 
+// A malformed ground-truth file costs the scores, not the run: the summary, poses, trajectory and
+// run.yaml are there, and a warning names the file.
+TEST_F(TrackReliabilityTest, ABadGroundTruthFileCostsOnlyTheScores) {
+  TempDir dir;
+  const fs::path seq = CopyOfSequence(dir);
+  test::WriteFile(seq / "ob_in_cam" / "000004.txt", "1 0 0\n");
+  const fs::path run = dir / "run";
+  const CommandResult r =
+      RunNcslam("track --no-trfe --data " + seq.string() + " --out " + run.string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(Contains(r.stdout_only, "Tracked 20 of 20 frames")) << r.stdout_only;
+  EXPECT_TRUE(Contains(r.output, "warning: no scores, the ground truth could not be read: " +
+                                     (seq / "ob_in_cam" / "000004.txt").string()))
+      << r.output;
+  EXPECT_EQ(io::ReadPoseDirectory(run / "ob_in_cam").size(), 20u);
+  EXPECT_TRUE(Contains(test::ReadFile(run / "run.yaml"), "state: complete"));
+  EXPECT_FALSE(fs::exists(run / "report.txt"));
+  EXPECT_TRUE(fs::exists(run / "euler_angles.png"));  // the estimate alone
+}
+
 // A second run into the same directory leaves only its own files: no plot or report of the
 // first beside the second's run.yaml, no pose of a frame the second did not track.
 TEST_F(TrackReliabilityTest, ARerunLeavesOnlyItsOwnOutputs) {
