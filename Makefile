@@ -3,12 +3,14 @@
 #   make demo    build only the `ncslam` program and run the built-in demo (`ncslam demo`)
 #   make test    build everything (libraries, program, tests, benchmarks) and run the tests
 #   make bench   build and run the benchmarks (not part of the tests)
+#   make sanitize  the fast test suites (core, factors, backends, io, eval) built with
+#                AddressSanitizer and UndefinedBehaviorSanitizer in build-sanitize/, and run
 BUILD_DIR ?= build
 BUILD_TYPE ?= Release
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 NCSLAM := $(BUILD_DIR)/apps/ncslam
 
-.PHONY: all deps configure build build-app test demo bench format clean
+.PHONY: all deps configure build build-app test demo bench sanitize format clean
 
 all: build
 
@@ -37,8 +39,27 @@ bench: build
 	@for b in $(BUILD_DIR)/bench/ncslam_bench_*; do \
 	  echo "== $$b"; $$b --benchmark_repetitions=5 --benchmark_report_aggregates_only=true; done
 
+SANITIZE_DIR ?= build-sanitize
+SANITIZE_SUITES := core/ncslam_core_tests factors/ncslam_factor_tests \
+  backends/ncslam_backend_tests io/ncslam_io_tests eval/ncslam_eval_tests
+SANITIZE_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+# Eigen switches to its own aligned allocator under AddressSanitizer; Debian's Ceres was built
+# without it, so matrices it allocates would be freed the other way. Keep Eigen's usual choice.
+SANITIZE_DEFINES := -DEIGEN_MALLOC_ALREADY_ALIGNED=1
+
+# Only the suites that need no OpenCV, Torch or Embree at run time, so the build stays short;
+# any sanitizer report fails the run.
+sanitize: deps
+	@cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNCSLAM_BUILD_BENCHMARKS=OFF \
+	  "-DCMAKE_CXX_FLAGS=$(SANITIZE_FLAGS) $(SANITIZE_DEFINES)" "-DCMAKE_EXE_LINKER_FLAGS=$(SANITIZE_FLAGS)" \
+	  > $(SANITIZE_DIR).configure.log 2>&1 || (cat $(SANITIZE_DIR).configure.log; exit 1)
+	@cmake --build $(SANITIZE_DIR) -j $(JOBS) --target $(notdir $(SANITIZE_SUITES))
+	@set -e; for t in $(SANITIZE_SUITES); do echo "== sanitize $$t"; \
+	  ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  $(SANITIZE_DIR)/tests/$$t --gtest_brief=1; done
+
 format:
 	@git ls-files '*.h' '*.cc' | xargs clang-format -i
 
 clean:
-	@rm -rf $(BUILD_DIR) $(BUILD_DIR).configure.log
+	@rm -rf $(BUILD_DIR) $(BUILD_DIR).configure.log $(SANITIZE_DIR) $(SANITIZE_DIR).configure.log
