@@ -56,6 +56,7 @@ sanitize: deps
 	@cmake --build $(SANITIZE_DIR) -j $(JOBS) --target $(notdir $(SANITIZE_SUITES))
 	@set -e; for t in $(SANITIZE_SUITES); do echo "== sanitize $$t"; \
 	  ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitize/lsan.supp \
 	  $(SANITIZE_DIR)/tests/$$t --gtest_brief=1; done
 
 format:

@@ -102,7 +102,8 @@ TEST(FactorNoise, SolveWeighsFactorsByTheirSigmas) {
   const Eigen::Vector3d t_1(1.0, 2.0, 3.0), t_2(1.4, 1.6, 3.2);
   {
     FactorGraph graph;
-    graph.AddPose(PoseKey(0), SE3(q * SO3Exp(Eigen::Vector3d(0.1, 0.0, 0.0)), Eigen::Vector3d()));
+    graph.AddPose(PoseKey(0),
+                  SE3(q * SO3Exp(Eigen::Vector3d(0.1, 0.0, 0.0)), Eigen::Vector3d::Zero()));
     graph.AddFactor(std::make_unique<PosePriorFactor>(PoseKey(0), SE3(q, t_1), 0.01, 0.01));
     graph.AddFactor(std::make_unique<PosePriorFactor>(PoseKey(0), SE3(q, t_2), 0.03, 0.01));
     const SolveReport report = CeresBackend().Solve(graph);
@@ -151,7 +152,8 @@ TEST(FactorNoise, KernelWidthIsInSigmas) {
     // Ten exact matches of frame 1 = frame 0 and one 5 mm off, all along x.
     for (int k = 0; k < 11; ++k) {
       const Eigen::Vector3d p(0.1 * k, 0.05 * (k % 3), 0.2 * (k % 2));
-      const Eigen::Vector3d offset = k == 10 ? Eigen::Vector3d(0.005, 0.0, 0.0) : Eigen::Vector3d();
+      const Eigen::Vector3d offset =
+          k == 10 ? Eigen::Vector3d(0.005, 0.0, 0.0) : Eigen::Vector3d::Zero();
       graph.AddFactor(
           std::make_unique<PointToPointFactor>(PoseKey(0), PoseKey(1), p, p + offset, noise));
     }
