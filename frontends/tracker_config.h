@@ -183,8 +183,7 @@ void VisitTrackerConfig(TrackerConfig& c, Visitor&& visit) {
   visit("graph.max_iterations", g.max_iterations, "Ceres iterations per frame");
   visit("graph.optimize_memory_poses", g.optimize_memory_poses,
         "free the current frame's keyframe references in its window (docs/TRACKING.md)");
-  visit("graph.memory_edges", g.memory_edges,
-        "keep edges between keyframes in the keyframe graph");
+  visit("graph.memory_edges", g.memory_edges, "keep edges between keyframes in the keyframe graph");
   auto& d = c.dense;
   visit("dense.enabled", d.enabled, "point-to-plane (ICP) term against the memory keyframes");
   visit("dense.iterations", d.iterations, "association + solve rounds per frame");

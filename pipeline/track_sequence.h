@@ -55,7 +55,7 @@ struct TrackSummary {
   std::optional<eval::RunEvaluation> evaluation_trf;  // ... and TRFE ran: the trf scores
   std::optional<TrfEstimate> trf;                     // when TRFE ran
   std::string evaluation_error;  // why the scores are missing though ground truth exists
-  std::string trfe_note;                              // why it did not (disabled, no weights, ...)
+  std::string trfe_note;         // why it did not (disabled, no weights, ...)
 };
 
 // Throws std::runtime_error naming the file for an unreadable sequence (cam_K.txt, meta.yaml,
