@@ -8,7 +8,6 @@
 #include "apps/commands.h"
 #include "apps/progress_bar.h"
 #include "ncslam/eval/evaluation_report.h"
-#include "ncslam/frontends/sequence_reader.h"
 #include "ncslam/pipeline/track_sequence.h"
 #include "ncslam/sim/generate_sequence.h"
 
@@ -50,6 +49,8 @@ int TrackedFrames(const TrackSummary& s) {
 }
 
 void PrintSummary(const TrackSummary& s, const std::string& out, bool plot) {
+  // What the sequence reader assumed (no meta.yaml) or passed over.
+  for (const std::string& note : s.notes) std::cerr << "ncslam track: note: " << note << "\n";
   std::string states;
   for (const auto& [name, count] : s.states) states += fmt::format(" {} {},", name, count);
   if (!states.empty()) states.pop_back();
@@ -95,11 +96,6 @@ TrackSummary RunTracking(const std::string& data, const std::string& out,
   if (max_frames > 0) options.max_frames = max_frames;
   options.plot = plot;
   options.draw_axes = draw_axes;
-  // What the reader assumed (no meta.yaml) or passed over, before the run starts.
-  const SequenceReader reader(data);
-  for (const std::string& note : reader.notes()) {
-    std::cerr << "ncslam track: note: " << note << "\n";
-  }
   ProgressBar bar("track");
   options.progress = [&bar](int done, int total, const FrameResult&) { bar.Update(done, total); };
   TrackSummary summary = TrackSequence(options);
