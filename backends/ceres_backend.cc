@@ -40,6 +40,8 @@ ceres::LinearSolverType ToCeres(CeresBackendOptions::LinearSolver s) {
       return ceres::DENSE_SCHUR;
     case S::kDenseQr:
       return ceres::DENSE_QR;
+    case S::kCgnr:
+      return ceres::CGNR;
   }
   return ceres::DENSE_QR;
 }
@@ -63,8 +65,11 @@ CeresBackend::CeresBackend(const CeresBackendOptions& options) : options_(option
     throw std::runtime_error(
         "CeresBackend: this Ceres build has no SuiteSparse; choose kDenseQr or kDenseSchur");
   }
-  if (options_.max_iterations < 0 || options_.num_threads < 1) {
-    throw std::invalid_argument("CeresBackend: max_iterations >= 0 and num_threads >= 1 required");
+  if (options_.max_iterations < 0 || options_.num_threads < 1 ||
+      options_.max_linear_solver_iterations < 1) {
+    throw std::invalid_argument(
+        "CeresBackend: max_iterations >= 0, num_threads >= 1 and max_linear_solver_iterations >= 1 "
+        "required");
   }
 }
 
@@ -101,6 +106,9 @@ SolveReport CeresBackend::Solve(FactorGraph& graph, const GraphWindow& window) c
   solver_options.parameter_tolerance = options_.parameter_tolerance;
   solver_options.max_solver_time_in_seconds = options_.max_time_s;
   solver_options.num_threads = options_.num_threads;
+  solver_options.max_linear_solver_iterations = options_.max_linear_solver_iterations;
+  if (solver_options.linear_solver_type == ceres::CGNR)
+    solver_options.preconditioner_type = ceres::JACOBI;
   solver_options.minimizer_progress_to_stdout = options_.verbose;
   solver_options.logging_type = options_.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
 

@@ -19,6 +19,10 @@ struct CeresBackendOptions {
     kIterativeSchur,        // large problems, preconditioned CG on the Schur complement
     kDenseSchur,
     kDenseQr,  // small problems, or when SuiteSparse is missing
+    // Conjugate gradients on the normal equations, Jacobi-preconditioned: no factorisation, so
+    // memory and time grow linearly with the residuals; the reconstruction's fields (tens of
+    // thousands of voxel blocks, where a sparse Cholesky fills in and takes 8x longer).
+    kCgnr,
   };
   LinearSolver linear_solver = LinearSolver::kSparseNormalCholesky;
   int max_iterations = 50;
@@ -27,7 +31,8 @@ struct CeresBackendOptions {
   double parameter_tolerance = 1e-8;
   double max_time_s = 1e6;  // wall-clock cap on one solve
   int num_threads = 1;
-  bool verbose = false;  // Ceres' per-iteration log to stdout
+  int max_linear_solver_iterations = 500;  // conjugate-gradient steps per iteration (kCgnr etc.)
+  bool verbose = false;                    // Ceres' per-iteration log to stdout
 };
 
 struct SolveReport {

@@ -11,6 +11,7 @@ PACKAGES=(
   libceres-dev libsuitesparse-dev
   libopencv-dev libopencv-contrib-dev
   libembree-dev
+  libopenvdb-dev
   libassimp-dev
   libtorch-dev
   libyaml-cpp-dev

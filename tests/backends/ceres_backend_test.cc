@@ -54,8 +54,8 @@ TEST(CeresBackend, RecoversMultiFrameWindowWithFirstPoseFixed) {
 }
 
 TEST(CeresBackend, SchurAndDenseSolversAgree) {
-  for (Solver solver :
-       {Solver::kSparseSchur, Solver::kDenseSchur, Solver::kDenseQr, Solver::kIterativeSchur}) {
+  for (Solver solver : {Solver::kSparseSchur, Solver::kDenseSchur, Solver::kDenseQr,
+                        Solver::kIterativeSchur, Solver::kCgnr}) {
     Window w = MakeWindow(5, 40, 41);
     CeresBackendOptions options;
     options.linear_solver = solver;
