@@ -7,5 +7,10 @@ ncslam_add_library(ncslam_factors factors INSTALL SOURCES
   match_set_factor.cc
   trf_alignment_factor.cc
   pose_factor.cc
+  sdf_surface_factor.cc
+  sdf_distance_factor.cc
+  photometric_factor.cc
+  field_curvature_factor.cc
+  field_prior_factor.cc
 )
 target_link_libraries(ncslam_factors PUBLIC ncslam_core)

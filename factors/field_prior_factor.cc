@@ -1,0 +1,1 @@
+#include "ncslam/factors/field_prior_factor.h"

@@ -1,0 +1,1 @@
+#include "ncslam/factors/photometric_factor.h"

@@ -1,0 +1,1 @@
+#include "ncslam/factors/sdf_distance_factor.h"

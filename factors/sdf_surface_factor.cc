@@ -1,0 +1,1 @@
+#include "ncslam/factors/sdf_surface_factor.h"
