@@ -31,6 +31,10 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 # TRFE-Net (frontends/trfe). Found here so that its imported targets are visible to apps/ and
 # tests/ too.
 find_package(Torch REQUIRED)
+# OpenVDB (recon/field_mesher.cc) after Ceres: Debian ships its Find module in its own cmake
+# folder, and finding it before Ceres makes the TBB targets clash.
+list(APPEND CMAKE_MODULE_PATH /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB)
+find_package(OpenVDB REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
@@ -50,6 +54,7 @@ add_subdirectory(core)
 add_subdirectory(factors)
 add_subdirectory(backends)
 add_subdirectory(io)
+add_subdirectory(recon)
 add_subdirectory(eval)
 add_subdirectory(sim)
 add_subdirectory(frontends)

@@ -11,7 +11,7 @@ PACKAGES=(
   libceres-dev libsuitesparse-dev
   libopencv-dev libopencv-contrib-dev
   libembree-dev
-  libopenvdb-dev
+  libopenvdb-dev libboost-iostreams-dev
   libassimp-dev
   libtorch-dev
   libyaml-cpp-dev

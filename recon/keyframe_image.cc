@@ -1,0 +1,36 @@
+#include "ncslam/recon/keyframe_image.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace ncslam::recon {
+
+int KeyframeImage::CountValid() const {
+  int n = 0;
+  for (float d : depth) n += d > 0.0f ? 1 : 0;
+  return n;
+}
+
+void ValidateKeyframeImage(const KeyframeImage& image) {
+  const std::string what = "keyframe " + std::to_string(image.frame) + ": ";
+  const size_t pixels = static_cast<size_t>(std::max(image.width, 0)) * std::max(image.height, 0);
+  if (image.width <= 0 || image.height <= 0 || image.depth.size() != pixels ||
+      image.rgb.size() != pixels) {
+    throw std::invalid_argument(what + "image is " + std::to_string(image.width) + "x" +
+                                std::to_string(image.height) + " but holds " +
+                                std::to_string(image.depth.size()) + " depths and " +
+                                std::to_string(image.rgb.size()) + " colours");
+  }
+  if (!image.K.allFinite() || !(image.K(0, 0) > 0.0) || !(image.K(1, 1) > 0.0)) {
+    throw std::invalid_argument(what + "intrinsics need positive, finite focal lengths");
+  }
+  for (float d : image.depth) {
+    if (!std::isfinite(d) || d < 0.0f) {
+      throw std::invalid_argument(what + "depth " + std::to_string(d) +
+                                  " is negative or not finite");
+    }
+  }
+}
+
+}  // namespace ncslam::recon

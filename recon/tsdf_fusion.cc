@@ -1,0 +1,111 @@
+#include "ncslam/recon/tsdf_fusion.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "ncslam/factors/field_cell.h"
+
+namespace ncslam::recon {
+namespace {
+
+// Adds the corners of the cells the ray crosses within +-truncation of the measured point.
+int AllocateAlongRay(const Eigen::Vector3d& p_obj, const Eigen::Vector3d& ray_obj,
+                     VoxelField& field) {
+  const double h = field.voxel_size(), band = field.truncation();
+  const size_t before = field.size();
+  Eigen::Vector3i last(INT32_MIN, INT32_MIN, INT32_MIN);
+  for (double t = -band; t <= band + 1e-12; t += 0.5 * h) {
+    const Eigen::Vector3i base = factors::CellOf(p_obj + t * ray_obj, h);
+    if (base == last) continue;
+    last = base;
+    for (int c = 0; c < factors::kCellCorners; ++c) {
+      field.FindOrAdd(base + factors::CellCornerOffset(c));
+    }
+  }
+  return static_cast<int>(field.size() - before);
+}
+
+// Per pixel, the unit surface normal (towards the camera) from the depth image's central
+// differences; zero where a neighbour has no depth (edges: no update there).
+std::vector<Eigen::Vector3f> PixelNormals(const KeyframeImage& image) {
+  std::vector<Eigen::Vector3f> normals(image.depth.size(), Eigen::Vector3f::Zero());
+  for (int v = 1; v + 1 < image.height; ++v) {
+    for (int u = 1; u + 1 < image.width; ++u) {
+      const float d = image.Depth(u, v);
+      if (d <= 0.0f) continue;
+      const float l = image.Depth(u - 1, v), r = image.Depth(u + 1, v);
+      const float t = image.Depth(u, v - 1), b = image.Depth(u, v + 1);
+      if (l <= 0.0f || r <= 0.0f || t <= 0.0f || b <= 0.0f) continue;
+      const Eigen::Vector3d du = image.BackProject(u + 1, v, r) - image.BackProject(u - 1, v, l);
+      const Eigen::Vector3d dv = image.BackProject(u, v + 1, b) - image.BackProject(u, v - 1, t);
+      Eigen::Vector3d n = du.cross(dv);
+      if (!(n.norm() > 0.0)) continue;
+      n.normalize();
+      if (n.dot(image.BackProject(u, v, 1.0)) > 0.0) n = -n;
+      normals[static_cast<size_t>(v) * image.width + u] = n.cast<float>();
+    }
+  }
+  return normals;
+}
+
+}  // namespace
+
+FusionStats FuseKeyframe(const KeyframeImage& image, const SE3& T_cam_obj, VoxelField& field,
+                         const FusionOptions& options) {
+  ValidateKeyframeImage(image);
+  FusionStats stats;
+  const SE3 T_obj_cam = T_cam_obj.Inverse();
+  const double h = field.voxel_size(), band = field.truncation();
+  const double fx = image.K(0, 0);
+
+  // 1. Allocation. Pixels closer together than half a voxel add nothing new: skip them.
+  for (int v = 0; v < image.height; ++v) {
+    for (int u = 0; u < image.width; ++u) {
+      const float d = image.Depth(u, v);
+      if (d <= 0.0f) continue;
+      const int stride = std::max(1, static_cast<int>(0.5 * h * fx / d));
+      if (u % stride != 0 || v % stride != 0) continue;
+      const Eigen::Vector3d p_cam = image.BackProject(u, v, d);
+      const Eigen::Vector3d ray_obj = T_obj_cam.rotation() * p_cam.normalized();
+      stats.allocated += AllocateAlongRay(T_obj_cam * p_cam, ray_obj, field);
+      ++stats.pixels;
+    }
+  }
+
+  // 2. Projective update of every vertex, by its distance to the tangent plane of the pixel it
+  // projects to: exact for a planar patch wherever in the pixel the vertex falls (the plain
+  // projective distance d - z overestimates it on slanted surfaces by 1 / cos, and errs by
+  // the depth change across a pixel); grazing measurements weigh less.
+  const std::vector<Eigen::Vector3f> normals = PixelNormals(image);
+  for (size_t i = 0; i < field.size(); ++i) {
+    FieldVertex& vertex = field.vertex(static_cast<int>(i));
+    const Eigen::Vector3d x_cam = T_cam_obj * field.Position(vertex.index);
+    if (x_cam.z() <= 0.0) continue;
+    const int u =
+        static_cast<int>(std::lround(image.K(0, 0) * x_cam.x() / x_cam.z() + image.K(0, 2)));
+    const int v =
+        static_cast<int>(std::lround(image.K(1, 1) * x_cam.y() / x_cam.z() + image.K(1, 2)));
+    if (!image.InBounds(u, v)) continue;
+    const float d = image.Depth(u, v);
+    const Eigen::Vector3d n_cam = normals[static_cast<size_t>(v) * image.width + u].cast<double>();
+    const Eigen::Vector3d p_cam = image.BackProject(u, v, d);
+    const double cosine = -n_cam.dot(p_cam.normalized());
+    if (d <= 0.0f || cosine < options.min_incidence_cos) continue;
+    double s = n_cam.dot(x_cam - p_cam);
+    if (s < -band) continue;
+    s = std::min(s, band);
+    const double w = vertex.weight, w_new = cosine * cosine;
+    vertex.sdf = (w * vertex.sdf + w_new * s) / (w + w_new);
+    vertex.weight = std::min(w + w_new, options.max_weight);
+    if (std::abs(s) < 0.5 * band) {
+      const double cw = vertex.colour_weight;
+      const Eigen::Vector3d rgb = image.Colour(u, v).cast<double>();
+      vertex.appearance.head<3>() = (cw * vertex.appearance.head<3>() + w_new * rgb) / (cw + w_new);
+      vertex.colour_weight = std::min(cw + w_new, options.max_weight);
+    }
+    ++stats.updated;
+  }
+  return stats;
+}
+
+}  // namespace ncslam::recon

@@ -1,0 +1,69 @@
+// Keyframe images of an analytic sphere (ray casting), for the reconstruction's tests.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "ncslam/core/se3.h"
+#include "ncslam/recon/keyframe_image.h"
+
+namespace ncslam::test {
+
+struct Sphere {
+  Eigen::Vector3d centre_obj = Eigen::Vector3d(0.1, -0.05, 0.02);
+  double radius = 0.5;
+  double Distance(const Eigen::Vector3d& x_obj) const {
+    return (x_obj - centre_obj).norm() - radius;
+  }
+  // Colour varies smoothly with position (so the photometric terms see structure).
+  Eigen::Vector3f Colour(const Eigen::Vector3d& x_obj) const {
+    const Eigen::Vector3d n = (x_obj - centre_obj).normalized();
+    return Eigen::Vector3f(0.5f + 0.4f * static_cast<float>(n.x()),
+                           0.5f + 0.4f * static_cast<float>(n.y()),
+                           0.5f + 0.4f * static_cast<float>(n.z()));
+  }
+};
+
+// A camera at `range` metres from the object origin, looking at it from direction `from_obj`.
+inline SE3 LookAtOrigin(const Eigen::Vector3d& from_obj, double range) {
+  const Eigen::Vector3d z = (-from_obj).normalized();  // optical axis towards the origin
+  Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ());
+  if (x.norm() < 1e-6) x = z.cross(Eigen::Vector3d::UnitY());
+  x.normalize();
+  const Eigen::Vector3d y = z.cross(x);
+  Eigen::Matrix3d R_obj_cam;
+  R_obj_cam << x, y, z;
+  const SE3 T_obj_cam(Eigen::Quaterniond(R_obj_cam), range * from_obj.normalized());
+  return T_obj_cam.Inverse();
+}
+
+// The sphere seen by a width x height pinhole camera at T_cam_obj.
+inline recon::KeyframeImage RenderSphere(const Sphere& sphere, const SE3& T_cam_obj, int frame,
+                                         int width = 160, int height = 120, double focal = 150.0) {
+  recon::KeyframeImage image;
+  image.frame = frame;
+  image.width = width;
+  image.height = height;
+  image.K << focal, 0, 0.5 * (width - 1), 0, focal, 0.5 * (height - 1), 0, 0, 1;
+  image.depth.assign(static_cast<size_t>(width) * height, 0.0f);
+  image.rgb.assign(static_cast<size_t>(width) * height, Eigen::Vector3f::Zero());
+  const Eigen::Vector3d c_cam = T_cam_obj * sphere.centre_obj;
+  const SE3 T_obj_cam = T_cam_obj.Inverse();
+  for (int v = 0; v < height; ++v) {
+    for (int u = 0; u < width; ++u) {
+      const Eigen::Vector3d ray = image.BackProject(u, v, 1.0);  // z = 1
+      const double a = ray.squaredNorm(), b = -2.0 * ray.dot(c_cam);
+      const double c = c_cam.squaredNorm() - sphere.radius * sphere.radius;
+      const double disc = b * b - 4 * a * c;
+      if (disc < 0) continue;
+      const double t = (-b - std::sqrt(disc)) / (2 * a);
+      if (t <= 0) continue;
+      const size_t i = static_cast<size_t>(v) * width + u;
+      image.depth[i] = static_cast<float>(t);
+      image.rgb[i] = sphere.Colour(T_obj_cam * (t * ray));
+    }
+  }
+  return image;
+}
+
+}  // namespace ncslam::test
