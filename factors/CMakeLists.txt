@@ -9,6 +9,7 @@ ncslam_add_library(ncslam_factors factors INSTALL SOURCES
   pose_factor.cc
   sdf_surface_factor.cc
   sdf_distance_factor.cc
+  sdf_cell_cost.cc
   photometric_factor.cc
   field_curvature_factor.cc
   field_prior_factor.cc
