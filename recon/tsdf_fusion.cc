@@ -25,9 +25,9 @@ int AllocateAlongRay(const Eigen::Vector3d& p_obj, const Eigen::Vector3d& ray_ob
   return static_cast<int>(field.size() - before);
 }
 
-// Per pixel, the unit surface normal (towards the camera) from the depth image's central
-// differences; zero where a neighbour has no depth (edges: no update there).
-std::vector<Eigen::Vector3f> PixelNormals(const KeyframeImage& image) {
+}  // namespace
+
+std::vector<Eigen::Vector3f> DepthNormals(const KeyframeImage& image) {
   std::vector<Eigen::Vector3f> normals(image.depth.size(), Eigen::Vector3f::Zero());
   for (int v = 1; v + 1 < image.height; ++v) {
     for (int u = 1; u + 1 < image.width; ++u) {
@@ -47,8 +47,6 @@ std::vector<Eigen::Vector3f> PixelNormals(const KeyframeImage& image) {
   }
   return normals;
 }
-
-}  // namespace
 
 FusionStats FuseKeyframe(const KeyframeImage& image, const SE3& T_cam_obj, VoxelField& field,
                          const FusionOptions& options) {
@@ -76,7 +74,7 @@ FusionStats FuseKeyframe(const KeyframeImage& image, const SE3& T_cam_obj, Voxel
   // projects to: exact for a planar patch wherever in the pixel the vertex falls (the plain
   // projective distance d - z overestimates it on slanted surfaces by 1 / cos, and errs by
   // the depth change across a pixel); grazing measurements weigh less.
-  const std::vector<Eigen::Vector3f> normals = PixelNormals(image);
+  const std::vector<Eigen::Vector3f> normals = DepthNormals(image);
   for (size_t i = 0; i < field.size(); ++i) {
     FieldVertex& vertex = field.vertex(static_cast<int>(i));
     const Eigen::Vector3d x_cam = T_cam_obj * field.Position(vertex.index);
@@ -94,7 +92,12 @@ FusionStats FuseKeyframe(const KeyframeImage& image, const SE3& T_cam_obj, Voxel
     double s = n_cam.dot(x_cam - p_cam);
     if (s < -band) continue;
     s = std::min(s, band);
-    const double w = vertex.weight, w_new = cosine * cosine;
+    // Behind the surface the evidence fades (linearly from one voxel behind to the band's
+    // end, as Voxblox does): a vertex a few centimetres behind one face may be outside another
+    // (edges and corners), and full-weight negative updates there grow the surface outwards.
+    const double behind = s < -h ? (band + s) / (band - h) : 1.0;
+    const double w = vertex.weight, w_new = cosine * cosine * behind;
+    if (w_new <= 0.0) continue;
     vertex.sdf = (w * vertex.sdf + w_new * s) / (w + w_new);
     vertex.weight = std::min(w + w_new, options.max_weight);
     if (std::abs(s) < 0.5 * band) {

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "ncslam/recon/tsdf_fusion.h"
-#include "tests/recon/sphere_views.h"
+#include "tests/recon/analytic_views.h"
 
 namespace ncslam::recon {
 namespace {

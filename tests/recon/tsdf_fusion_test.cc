@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/recon/sphere_views.h"
+#include "tests/recon/analytic_views.h"
 
 namespace ncslam::recon {
 namespace {

@@ -1,7 +1,9 @@
-// Keyframe images of an analytic sphere (ray casting), for the reconstruction's tests.
+// Keyframe images of analytic shapes (a sphere, a box; ray casting), for the reconstruction's
+// tests.
 #pragma once
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 #include "ncslam/core/se3.h"
@@ -61,6 +63,54 @@ inline recon::KeyframeImage RenderSphere(const Sphere& sphere, const SE3& T_cam_
       const size_t i = static_cast<size_t>(v) * width + u;
       image.depth[i] = static_cast<float>(t);
       image.rgb[i] = sphere.Colour(T_obj_cam * (t * ray));
+    }
+  }
+  return image;
+}
+
+// An axis-aligned box with a smooth colour pattern (so colour also constrains motion along faces).
+struct Box {
+  Eigen::Vector3d centre_obj = Eigen::Vector3d(0.05, -0.03, 0.02);
+  Eigen::Vector3d half = Eigen::Vector3d(0.5, 0.3, 0.2);
+  double Distance(const Eigen::Vector3d& x_obj) const {
+    const Eigen::Vector3d q = (x_obj - centre_obj).cwiseAbs() - half;
+    return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+  }
+  Eigen::Vector3f Colour(const Eigen::Vector3d& x_obj) const {
+    const Eigen::Vector3d p = x_obj - centre_obj;
+    return Eigen::Vector3f(0.5f + 0.3f * static_cast<float>(std::sin(12.0 * p.x())),
+                           0.5f + 0.3f * static_cast<float>(std::sin(12.0 * p.y())),
+                           0.5f + 0.3f * static_cast<float>(std::sin(12.0 * p.z())));
+  }
+};
+
+// The box seen by a width x height pinhole camera at T_cam_obj (slab ray casting).
+inline recon::KeyframeImage RenderBox(const Box& box, const SE3& T_cam_obj, int frame,
+                                      int width = 160, int height = 120, double focal = 150.0) {
+  recon::KeyframeImage image;
+  image.frame = frame;
+  image.width = width;
+  image.height = height;
+  image.K << focal, 0, 0.5 * (width - 1), 0, focal, 0.5 * (height - 1), 0, 0, 1;
+  image.depth.assign(static_cast<size_t>(width) * height, 0.0f);
+  image.rgb.assign(static_cast<size_t>(width) * height, Eigen::Vector3f::Zero());
+  const SE3 T_obj_cam = T_cam_obj.Inverse();
+  const Eigen::Vector3d origin = T_obj_cam.translation() - box.centre_obj;
+  for (int v = 0; v < height; ++v) {
+    for (int u = 0; u < width; ++u) {
+      const Eigen::Vector3d ray_cam = image.BackProject(u, v, 1.0);  // z = 1
+      const Eigen::Vector3d dir = T_obj_cam.rotation() * ray_cam;
+      double t_near = -1e18, t_far = 1e18;
+      for (int a = 0; a < 3; ++a) {
+        const double t1 = (-box.half[a] - origin[a]) / dir[a];
+        const double t2 = (box.half[a] - origin[a]) / dir[a];
+        t_near = std::max(t_near, std::min(t1, t2));
+        t_far = std::min(t_far, std::max(t1, t2));
+      }
+      if (t_near > t_far || t_near <= 0) continue;
+      const size_t i = static_cast<size_t>(v) * width + u;
+      image.depth[i] = static_cast<float>(t_near);  // z, since ray_cam has z = 1
+      image.rgb[i] = box.Colour(T_obj_cam * (t_near * ray_cam));
     }
   }
   return image;

@@ -1,0 +1,37 @@
+// Every parameter of the reconstruction (docs/RECONSTRUCTION.md), part of the tracker's config
+// as recon.* (docs/CONFIG.md).
+#pragma once
+
+namespace ncslam::recon {
+
+struct ReconConfig {
+  bool enabled = true;            // build the field and write model.ply (--no-recon: false)
+  bool pose_optimisation = true;  // refine keyframe poses with the field (--no-recon-pose-opt)
+  // Voxel size, metres; 0 chooses it from the target's size at the first round:
+  // h = diagonal of the fused keyframes' bounding box / voxels_per_diagonal, clamped to
+  // [min_voxel_size, max_voxel_size].
+  double voxel_size = 0.0;
+  double voxels_per_diagonal = 160.0;
+  double min_voxel_size = 0.005;
+  double max_voxel_size = 0.05;
+  double truncation_voxels = 2.5;  // half-width of the narrow band, voxels
+  int round_keyframes = 4;         // new keyframes that start a round
+  int window_keyframes = 8;        // keyframes refined in one round (the newest not yet refined)
+  int context_keyframes = 4;       // refined keyframes that join a round as constants
+  int passes = 2;      // fuse-and-solve passes per round (later ones fuse with refined poses)
+  int iterations = 6;  // Levenberg-Marquardt iterations per pass
+  int samples_per_keyframe = 1200;     // observed pixels per keyframe in a round's factors
+  double surface_sigma_voxels = 0.25;  // SdfSurface / SdfDistance noise, voxels
+  double huber_width = 2.0;            // on the whitened residuals (sigmas)
+  double photometric_sigma = 0.05;     // colour units ([0, 1] RGB)
+  double prior_sigma_voxels = 0.25;    // stabilisation towards the fused field, voxels, at weight 1
+  double curvature_sigma_voxels = 0.5;  // second differences of the SDF, voxels
+  double max_pose_update_voxels = 2.0;  // a round that moves a keyframe more is not written back
+  bool distance_terms = true;           // SdfDistanceFactor along the rays
+  bool photometric_terms = true;        // PhotometricFactor
+  bool curvature_terms = true;          // FieldCurvatureFactor
+  int image_stride = 0;                 // kept keyframe pixels: 0 chooses about h / 2 per pixel
+  bool background = true;               // rounds in a background thread (false: at the end only)
+};
+
+}  // namespace ncslam::recon

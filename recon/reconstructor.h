@@ -1,0 +1,85 @@
+// The reconstruction module (paper III-B, docs/RECONSTRUCTION.md): it receives the tracker's
+// keyframes, keeps their images, and in rounds (a background thread, at low priority, so that
+// tracking keeps its rate) fuses them into the field with the keyframe graph's current poses
+// (tsdf_fusion.h) and refines field and poses jointly (reconstruction_round.h). The keyframes a
+// round refines are written back to the keyframe graph and held fixed from then on (xi_nerf):
+// the tracker uses the refined poses at its next frame. Finish() runs the last round over
+// every keyframe still held; Mesh() is the field's zero level (field_mesher.h) in the SRF.
+//
+// Memory: the images of keyframes that left the keyframe graph (evicted from the memory pool)
+// are dropped at the next round, so what is held is bounded by the pool's size and the
+// target's, not by the sequence's length.
+#pragma once
+
+#include <condition_variable>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "ncslam/core/factor_graph.h"
+#include "ncslam/io/mesh.h"
+#include "ncslam/recon/keyframe_image.h"
+#include "ncslam/recon/recon_config.h"
+#include "ncslam/recon/reconstruction_round.h"
+#include "ncslam/recon/voxel_field.h"
+
+namespace ncslam::recon {
+
+struct ReconSummary {
+  double voxel_size = 0.0;  // metres (0: no round ran)
+  double truncation = 0.0;
+  std::vector<RoundStats> rounds;
+  int refined_keyframes = 0;    // written back to the keyframe graph and fixed
+  int rejected_updates = 0;     // keyframe updates beyond max_pose_update_voxels, not written
+  size_t peak_field_bytes = 0;  // largest field held
+  size_t peak_image_bytes = 0;  // largest set of keyframe images held
+  std::string note;             // why there is no model, when there is none
+};
+
+class Reconstructor {
+ public:
+  // `graph` is the tracker's keyframe graph (PoseKey(frame) = T_cam_srf); it must outlive this.
+  // Throws std::invalid_argument for an invalid config.
+  Reconstructor(const ReconConfig& config, FactorGraph& graph);
+  ~Reconstructor();  // stops the background thread (the round in progress finishes first)
+  Reconstructor(const Reconstructor&) = delete;
+  Reconstructor& operator=(const Reconstructor&) = delete;
+
+  // A new keyframe (its pose is in the graph under PoseKey(image.frame)). Thread-safe, cheap.
+  // Throws std::invalid_argument for an invalid image.
+  void AddKeyframe(std::shared_ptr<const KeyframeImage> image);
+  // Stops the background rounds and runs the last one over every keyframe still in the graph.
+  // Safe to call twice (the second call does nothing).
+  void Finish();
+  // The mesh of the last round's field, SRF, metres (empty before any round).
+  io::Mesh Mesh() const;
+  ReconSummary Summary() const;
+
+ private:
+  void Worker();
+  // One round over the keyframes held now; `last` refines every unrefined keyframe.
+  void RunRound(bool last);
+
+  ReconConfig config_;
+  FactorGraph& graph_;
+  mutable std::mutex mutex_;  // images_, pending_, stop_, summary_, field_
+  std::condition_variable wake_;
+  std::map<int, std::shared_ptr<const KeyframeImage>> images_;
+  std::vector<int> refined_;  // frames refined by a round (fixed in the graph)
+  int pending_ = 0;           // keyframes added since the last round started
+  bool stop_ = false;
+  bool finished_ = false;
+  ReconSummary summary_;
+  std::shared_ptr<const VoxelField> field_;
+  std::mutex round_mutex_;  // one round at a time
+  std::thread worker_;
+};
+
+// Throws std::invalid_argument naming the first recon.* parameter out of its range.
+void ValidateReconConfig(const ReconConfig& config);
+
+}  // namespace ncslam::recon

@@ -1,0 +1,145 @@
+#include "ncslam/recon/reconstruction_round.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "ncslam/recon/field_mesher.h"
+#include "tests/recon/analytic_views.h"
+
+namespace ncslam::recon {
+namespace {
+
+struct Views {
+  std::vector<SE3> truth;
+  std::vector<std::shared_ptr<const KeyframeImage>> images;
+};
+
+// Eight oblique views of the box from 3 m (each sees three faces: all six degrees of freedom
+// are observable from the geometry).
+Views BoxViews(const test::Box& box) {
+  Views views;
+  int frame = 0;
+  for (double sx : {1.0, -1.0}) {
+    for (double sy : {1.0, -1.0}) {
+      for (double sz : {0.6, -0.6}) {
+        const SE3 T_cam_obj = test::LookAtOrigin(Eigen::Vector3d(sx, 0.8 * sy, sz), 3.0);
+        views.truth.push_back(T_cam_obj);
+        views.images.push_back(std::make_shared<KeyframeImage>(
+            test::RenderBox(box, T_cam_obj, frame++, 320, 240, 300.0)));
+      }
+    }
+  }
+  return views;
+}
+
+ReconConfig TestConfig() {
+  ReconConfig config;
+  config.samples_per_keyframe = 1500;
+  config.iterations = 10;
+  return config;
+}
+
+// How far the estimate moves the target's surface: the largest displacement of the box's
+// corners between the two poses (object space; a camera-centre distance would mostly measure
+// the 3 m lever arm of a rotation).
+double PoseError(const SE3& T_cam_obj_estimate, const SE3& T_cam_obj_truth) {
+  const test::Box box;
+  const SE3 T_delta = T_cam_obj_estimate.Inverse() * T_cam_obj_truth;
+  double worst = 0.0;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d x = box.centre_obj + box.half.cwiseProduct(Eigen::Vector3d(
+                                                   c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1));
+    worst = std::max(worst, (T_delta * x - x).norm());
+  }
+  return worst;
+}
+
+double MeshRms(const io::Mesh& mesh, const test::Box& box) {
+  double sum = 0.0;
+  for (int i = 0; i < mesh.NumVertices(); ++i) {
+    const double e = box.Distance(mesh.vertices.row(i).transpose());
+    sum += e * e;
+  }
+  return std::sqrt(sum / std::max(1, mesh.NumVertices()));
+}
+
+// Started at the truth, the joint refinement keeps the poses there (no drift) and the surface
+// on the box.
+TEST(ReconstructionRound, StaysAtTheTruthAndKeepsTheSurface) {
+  const test::Box box;
+  const Views views = BoxViews(box);
+  std::vector<RoundKeyframe> keyframes;
+  for (size_t i = 0; i < views.images.size(); ++i) {
+    keyframes.push_back({views.images[i], views.truth[i], /*free=*/i >= 2});
+  }
+  const RoundResult result = RunReconstructionRound(keyframes, 0.02, TestConfig(), 1);
+  EXPECT_EQ(result.stats.free_keyframes, 6);
+  EXPECT_GT(result.stats.residuals, 10000u);
+  EXPECT_EQ(result.refined.size(), 6u);
+  for (const auto& [frame, T] : result.refined) {
+    // A tenth of a voxel or so: the fused field's error at the box's edges (measured 2.7 mm).
+    EXPECT_LT(PoseError(T, views.truth[frame]), 0.004) << "keyframe " << frame;
+  }
+  const io::Mesh mesh = ExtractMesh(*result.field);
+  ASSERT_GT(mesh.NumTriangles(), 1000);
+  EXPECT_LT(MeshRms(mesh, box), 0.004);
+}
+
+// Free keyframes started 1.5 cm and ~0.35 degrees off come back towards the truth (measured:
+// mean corner displacement 19.8 mm -> 5.2 mm), with the
+// field fused from the wrong poses refined with them; with no free keyframe nothing moves.
+TEST(ReconstructionRound, RefinesPerturbedKeyframePoses) {
+  const test::Box box;
+  const Views views = BoxViews(box);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<RoundKeyframe> keyframes;
+  double before = 0.0;
+  for (size_t i = 0; i < views.images.size(); ++i) {
+    SE3 T = views.truth[i];
+    const bool free = i >= 2;
+    if (free) {
+      Eigen::Matrix<double, 6, 1> d;
+      for (int k = 0; k < 3; ++k) d[k] = n(rng);
+      d.head<3>() *= 0.015 / d.head<3>().norm();
+      for (int k = 3; k < 6; ++k) d[k] = 0.006 * n(rng);
+      T = T.Plus(d);
+      before += PoseError(T, views.truth[i]);
+    }
+    keyframes.push_back({views.images[i], T, free});
+  }
+  const RoundResult result = RunReconstructionRound(keyframes, 0.02, TestConfig(), 1);
+  ASSERT_EQ(result.refined.size(), 6u);
+  double after = 0.0;
+  for (const auto& [frame, T] : result.refined) after += PoseError(T, views.truth[frame]);
+  std::printf(
+      "mean keyframe error %.2f mm -> %.2f mm (round %.2f s: fusion %.2f, build %.2f, "
+      "solve %.2f; %zu residuals)\n",
+      1e3 * before / 6, 1e3 * after / 6, result.stats.total_s, result.stats.fusion_s,
+      result.stats.build_s, result.stats.solve_s, result.stats.residuals);
+  EXPECT_LT(after, 0.5 * before);
+
+  for (RoundKeyframe& k : keyframes) k.free = false;
+  const RoundResult fixed = RunReconstructionRound(keyframes, 0.02, TestConfig(), 2);
+  EXPECT_TRUE(fixed.refined.empty());
+  EXPECT_EQ(fixed.stats.free_keyframes, 0);
+}
+
+TEST(ReconstructionRound, VoxelSizeRule) {
+  ReconConfig config;
+  EXPECT_DOUBLE_EQ(ChooseVoxelSize(3.2, config), 0.02);    // 3.2 m / 160
+  EXPECT_DOUBLE_EQ(ChooseVoxelSize(0.1, config), 0.005);   // clamped below
+  EXPECT_DOUBLE_EQ(ChooseVoxelSize(100.0, config), 0.05);  // and above
+  EXPECT_DOUBLE_EQ(ChooseVoxelSize(0.0, config), 0.05);    // unknown size: the coarsest
+  const test::Box box;
+  const Views views = BoxViews(box);
+  std::vector<RoundKeyframe> keyframes;
+  for (size_t i = 0; i < views.images.size(); ++i)
+    keyframes.push_back({views.images[i], views.truth[i]});
+  // The box's diagonal is 2 |half| = 1.23 m; seen from all sides the extent is that.
+  EXPECT_NEAR(KeyframeExtent(keyframes), 2.0 * box.half.norm(), 0.03);
+}
+
+}  // namespace
+}  // namespace ncslam::recon
