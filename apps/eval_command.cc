@@ -33,6 +33,8 @@ void RunEval(const EvalArgs& args) {
   options.alignment = eval::ParseAlignment(args.align);
   if (!args.gt_mesh.empty()) options.gt_mesh = args.gt_mesh;
   if (!args.est_mesh.empty()) options.est_mesh = args.est_mesh;
+  // A run with model.ply on a sequence with model/mesh.ply: the chamfer distance too.
+  eval::UseRunModelIfPresent(options);
   options.chamfer.sampling.spacing = 1e-3 * args.spacing_mm;
   options.chamfer.sampling.max_samples = args.max_samples;
   options.chamfer.sampling.seed = args.seed;
@@ -82,7 +84,9 @@ void AddEvalCommand(CLI::App& app) {
       ->capture_default_str();
   CLI::Option* gt_mesh =
       cmd->add_option("--gt-mesh", args->gt_mesh,
-                      "True mesh, in the object frame (PLY, OBJ, STL, glTF/GLB, ...).")
+                      "True mesh, in the object frame (PLY, OBJ, STL, glTF/GLB, ...).\n"
+                      "Without --gt-mesh/--est-mesh, SEQ_DIR/model/mesh.ply and\n"
+                      "RUN_DIR/model.ply are scored when both exist.")
           ->check(CLI::ExistingFile)
           ->type_name("FILE");
   CLI::Option* est_mesh =

@@ -26,6 +26,8 @@ struct TrackArgs {
   bool no_plot = false;
   bool draw_axes = false;
   bool no_trfe = false;
+  bool no_recon = false;
+  bool no_recon_pose_opt = false;
   std::string trfe_weights;
 };
 
@@ -35,6 +37,8 @@ TrackerConfig ConfigFrom(const TrackArgs& args) {
   if (args.no_3d_filter) config.tracking.use_3d_filter = false;
   if (args.no_dense) config.dense.enabled = false;
   if (args.no_trfe) config.trfe.enabled = false;
+  if (args.no_recon) config.recon.enabled = false;
+  if (args.no_recon_pose_opt) config.recon.pose_optimisation = false;
   return config;
 }
 
@@ -72,6 +76,15 @@ void PrintSummary(const TrackSummary& s, const std::string& out, bool plot) {
   } else {
     std::cout << "TRFE: not run (" << s.trfe_note << "); poses are T_cam_srf\n";
   }
+  if (s.recon) {
+    double longest = 0.0;
+    for (const recon::RoundStats& r : s.recon->rounds) longest = std::max(longest, r.total_s);
+    std::cout << fmt::format(
+        "Reconstruction: {} rounds (longest {:.1f} s), voxel {:.1f} mm, {} keyframes refined; "
+        "model.ply: {} triangles{}\n",
+        s.recon->rounds.size(), longest, 1e3 * s.recon->voxel_size, s.recon->refined_keyframes,
+        s.model_triangles, s.model_triangles > 0 ? "" : " (not written: " + s.recon_note + ")");
+  }
   if (s.evaluation) std::cout << "\n" << eval::FormatEvaluationTable(*s.evaluation) << "\n";
   if (!s.evaluation_error.empty()) {
     std::cerr << "ncslam track: warning: no scores, the ground truth could not be read: "
@@ -80,7 +93,7 @@ void PrintSummary(const TrackSummary& s, const std::string& out, bool plot) {
   if (s.evaluation_trf) std::cout << eval::FormatEvaluationTable(*s.evaluation_trf) << "\n";
   const bool has_poses = s.frames > static_cast<int>(s.skipped.size());
   std::cout << "Outputs in " << out << ": ob_in_cam/, trajectory_tum.txt, run.yaml"
-            << (s.evaluation ? ", report.txt" : "")
+            << (s.model_triangles > 0 ? ", model.ply" : "") << (s.evaluation ? ", report.txt" : "")
             << (plot && has_poses ? ", euler_angles.png" : "")
             << (plot && s.evaluation && s.trf ? ", euler_angles_trf.png" : "") << "\n";
 }
@@ -110,8 +123,8 @@ void AddTrackCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "track",
       "Track the target's 6-DoF pose through an RGB-D sequence (docs/DATASET.md) and write the "
-      "run directory: ob_in_cam/, trajectory_tum.txt, run.yaml, and with ground truth "
-      "report.txt and euler_angles.png.");
+      "run directory: ob_in_cam/, trajectory_tum.txt, run.yaml, model.ply (the reconstructed "
+      "target), and with ground truth report.txt and euler_angles.png.");
   cmd->add_option("--data", args->data, "Sequence directory (rgb/, depth/, cam_K.txt, ...)")
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--out", args->out,
@@ -134,6 +147,11 @@ void AddTrackCommand(CLI::App& app) {
                 "Write overlay/NNNNNN.png: the tracked axes drawn over each colour image");
   cmd->add_flag("--no-trfe", args->no_trfe,
                 "Do not estimate the body frame (TRF): poses stay scene-centric (T_cam_srf)");
+  cmd->add_flag("--no-recon", args->no_recon,
+                "Do not reconstruct the target (no model.ply, no pose refinement by the model)");
+  cmd->add_flag("--no-recon-pose-opt", args->no_recon_pose_opt,
+                "Build the model but do not refine keyframe poses with it (the paper's 'w/o NeRF "
+                "optimisation')");
   cmd->add_option("--trfe-weights", args->trfe_weights,
                   "TRFE-Net weights (default models/trfe_net.pt of the source tree)");
   cmd->add_flag("--print-config", args->print_config,

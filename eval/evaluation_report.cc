@@ -64,6 +64,11 @@ std::string FormatEvaluationTable(const RunEvaluation& evaluation) {
     const ChamferResult& c = *evaluation.chamfer;
     row("chamfer", fmt::format("{:<13}{:.5f} of the true model's bounding-box diagonal (eq. 20)",
                                fmt::format("{:.4f} cm", 100.0 * c.chamfer), c.relative));
+    row("  accuracy", fmt::format("{:<13}mean distance from the estimate to the true model",
+                                  fmt::format("{:.4f} cm", 100.0 * c.mean_estimate_to_reference)));
+    row("  completeness",
+        fmt::format("{:<13}mean distance from the true model to the estimate (unseen parts count)",
+                    fmt::format("{:.4f} cm", 100.0 * c.mean_reference_to_estimate)));
   }
   return out;
 }
@@ -88,9 +93,11 @@ std::string FormatEvaluationJson(const RunEvaluation& evaluation) {
   }
   if (evaluation.chamfer) {
     const ChamferResult& c = *evaluation.chamfer;
-    json +=
-        fmt::format(", \"chamfer_cm\": {}, \"chamfer_rel\": {}, \"chamfer_spacing_mm\": {}",
-                    100.0 * c.chamfer, c.relative, 1000.0 * c.reference_samples.effective_spacing);
+    json += fmt::format(
+        ", \"chamfer_cm\": {}, \"chamfer_rel\": {}, \"chamfer_spacing_mm\": {}, "
+        "\"accuracy_cm\": {}, \"completeness_cm\": {}",
+        100.0 * c.chamfer, c.relative, 1000.0 * c.reference_samples.effective_spacing,
+        100.0 * c.mean_estimate_to_reference, 100.0 * c.mean_reference_to_estimate);
   }
   return json + "}\n";
 }

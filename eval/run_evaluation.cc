@@ -61,6 +61,19 @@ ChamferResult ScoreMeshes(const RunEvaluationOptions& options, const SE3& T_est_
 
 }  // namespace
 
+bool UseRunModelIfPresent(RunEvaluationOptions& options) {
+  if (options.gt_mesh || options.est_mesh) return false;
+  const std::filesystem::path gt = options.sequence_dir / io::kModelDir / io::kModelMeshFile;
+  const std::filesystem::path est = options.run_dir / io::kModelPlyFile;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(gt, ec) || !std::filesystem::is_regular_file(est, ec)) {
+    return false;
+  }
+  options.gt_mesh = gt;
+  options.est_mesh = est;
+  return true;
+}
+
 RunEvaluation EvaluateRun(const RunEvaluationOptions& options) {
   if (options.gt_mesh.has_value() != options.est_mesh.has_value()) {
     throw std::runtime_error("the chamfer distance needs both meshes (ground truth and estimate)");

@@ -35,6 +35,11 @@ struct RunEvaluation {
   std::optional<ChamferResult> chamfer;
 };
 
+// Sets gt_mesh and est_mesh to SEQ/model/mesh.ply and RUN/model.ply when neither is set and both
+// files exist (what `ncslam eval` and `ncslam track` score without extra flags). Returns whether
+// it did.
+bool UseRunModelIfPresent(RunEvaluationOptions& options);
+
 // Throws std::runtime_error naming the directory or file when an input is missing or
 // malformed, when only one of the meshes is given, or when no frame can be scored.
 RunEvaluation EvaluateRun(const RunEvaluationOptions& options);

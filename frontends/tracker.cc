@@ -514,6 +514,8 @@ FrameResult Tracker::Track(const RgbdFrame& frame) {
   };
   auto t = std::chrono::steady_clock::now();
   const PreprocessedFrame pre = Preprocess(frame, config_.preprocess);
+  last_target_depth_ = pre.depth;
+  last_target_normals_ = pre.normals;
   result.timings.preprocess_ms = MsSince(t);
   std::shared_ptr<Keyframe> keyframe = PrepareFrame(frame, pre, result);
   if (!previous_) {

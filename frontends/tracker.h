@@ -87,6 +87,13 @@ class Tracker {
   // poses they commit, and the keyframes they fix, reach the pool at the next frame.
   KeyframeGraph& graph() { return graph_; }
   const KeyframeGraph& graph() const { return graph_; }
+  // The last frame's filtered target depth (PreprocessedFrame::depth: metres, 0 where invalid
+  // or not the target), what the reconstruction fuses for a new keyframe. Shares the tracker's
+  // buffer: valid until the next Track call (clone it to keep it).
+  const cv::Mat& last_target_depth() const { return last_target_depth_; }
+  // ... and its normals (PreprocessedFrame::normals: CV_32FC3 unit n_cam towards the camera,
+  // (0, 0, 0) where there is none), valid likewise.
+  const cv::Mat& last_target_normals() const { return last_target_normals_; }
 
  private:
   struct Reference {
@@ -182,6 +189,8 @@ class Tracker {
   TrackerConfig config_;
   MemoryPool pool_;
   KeyframeGraph graph_;
+  cv::Mat last_target_depth_;
+  cv::Mat last_target_normals_;
   std::shared_ptr<Keyframe> previous_;  // last successfully tracked frame
   bool previous_in_pool_ = false;
   std::optional<SE3> velocity_;  // T_c(k)_c(k-1) between the last two tracked frames

@@ -12,18 +12,37 @@
 namespace ncslam {
 namespace {
 
-// Flattens a YAML mapping into dotted keys of scalars.
+// Far more than a config has (preprocess.denoise.radius is 3 deep; a hundred-odd parameters),
+// and what YAML aliases could make of a small file otherwise: a mapping that holds itself
+// ("&a {x: *a}") would be flattened without end, and mappings of aliases of mappings
+// exponentially.
+constexpr int kMaxNesting = 8;
+constexpr int kMaxEntries = 100000;
+
+// Flattens a YAML mapping into dotted keys of scalars; `entries` counts the entries visited.
 void Flatten(const YAML::Node& node, const std::string& prefix,
-             std::map<std::string, YAML::Node>& out, const std::string& file) {
+             std::map<std::string, YAML::Node>& out, const std::string& file, int depth,
+             int* entries) {
   if (!node.IsMap()) {
     throw std::runtime_error(file + ": " + (prefix.empty() ? "the file" : "'" + prefix + "'") +
                              " must be a mapping of parameters");
   }
+  if (depth >= kMaxNesting) {
+    throw std::runtime_error(file + ": '" + prefix + "' is nested deeper than any parameter");
+  }
   for (const auto& item : node) {
+    if (++*entries > kMaxEntries) {
+      throw std::runtime_error(file + ": more than " + std::to_string(kMaxEntries) +
+                               " entries (aliases repeating a mapping?)");
+    }
+    if (!item.first.IsScalar()) {  // "? {a: 1}: 2": a mapping or list as the key
+      throw std::runtime_error(file + ": " + (prefix.empty() ? "the file" : "'" + prefix + "'") +
+                               " has a key that is not a parameter name");
+    }
     const std::string key =
-        prefix.empty() ? item.first.as<std::string>() : prefix + "." + item.first.as<std::string>();
+        prefix.empty() ? item.first.Scalar() : prefix + "." + item.first.Scalar();
     if (item.second.IsMap()) {
-      Flatten(item.second, key, out, file);
+      Flatten(item.second, key, out, file, depth + 1, entries);
     } else if (item.second.IsScalar()) {
       out[key] = item.second;
     } else {
@@ -113,7 +132,8 @@ TrackerConfig LoadTrackerConfig(const std::filesystem::path& path) {
   TrackerConfig config;
   std::map<std::string, YAML::Node> values;
   if (root.IsNull()) return config;  // an empty file: all defaults
-  Flatten(root, "", values, file);
+  int entries = 0;
+  Flatten(root, "", values, file, 0, &entries);
   Assigner assign{&values, file};
   VisitTrackerConfig(config, assign);
   if (!values.empty()) {
@@ -133,6 +153,8 @@ void ValidateTrackerConfig(const TrackerConfig& c) {
   CheckParameterRanges(c);
   Check(c.preprocess.max_depth > c.preprocess.min_depth, "preprocess.min_depth/max_depth",
         "0 <= min_depth < max_depth");
+  Check(c.recon.max_voxel_size >= c.recon.min_voxel_size, "recon.min_voxel_size/max_voxel_size",
+        "min_voxel_size <= max_voxel_size");
 }
 
 std::string TrackerConfigYaml(const TrackerConfig& config, bool comments) {

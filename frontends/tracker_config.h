@@ -25,6 +25,7 @@
 #include "ncslam/frontends/preprocess.h"
 #include "ncslam/frontends/ransac.h"
 #include "ncslam/frontends/trf_estimation.h"
+#include "ncslam/recon/recon_config.h"
 
 namespace ncslam {
 
@@ -76,6 +77,7 @@ struct TrackerConfig {
   GraphConfig graph;
   DenseConfig dense;
   TrfeConfig trfe;
+  recon::ReconConfig recon;
 };
 
 // Calls visit(name, field, description) for every parameter, in a fixed order.
@@ -208,6 +210,43 @@ void VisitTrackerConfig(TrackerConfig& c, Visitor&& visit) {
   visit("trfe.sigma_rotation_deg", trfe.sigma_rotation_deg, "TRF alignment prior, rotation");
   visit("trfe.sigma_translation_ratio", trfe.sigma_translation_ratio,
         "TRF alignment prior, translation / cloud radius");
+  auto& rc = c.recon;
+  visit("recon.enabled", rc.enabled, "build the model (model.ply) in a background thread");
+  visit("recon.pose_optimisation", rc.pose_optimisation,
+        "refine keyframe poses with the model (written back, then fixed)");
+  visit("recon.voxel_size", rc.voxel_size, "metres; 0: target diagonal / voxels_per_diagonal");
+  visit("recon.voxels_per_diagonal", rc.voxels_per_diagonal, "voxel size rule");
+  visit("recon.min_voxel_size", rc.min_voxel_size, "voxel size rule: lower clamp, metres");
+  visit("recon.max_voxel_size", rc.max_voxel_size, "voxel size rule: upper clamp, metres");
+  visit("recon.truncation_voxels", rc.truncation_voxels, "half-width of the SDF band, voxels");
+  visit("recon.round_keyframes", rc.round_keyframes, "new keyframes that start a round");
+  visit("recon.window_keyframes", rc.window_keyframes, "keyframes a round refines (newest)");
+  visit("recon.context_keyframes", rc.context_keyframes,
+        "refined keyframes that join a round as constants");
+  visit("recon.passes", rc.passes, "fuse-and-solve passes per round");
+  visit("recon.iterations", rc.iterations, "solver iterations per pass (0: fusion only)");
+  visit("recon.round_samples", rc.round_samples,
+        "observed pixels in a round's factors, over all its keyframes");
+  visit("recon.samples_per_keyframe", rc.samples_per_keyframe,
+        "observed pixels per keyframe in a round's factors");
+  visit("recon.surface_sigma_voxels", rc.surface_sigma_voxels,
+        "SDF surface and distance factors, voxels");
+  visit("recon.huber_width", rc.huber_width, "field factors, on whitened residuals (sigmas)");
+  visit("recon.photometric_sigma", rc.photometric_sigma, "colour, [0, 1] RGB units");
+  visit("recon.prior_sigma_voxels", rc.prior_sigma_voxels,
+        "each vertex held near its fused value (at weight 1), voxels");
+  visit("recon.curvature_sigma_voxels", rc.curvature_sigma_voxels,
+        "second differences of the SDF, voxels");
+  visit("recon.pose_prior_sigma_voxels", rc.pose_prior_sigma_voxels,
+        "refined keyframes' prior on their tracked pose, voxels; 0: none");
+  visit("recon.max_pose_update_voxels", rc.max_pose_update_voxels,
+        "a refined keyframe that moved more is not written back, voxels");
+  visit("recon.distance_terms", rc.distance_terms, "SDF samples along the rays (eq. 7)");
+  visit("recon.photometric_terms", rc.photometric_terms, "colour terms (eq. 8)");
+  visit("recon.curvature_terms", rc.curvature_terms, "SDF smoothness terms");
+  visit("recon.image_stride", rc.image_stride,
+        "pixels between kept keyframe pixels; 0: about half a voxel apart");
+  visit("recon.background", rc.background, "rounds while tracking (false: one round at the end)");
 }
 
 // Reads a YAML file over the defaults. Throws std::runtime_error naming the file and the key

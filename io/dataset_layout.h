@@ -13,6 +13,7 @@ inline constexpr char kPoseDir[] = "ob_in_cam";     // 000000.txt, 4x4 T_cam_obj
 inline constexpr char kMetaFile[] = "meta.yaml";    // depth_scale, fps, generator info
 inline constexpr char kModelDir[] = "model";        // optional ground-truth mesh
 inline constexpr char kSymmetryFile[] = "symmetries.txt";  // inside model/: T_obj_objsym list
+inline constexpr char kModelMeshFile[] = "mesh.ply";       // inside model/: the true mesh, obj
 
 // Run output directory (also kPoseDir for the estimated poses).
 inline constexpr char kTumTrajectoryFile[] = "trajectory_tum.txt";

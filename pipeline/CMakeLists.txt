@@ -9,10 +9,12 @@ ncslam_add_library(ncslam_pipeline pipeline SOURCES
   heap_tuning.cc
   png_file.cc
   pose_plot.cc
+  recon_input.cc
+  recon_report.cc
   track_sequence.cc
 )
 target_link_libraries(ncslam_pipeline
-  PUBLIC ncslam_frontends ncslam_eval ncslam_io
+  PUBLIC ncslam_frontends ncslam_recon ncslam_eval ncslam_io
   PRIVATE opencv_core opencv_imgproc opencv_imgcodecs fmt::fmt yaml-cpp
 )
 

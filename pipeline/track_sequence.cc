@@ -14,11 +14,15 @@
 #include "ncslam/io/dataset_layout.h"
 #include "ncslam/io/frame_files.h"
 #include "ncslam/io/matrix_text.h"
+#include "ncslam/io/mesh.h"
+#include "ncslam/io/ply_writer.h"
 #include "ncslam/io/pose_io.h"
 #include "ncslam/io/symmetry_io.h"
 #include "ncslam/io/tum_trajectory.h"
 #include "ncslam/pipeline/axes_overlay.h"
 #include "ncslam/pipeline/pose_plot.h"
+#include "ncslam/pipeline/recon_input.h"
+#include "ncslam/pipeline/recon_report.h"
 
 namespace ncslam {
 namespace fs = std::filesystem;
@@ -139,6 +143,7 @@ void WriteRunYaml(const fs::path& path, const TrackOptions& options, const Track
       << "\n  ransac: " << m.ransac_ms << "\n  graph: " << m.graph_ms << "\n  total: " << m.total_ms
       << "\n";
   WriteTrfeYaml(out, s);
+  WriteReconYaml(out, s.recon, s.model_vertices, s.model_triangles, s.recon_note);
   out << "states:\n";
   for (const auto& [name, count] : s.states) out << "  " << name << ": " << count << "\n";
   out << "per_frame:  # frame, state, inliers, references, graph vertices/edges, "
@@ -229,6 +234,7 @@ bool ScoreRun(const TrackOptions& options, const io::PoseMap& estimates, TrackSu
   eval::RunEvaluationOptions eval_options;
   eval_options.sequence_dir = options.data;
   eval_options.run_dir = options.out;
+  if (summary.model_triangles > 0) eval::UseRunModelIfPresent(eval_options);
   io::PoseMap truth;
   try {
     summary.evaluation = eval::EvaluateRun(eval_options);
@@ -302,6 +308,13 @@ TrackSummary TrackSequence(const TrackOptions& options) {
   int total = reader.NumFrames();
   if (options.max_frames) total = std::min(total, *options.max_frames);
   std::vector<FrameResult> results;
+  std::unique_ptr<recon::Reconstructor> reconstructor;
+  if (options.config.recon.enabled) {
+    reconstructor =
+        std::make_unique<recon::Reconstructor>(options.config.recon, tracker.graph().graph());
+  } else {
+    summary.recon_note = "disabled (recon.enabled: false)";
+  }
   for (int k = 0; k < total; ++k) {
     auto start = std::chrono::steady_clock::now();
     RgbdFrame frame;
@@ -329,6 +342,12 @@ TrackSummary TrackSequence(const TrackOptions& options) {
     // Lost frames get no pose file (docs/DATASET.md): their pose is only the prediction.
     const bool tracked = result.has_pose && result.state != TrackingState::kLost;
     if (tracked) estimates[result.frame_index] = result.T_cam_srf;
+    if (reconstructor && result.keyframe) {
+      const cv::Mat& depth = tracker.last_target_depth();
+      auto image = MakeKeyframeImage(frame, depth, tracker.last_target_normals(),
+                                     ChooseImageStride(depth, frame.K, options.config.recon));
+      if (image->width > 0) reconstructor->AddKeyframe(std::move(image));
+    }
     if (predictor && !summary.trf && summary.trfe_note.empty() &&
         tracker.pool().size() >= trfe_config.min_keyframes &&
         ViewCoverage(tracker.pool(), trfe_config.coverage_angle_deg) >= trfe_config.min_coverage) {
@@ -357,6 +376,22 @@ TrackSummary TrackSequence(const TrackOptions& options) {
       summary.trfe_note = trfe_config.run_at_end
                               ? "no keyframe: the target was never initialised"
                               : "the pool never reached the coverage (trfe.run_at_end: false)";
+    }
+  }
+  if (reconstructor) {
+    if (options.progress) options.progress(total, total, FrameResult());
+    reconstructor->Finish();
+    summary.recon = reconstructor->Summary();
+    const io::Mesh mesh_srf = reconstructor->Mesh();
+    if (mesh_srf.NumTriangles() > 0) {
+      // In the output frame: p_trf = T_srf_trf^-1 p_srf once TRFE ran.
+      const SE3 T_out_srf = summary.trf ? summary.trf->T_srf_trf.Inverse() : SE3();
+      io::WritePly(options.out / io::kModelPlyFile, io::TransformMesh(T_out_srf, mesh_srf));
+      summary.model_vertices = mesh_srf.NumVertices();
+      summary.model_triangles = mesh_srf.NumTriangles();
+    } else {
+      summary.recon_note =
+          summary.recon->note.empty() ? "the field has no observed surface" : summary.recon->note;
     }
   }
   // From here on the estimates are in the output frame.

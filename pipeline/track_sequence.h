@@ -8,7 +8,13 @@
 // The estimate's object frame is the SRF (scene-centric) until TRFE runs (trf_estimation.h):
 // from then on poses are T_cam_trf (spacecraft-centric), and the files of the frames already
 // written are rewritten in the TRF (the same constant T_srf_trf applied, nothing is lost), so a
-// run's ob_in_cam/ is in one frame throughout. report.txt then holds the `trf` scores too, and
+// run's ob_in_cam/ is in one frame throughout.
+//
+// With config.recon.enabled, the keyframes also go to the reconstruction (recon/reconstructor.h),
+// which runs in a background thread, refines keyframe poses (the tracker uses them from the
+// next frame on) and, at the end, writes model.ply: the coloured mesh of the target in the
+// output frame (the TRF once TRFE ran, else the SRF); `ncslam eval` scores it (chamfer) when the
+// sequence has model/mesh.ply. report.txt then holds the `trf` scores too, and
 // euler_angles_trf.png the body-frame estimate against the truth.
 #pragma once
 
@@ -22,6 +28,7 @@
 
 #include "ncslam/eval/run_evaluation.h"
 #include "ncslam/frontends/tracker.h"
+#include "ncslam/recon/reconstructor.h"
 
 namespace ncslam {
 
@@ -56,6 +63,11 @@ struct TrackSummary {
   std::optional<TrfEstimate> trf;                     // when TRFE ran
   std::string evaluation_error;  // why the scores are missing though ground truth exists
   std::string trfe_note;         // why it did not (disabled, no weights, ...)
+  // The reconstruction (config.recon.enabled): rounds, sizes, and the model written.
+  std::optional<recon::ReconSummary> recon;
+  int model_vertices = 0;  // in model.ply (0: none written)
+  int model_triangles = 0;
+  std::string recon_note;  // why there is no model.ply
 };
 
 // Throws std::runtime_error naming the file for an unreadable sequence (cam_K.txt, meta.yaml,

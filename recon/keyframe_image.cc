@@ -22,6 +22,10 @@ void ValidateKeyframeImage(const KeyframeImage& image) {
                                 std::to_string(image.depth.size()) + " depths and " +
                                 std::to_string(image.rgb.size()) + " colours");
   }
+  if (!image.normals.empty() && image.normals.size() != pixels) {
+    throw std::invalid_argument(what + "holds " + std::to_string(image.normals.size()) +
+                                " normals for " + std::to_string(pixels) + " pixels");
+  }
   if (!image.K.allFinite() || !(image.K(0, 0) > 0.0) || !(image.K(1, 1) > 0.0)) {
     throw std::invalid_argument(what + "intrinsics need positive, finite focal lengths");
   }

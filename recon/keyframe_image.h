@@ -15,6 +15,11 @@ struct KeyframeImage {
   Eigen::Matrix3d K = Eigen::Matrix3d::Identity();  // of these (subsampled) pixels
   std::vector<float> depth;          // metres along z, row-major; 0: none or not target
   std::vector<Eigen::Vector3f> rgb;  // RGB in [0, 1], row-major
+  // Unit surface normals (camera frame, towards the camera; zero: none), row-major, or empty:
+  // then they are taken from the depth's central differences (tsdf_fusion.h, DepthNormals),
+  // which needs dense depth (a lidar's rows or stereo holes leave few pixels with four
+  // neighbours: give the normals then).
+  std::vector<Eigen::Vector3f> normals;
 
   bool InBounds(int u, int v) const { return u >= 0 && v >= 0 && u < width && v < height; }
   float Depth(int u, int v) const { return depth[static_cast<size_t>(v) * width + u]; }
@@ -29,7 +34,7 @@ struct KeyframeImage {
   int CountValid() const;
   // Bytes held by the images.
   size_t MemoryBytes() const {
-    return depth.size() * sizeof(float) + rgb.size() * sizeof(Eigen::Vector3f);
+    return depth.size() * sizeof(float) + (rgb.size() + normals.size()) * sizeof(Eigen::Vector3f);
   }
 };
 

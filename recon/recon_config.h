@@ -18,14 +18,18 @@ struct ReconConfig {
   int round_keyframes = 4;         // new keyframes that start a round
   int window_keyframes = 8;        // keyframes refined in one round (the newest not yet refined)
   int context_keyframes = 4;       // refined keyframes that join a round as constants
-  int passes = 2;      // fuse-and-solve passes per round (later ones fuse with refined poses)
-  int iterations = 6;  // Levenberg-Marquardt iterations per pass
-  int samples_per_keyframe = 1200;     // observed pixels per keyframe in a round's factors
+  int passes = 1;            // fuse-and-solve passes per round (later ones fuse with refined poses)
+  int iterations = 6;        // Levenberg-Marquardt iterations per pass
+  int round_samples = 6000;  // at most this many over a round's keyframes (fewer per keyframe)
+  int samples_per_keyframe = 600;      // observed pixels per keyframe in a round's factors
   double surface_sigma_voxels = 0.25;  // SdfSurface / SdfDistance noise, voxels
   double huber_width = 2.0;            // on the whitened residuals (sigmas)
   double photometric_sigma = 0.05;     // colour units ([0, 1] RGB)
   double prior_sigma_voxels = 0.25;    // stabilisation towards the fused field, voxels, at weight 1
   double curvature_sigma_voxels = 0.5;  // second differences of the SDF, voxels
+  // Prior of a refined keyframe on its tracked pose, voxels (rotation: the same at the target's
+  // radius); 0: none.
+  double pose_prior_sigma_voxels = 0.25;
   double max_pose_update_voxels = 2.0;  // a round that moves a keyframe more is not written back
   bool distance_terms = true;           // SdfDistanceFactor along the rays
   bool photometric_terms = true;        // PhotometricFactor

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <set>
 #include <unordered_map>
 
 #include "ncslam/backends/ceres_backend.h"
@@ -15,6 +16,7 @@
 #include "ncslam/factors/field_curvature_factor.h"
 #include "ncslam/factors/field_prior_factor.h"
 #include "ncslam/factors/photometric_factor.h"
+#include "ncslam/factors/pose_prior_factor.h"
 #include "ncslam/factors/sdf_distance_factor.h"
 #include "ncslam/factors/sdf_surface_factor.h"
 #include "ncslam/recon/tsdf_fusion.h"
@@ -43,24 +45,34 @@ class RoundGraph {
 
   FactorGraph& graph() { return graph_; }
 
-  void AddKeyframe(const RoundKeyframe& k, bool fix_exposure) {
+  // `T_tracked` is the tracker's pose of the keyframe: a free keyframe keeps a prior on it, as
+  // precise as the field can resolve (a quarter voxel, and the rotation that moves the
+  // target's far points by that much), since the tracker's estimate is a measurement too.
+  void AddKeyframe(const RoundKeyframe& k, const SE3& T_tracked, double target_radius,
+                   bool fix_exposure) {
     const int frame = k.image->frame;
     graph_.AddPose(PoseKey(frame), k.T_cam_srf);
     graph_.SetFixed(PoseKey(frame), !k.free);
+    if (k.free && config_.pose_prior_sigma_voxels > 0.0) {
+      const double sigma_t = config_.pose_prior_sigma_voxels * h_;
+      graph_.AddFactor(std::make_unique<PosePriorFactor>(PoseKey(frame), T_tracked, sigma_t,
+                                                         sigma_t / std::max(target_radius, h_)));
+    }
     graph_.AddVariable(ExposureKey(frame),
                        std::make_unique<VectorVariable>(Eigen::Vector2d(1.0, 0.0)));
     graph_.SetFixed(ExposureKey(frame), fix_exposure);
   }
 
-  // The observations of one keyframe: surface points, two ray samples per point, colours.
-  void AddObservations(const RoundKeyframe& k) {
+  // The observations of one keyframe: surface points, a ray sample per point (alternately in
+  // front of and behind the surface), colours.
+  void AddObservations(const RoundKeyframe& k, int samples) {
     const KeyframeImage& image = *k.image;
     const SE3 T_srf_cam = k.T_cam_srf.Inverse();
     std::vector<int> pixels;
     for (int i = 0; i < static_cast<int>(image.depth.size()); ++i) {
       if (image.depth[i] > 0.0f) pixels.push_back(i);
     }
-    const size_t wanted = static_cast<size_t>(config_.samples_per_keyframe);
+    const size_t wanted = static_cast<size_t>(std::max(samples, 1));
     const double step = pixels.size() > wanted ? double(pixels.size()) / wanted : 1.0;
     const NoiseModel geometry = NoiseModel::Isotropic(1, config_.surface_sigma_voxels * h_)
                                     .Robust(RobustKernel::Huber(config_.huber_width));
@@ -73,23 +85,27 @@ class RoundGraph {
       const int u = i % image.width, v = i / image.width;
       const Eigen::Vector3d p_cam = image.BackProject(u, v, image.depth[i]);
       const auto cell = Cell(T_srf_cam * p_cam);
+      ++samples_tried_;
       if (!cell) continue;
+      ++samples_used_;
       graph_.AddFactor(std::make_unique<SdfSurfaceFactor>(PoseKey(image.frame), SdfCorners(*cell),
                                                           *cell, h_, p_cam, geometry));
+      MarkSurfaceCell(*cell);
       // Samples along the ray, labelled with their distance to the pixel's tangent plane
       // (the offset along the ray times the incidence cosine): the field holds distances to the
       // surface, which the offset along the ray overstates by 1 / cos on slanted surfaces.
       const double range = p_cam.norm();
       const double cosine = -normals[i].cast<double>().dot(p_cam / range);
-      for (double offset : {-0.5 * band, 0.5 * band}) {
-        if (!config_.distance_terms || cosine < 0.2) break;
+      const double offset = (samples_tried_ % 2 == 0 ? -0.5 : 0.5) * band;
+      if (config_.distance_terms && cosine >= 0.2) {
         const Eigen::Vector3d p_sample = p_cam * ((range + offset) / range);
         const auto sample_cell = Cell(T_srf_cam * p_sample);
-        if (!sample_cell) continue;
-        const double label = std::clamp(-offset * cosine, -band, band);
-        graph_.AddFactor(std::make_unique<SdfDistanceFactor>(PoseKey(image.frame),
-                                                             SdfCorners(*sample_cell), *sample_cell,
-                                                             h_, p_sample, label, geometry));
+        if (sample_cell) {
+          const double label = std::clamp(-offset * cosine, -band, band);
+          graph_.AddFactor(
+              std::make_unique<SdfDistanceFactor>(PoseKey(image.frame), SdfCorners(*sample_cell),
+                                                  *sample_cell, h_, p_sample, label, geometry));
+        }
       }
       if (config_.photometric_terms && ColourObserved(*cell)) {
         graph_.AddFactor(std::make_unique<PhotometricFactor>(
@@ -116,7 +132,8 @@ class RoundGraph {
     }
     const NoiseModel curvature = NoiseModel::Isotropic(1, config_.curvature_sigma_voxels * h_);
     if (!config_.curvature_terms) return;
-    for (const auto& [position, key] : sdf_) {
+    for (int position : surface_vertices_) {
+      const Key key = sdf_.at(position);
       const Eigen::Vector3i index = field_.vertex(position).index;
       for (int axis = 0; axis < 3; ++axis) {
         const Eigen::Vector3i e = Eigen::Vector3i::Unit(axis);
@@ -140,11 +157,20 @@ class RoundGraph {
   }
 
   size_t NumFreeVertices() const { return sdf_.size() + colour_.size(); }
+  int samples_tried() const { return samples_tried_; }
+  int samples_used() const { return samples_used_; }
 
  private:
   std::optional<Eigen::Vector3i> Cell(const Eigen::Vector3d& x_srf) const {
     if (!field_.ObservedCell(x_srf)) return std::nullopt;
     return factors::CellOf(x_srf, h_);
+  }
+  // The corners of a cell that holds an observed surface point: the SDF's second differences
+  // are taken there (where the surface is), not across the whole band.
+  void MarkSurfaceCell(const Eigen::Vector3i& base) {
+    for (int c = 0; c < factors::kCellCorners; ++c) {
+      surface_vertices_.insert(field_.Find(base + factors::CellCornerOffset(c)));
+    }
   }
   bool ColourObserved(const Eigen::Vector3i& base) const {
     for (int c = 0; c < factors::kCellCorners; ++c) {
@@ -190,6 +216,9 @@ class RoundGraph {
   FactorGraph graph_;
   std::unordered_map<int, Key> sdf_;     // field position -> variable
   std::unordered_map<int, Key> colour_;  // field position -> variable
+  std::set<int> surface_vertices_;       // field positions, ordered (deterministic factor order)
+  int samples_tried_ = 0;
+  int samples_used_ = 0;  // with an observed cell
 };
 
 }  // namespace
@@ -221,10 +250,22 @@ double KeyframeExtent(const std::vector<RoundKeyframe>& keyframes) {
 
 namespace {
 
+// Diagonal of the bounding box of the field's observed vertices (metres).
+double FieldExtent(const VoxelField& field) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (const FieldVertex& v : field.vertices()) {
+    if (v.weight <= 0.0) continue;
+    lo = lo.cwiseMin(field.Position(v.index));
+    hi = hi.cwiseMax(field.Position(v.index));
+  }
+  return (hi.array() >= lo.array()).all() ? (hi - lo).norm() : 0.0;
+}
+
 // One pass: fuse with the current poses, build the factors, solve; the free poses of `keyframes`
 // are updated in place when the solve is usable.
-void RunPass(std::vector<RoundKeyframe>& keyframes, double voxel_size, const ReconConfig& config,
-             RoundResult& result) {
+void RunPass(std::vector<RoundKeyframe>& keyframes, const std::vector<RoundKeyframe>& tracked,
+             double voxel_size, const ReconConfig& config, RoundResult& result) {
   auto start = Clock::now();
   result.field = std::make_shared<VoxelField>(voxel_size, config.truncation_voxels * voxel_size);
   VoxelField& field = *result.field;
@@ -234,19 +275,30 @@ void RunPass(std::vector<RoundKeyframe>& keyframes, double voxel_size, const Rec
 
   start = Clock::now();
   RoundGraph round_graph(field, config);
+  const double radius = 0.5 * FieldExtent(field);
   bool exposure_fixed = false;
-  for (const RoundKeyframe& k : keyframes) {
+  for (size_t i = 0; i < keyframes.size(); ++i) {
+    const RoundKeyframe& k = keyframes[i];
     // One exposure is the reference (gain 1, bias 0): a constant keyframe's when there is one.
-    const bool fix = !exposure_fixed && (!k.free || &k == &keyframes.back());
-    round_graph.AddKeyframe(k, fix);
+    const bool fix = !exposure_fixed && (!k.free || i + 1 == keyframes.size());
+    round_graph.AddKeyframe(k, tracked[i].T_cam_srf, radius, fix);
     exposure_fixed = exposure_fixed || fix;
   }
-  for (const RoundKeyframe& k : keyframes) round_graph.AddObservations(k);
+  // The round's sample budget, shared by its keyframes.
+  const int per_keyframe =
+      std::min(config.samples_per_keyframe,
+               config.round_samples / std::max<int>(1, static_cast<int>(keyframes.size())));
+  for (const RoundKeyframe& k : keyframes) round_graph.AddObservations(k, per_keyframe);
   round_graph.AddRegularisers();
   result.stats.build_s += Seconds(start);
   result.stats.free_vertices = round_graph.NumFreeVertices();
   result.stats.residuals = round_graph.graph().NumFactors();
-  if (round_graph.graph().NumFactors() == 0) return;
+  result.stats.samples = round_graph.samples_tried();
+  result.stats.samples_in_field = round_graph.samples_used();
+  if (round_graph.graph().NumFactors() == 0) {
+    result.stats.termination = "NO_SAMPLES";
+    return;
+  }
 
   CeresBackendOptions options;
   options.linear_solver = CeresBackendOptions::LinearSolver::kCgnr;
@@ -274,7 +326,8 @@ RoundResult RunReconstructionRound(const std::vector<RoundKeyframe>& keyframes, 
   result.stats.round = round;
   result.stats.keyframes = static_cast<int>(keyframes.size());
   for (const RoundKeyframe& k : keyframes) result.stats.free_keyframes += k.free ? 1 : 0;
-  const bool solve = config.iterations > 0 && config.samples_per_keyframe > 0;
+  const bool solve =
+      config.iterations > 0 && config.samples_per_keyframe > 0 && config.round_samples > 0;
   std::vector<RoundKeyframe> current = keyframes;
   if (!solve) {
     result.field = std::make_shared<VoxelField>(voxel_size, config.truncation_voxels * voxel_size);
@@ -286,7 +339,9 @@ RoundResult RunReconstructionRound(const std::vector<RoundKeyframe>& keyframes, 
     // Later passes fuse with the poses the earlier ones refined, so the field stops carrying
     // the initial pose errors (the prior holds each pass's field near its fused values).
     const int passes = result.stats.free_keyframes > 0 ? config.passes : 1;
-    for (int pass = 0; pass < passes; ++pass) RunPass(current, voxel_size, config, result);
+    for (int pass = 0; pass < passes; ++pass) {
+      RunPass(current, keyframes, voxel_size, config, result);
+    }
   }
   for (size_t i = 0; i < keyframes.size(); ++i) {
     if (!keyframes[i].free || !solve) continue;

@@ -38,6 +38,8 @@ struct RoundStats {
   size_t vertices = 0;       // in the fused field
   size_t free_vertices = 0;  // in the solve
   size_t residuals = 0;      // residual blocks in the solve
+  int samples = 0;           // observed pixels sampled (last pass)
+  int samples_in_field = 0;  // ... whose cell was observed: they got factors
   size_t field_bytes = 0;
   double fusion_s = 0.0;
   double build_s = 0.0;

@@ -48,6 +48,7 @@ void ValidateReconConfig(const ReconConfig& c) {
           "in [0, 1000]");
   Require(c.iterations >= 0 && c.iterations <= 1000, "iterations", "in [0, 1000]");
   Require(c.passes >= 1 && c.passes <= 100, "passes", "in [1, 100]");
+  Require(c.round_samples >= 0 && c.round_samples <= 10000000, "round_samples", "in [0, 1e7]");
   Require(c.samples_per_keyframe >= 0 && c.samples_per_keyframe <= 1000000, "samples_per_keyframe",
           "in [0, 1e6]");
   for (const auto& [name, v] :
@@ -59,6 +60,8 @@ void ValidateReconConfig(const ReconConfig& c) {
         {"max_pose_update_voxels", c.max_pose_update_voxels}}) {
     Require(Finite(v) && v > 0.0 && v <= 1000.0, name, "in (0, 1000]");
   }
+  Require(std::isfinite(c.pose_prior_sigma_voxels) && c.pose_prior_sigma_voxels >= 0.0,
+          "pose_prior_sigma_voxels", "finite and >= 0");
   Require(c.image_stride >= 0 && c.image_stride <= 64, "image_stride", "in [0, 64]");
 }
 
@@ -157,8 +160,10 @@ void Reconstructor::RunRound(bool last) {
   };
   std::vector<RoundKeyframe> round;
   if (last) {
+    // The last round builds the model from every keyframe held. Its poses stay: the outputs
+    // that use them are written already, so refining them now would change nothing a user
+    // sees, and the field alone is refined.
     round = keyframes;
-    for (RoundKeyframe& k : round) k.free = can_move(k.image->frame);
   } else {
     int free = 0, context = 0;
     for (auto it = keyframes.rbegin(); it != keyframes.rend(); ++it) {

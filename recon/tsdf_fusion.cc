@@ -28,6 +28,7 @@ int AllocateAlongRay(const Eigen::Vector3d& p_obj, const Eigen::Vector3d& ray_ob
 }  // namespace
 
 std::vector<Eigen::Vector3f> DepthNormals(const KeyframeImage& image) {
+  if (!image.normals.empty()) return image.normals;
   std::vector<Eigen::Vector3f> normals(image.depth.size(), Eigen::Vector3f::Zero());
   for (int v = 1; v + 1 < image.height; ++v) {
     for (int u = 1; u + 1 < image.width; ++u) {

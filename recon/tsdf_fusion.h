@@ -36,8 +36,9 @@ struct FusionStats {
   int updated = 0;    // vertices that took a distance from this keyframe
 };
 
-// Per pixel, the unit surface normal (camera frame, towards the camera) from the depth image's
-// central differences; zero where a neighbour has no depth (edges).
+// Per pixel, the unit surface normal (camera frame, towards the camera): the image's own normals
+// when it has them, else from the depth image's central differences (zero where a neighbour
+// has no depth: edges).
 std::vector<Eigen::Vector3f> DepthNormals(const KeyframeImage& image);
 
 // Fuses one keyframe seen at T_cam_obj (p_cam = T_cam_obj * p_obj). Throws

@@ -118,7 +118,7 @@ GenerateSummary GenerateSequence(const GenerateOptions& options) {
   meta.seed = options.seed;
   meta.sensor = SensorKindName(sensor);
   io::WriteSequenceMeta(out / io::kMetaFile, meta);
-  io::WritePly(out / io::kModelDir / "mesh.ply", model.mesh);
+  io::WritePly(out / io::kModelDir / io::kModelMeshFile, model.mesh);
   io::WriteSymmetries(out / io::kModelDir / io::kSymmetryFile, model.symmetries);
 
   const fs::path info_path = out / "frame_info.txt";
