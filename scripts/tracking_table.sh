@@ -3,8 +3,10 @@
 # preset x seed (300 frames, 640x480), scored with `ncslam eval` (first-frame alignment).
 #   scripts/tracking_table.sh [NCSLAM_BINARY] [WORK_DIR] [extra `track` flags...]
 # Sequences are generated once into WORK_DIR/seq/PRESET_sSEED and reused; runs go to
-# WORK_DIR/run/PRESET_sSEED. Prints one line per run (E_R deg, E_P, frame rate, lost frames) and
-# the mean E_R / E_P per seed.
+# WORK_DIR/run/PRESET_sSEED. Prints one line per run (E_R deg, E_P, frame rate, lost frames and,
+# when the run wrote model.ply, the chamfer distance relative to the true model's diagonal, its
+# accuracy and completeness in cm, and the longest reconstruction round in s) and the means per
+# seed.
 set -euo pipefail
 NCSLAM=${1:-build/apps/ncslam}
 WORK=${2:-/tmp/ncslam_table}
@@ -12,7 +14,8 @@ shift $(( $# >= 2 ? 2 : $# ))
 PRESETS=${PRESETS:-"hubble_large_motion gaofen_specular cubesat_symmetric gaofen_partial gaofen_approach"}
 SEEDS=${SEEDS:-"1 2 3"}
 mkdir -p "$WORK/seq" "$WORK/run"
-printf '%-22s %4s %8s %8s %7s %5s\n' preset seed E_R_deg E_P Hz lost
+printf '%-22s %4s %8s %8s %7s %5s %9s %7s %8s %7s\n' preset seed E_R_deg E_P Hz lost \
+  chamfer acc_cm compl_cm round_s
 for seed in $SEEDS; do
   for preset in $PRESETS; do
     seq="$WORK/seq/${preset}_s$seed"
@@ -35,18 +38,24 @@ def find(d, k):
 text = open(run_yaml).read()
 hz = re.search(r'frame_rate_hz:\s*([0-9.eE+-]+)', text)
 lost = re.search(r'\blost:\s*([0-9]+)', text)
+rnd = re.search(r'longest_round_s:\s*([0-9.eE+-]+)', text)
+nan = float('nan')
+ch = find(j, 'chamfer_rel')
 print(f"{preset:<22} {seed:>4} {find(j,'E_R_deg'):8.3f} {find(j,'E_P'):8.4f} "
-      f"{float(hz.group(1)) if hz else float('nan'):7.1f} {lost.group(1) if lost else '0':>5}")
+      f"{float(hz.group(1)) if hz else nan:7.1f} {lost.group(1) if lost else '0':>5} "
+      f"{ch if ch is not None else nan:9.5f} {find(j,'accuracy_cm') or nan:7.3f} "
+      f"{find(j,'completeness_cm') or nan:8.2f} {float(rnd.group(1)) if rnd else nan:7.2f}")
 PY
   done
 done | tee "$WORK/table.txt"
 python3 - "$WORK/table.txt" <<'PY'
 import sys, collections
-rows = [l.split() for l in open(sys.argv[1]) if l.strip()]
+rows = [l.split() for l in open(sys.argv[1]) if l.strip() and not l.startswith("preset")]
 by = collections.defaultdict(list)
-for r in rows: by[r[1]].append((float(r[2]), float(r[3]), float(r[4])))
+for r in rows: by[r[1]].append((float(r[2]), float(r[3]), float(r[4]), float(r[6]), float(r[7])))
 for s, v in sorted(by.items()):
     n = len(v)
     print(f"seed {s}: mean E_R {sum(x[0] for x in v)/n:.3f} deg, mean E_P {sum(x[1] for x in v)/n:.4f}, "
-          f"median Hz {sorted(x[2] for x in v)[n//2]:.1f}")
+          f"median Hz {sorted(x[2] for x in v)[n//2]:.1f}, mean chamfer {sum(x[3] for x in v)/n:.5f}, "
+          f"mean accuracy {sum(x[4] for x in v)/n:.3f} cm")
 PY

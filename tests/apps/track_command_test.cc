@@ -3,6 +3,7 @@
 
 #include <filesystem>
 
+#include "ncslam/io/mesh_io.h"
 #include "ncslam/io/pose_io.h"
 #include "tests/apps/run_ncslam.h"
 #include "tests/file_test_util.h"
@@ -27,6 +28,56 @@ TEST_F(TrackCommandTest, TracksAndScores) {
   for (const char* f : {"trajectory_tum.txt", "run.yaml", "report.txt", "euler_angles.png"}) {
     EXPECT_TRUE(fs::exists(run / f)) << f;
   }
+}
+
+// The model: model.ply (coloured triangles), scored by track's report and by eval without flags;
+// the rounds in run.yaml. A round per keyframe (recon.round_keyframes: 1) and more keyframes, so
+// that a background round runs on this short sequence too (the write-back of refined keyframes
+// is tested in tests/recon/reconstructor_test.cc).
+TEST_F(TrackCommandTest, ReconstructsTheTargetAndScoresTheModel) {
+  TempDir run;
+  test::WriteFile(run / "c.yaml",
+                  "recon:\n  round_keyframes: 1\npool:\n  keyframe_rotation_deg: 2\n");
+  const CommandResult r =
+      RunNcslam("track --no-plot --no-trfe --config " + (run / "c.yaml").string() + " --data " +
+                Seq() + " --out " + (run / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(Contains(r.stdout_only, "Reconstruction: ")) << r.stdout_only;
+  EXPECT_TRUE(Contains(r.stdout_only, "model.ply")) << r.stdout_only;
+  EXPECT_TRUE(Contains(r.stdout_only, "chamfer")) << r.stdout_only;
+  const io::Mesh mesh = io::ReadMesh(run / "out" / "model.ply");
+  EXPECT_GT(mesh.NumTriangles(), 500);
+  EXPECT_TRUE(mesh.HasColors());
+  const std::string yaml = test::ReadFile(run / "out" / "run.yaml");
+  EXPECT_TRUE(Contains(yaml, "reconstruction:  #")) << yaml;
+  EXPECT_TRUE(Contains(yaml, "  ran: true")) << yaml;
+  EXPECT_TRUE(Contains(yaml, "  model: model.ply")) << yaml;
+  EXPECT_TRUE(Contains(yaml, "    - {round: 2,")) << yaml;  // a background round and the last
+  // eval scores the model with no mesh flags: the surface seen lies on the true one (within a
+  // voxel; measured 0.2 cm on 20 frames of the demo).
+  const CommandResult e =
+      RunNcslam("eval --json --gt " + Seq() + " --est " + (run / "out").string());
+  ASSERT_EQ(e.exit_code, 0) << e.output;
+  EXPECT_TRUE(Contains(e.stdout_only, "\"chamfer_cm\"")) << e.stdout_only;
+  const size_t at = e.stdout_only.find("\"accuracy_cm\": ");
+  ASSERT_NE(at, std::string::npos) << e.stdout_only;
+  EXPECT_LT(std::stod(e.stdout_only.substr(at + 15)), 2.0) << e.stdout_only;
+}
+
+TEST_F(TrackCommandTest, ReconstructionCanBeTurnedOff) {
+  TempDir run;
+  CommandResult r = RunNcslam("track --no-plot --no-trfe --no-recon --max-frames 8 --data " +
+                              Seq() + " --out " + run.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(run / "model.ply"));
+  EXPECT_TRUE(Contains(test::ReadFile(run / "run.yaml"), "  ran: false"));
+  r = RunNcslam("track --no-plot --no-trfe --no-recon-pose-opt --max-frames 8 --data " + Seq() +
+                " --out " + run.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(run / "model.ply"));
+  const std::string yaml = test::ReadFile(run / "run.yaml");
+  EXPECT_TRUE(Contains(yaml, "refined_keyframes: 0 ")) << yaml;
+  EXPECT_TRUE(Contains(yaml, "pose_optimisation: false")) << yaml;
 }
 
 TEST_F(TrackCommandTest, DrawsTheAxesOverTheImages) {

@@ -116,4 +116,19 @@ inline recon::KeyframeImage RenderBox(const Box& box, const SE3& T_cam_obj, int 
   return image;
 }
 
+// How far the estimate moves the target's surface: the largest displacement of the box's
+// corners between the two poses (object space; a camera-centre distance would mostly measure
+// the 3 m lever arm of a rotation).
+inline double BoxPoseError(const SE3& T_cam_obj_estimate, const SE3& T_cam_obj_truth,
+                           const Box& box = Box()) {
+  const SE3 T_delta = T_cam_obj_estimate.Inverse() * T_cam_obj_truth;
+  double worst = 0.0;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d x = box.centre_obj + box.half.cwiseProduct(Eigen::Vector3d(
+                                                   c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1));
+    worst = std::max(worst, (T_delta * x - x).norm());
+  }
+  return worst;
+}
+
 }  // namespace ncslam::test

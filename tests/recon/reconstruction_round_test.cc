@@ -40,21 +40,6 @@ ReconConfig TestConfig() {
   return config;
 }
 
-// How far the estimate moves the target's surface: the largest displacement of the box's
-// corners between the two poses (object space; a camera-centre distance would mostly measure
-// the 3 m lever arm of a rotation).
-double PoseError(const SE3& T_cam_obj_estimate, const SE3& T_cam_obj_truth) {
-  const test::Box box;
-  const SE3 T_delta = T_cam_obj_estimate.Inverse() * T_cam_obj_truth;
-  double worst = 0.0;
-  for (int c = 0; c < 8; ++c) {
-    const Eigen::Vector3d x = box.centre_obj + box.half.cwiseProduct(Eigen::Vector3d(
-                                                   c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1));
-    worst = std::max(worst, (T_delta * x - x).norm());
-  }
-  return worst;
-}
-
 double MeshRms(const io::Mesh& mesh, const test::Box& box) {
   double sum = 0.0;
   for (int i = 0; i < mesh.NumVertices(); ++i) {
@@ -79,7 +64,7 @@ TEST(ReconstructionRound, StaysAtTheTruthAndKeepsTheSurface) {
   EXPECT_EQ(result.refined.size(), 6u);
   for (const auto& [frame, T] : result.refined) {
     // A tenth of a voxel or so: the fused field's error at the box's edges (measured 2.7 mm).
-    EXPECT_LT(PoseError(T, views.truth[frame]), 0.004) << "keyframe " << frame;
+    EXPECT_LT(test::BoxPoseError(T, views.truth[frame]), 0.004) << "keyframe " << frame;
   }
   const io::Mesh mesh = ExtractMesh(*result.field);
   ASSERT_GT(mesh.NumTriangles(), 1000);
@@ -105,14 +90,14 @@ TEST(ReconstructionRound, RefinesPerturbedKeyframePoses) {
       d.head<3>() *= 0.015 / d.head<3>().norm();
       for (int k = 3; k < 6; ++k) d[k] = 0.006 * n(rng);
       T = T.Plus(d);
-      before += PoseError(T, views.truth[i]);
+      before += test::BoxPoseError(T, views.truth[i]);
     }
     keyframes.push_back({views.images[i], T, free});
   }
   const RoundResult result = RunReconstructionRound(keyframes, 0.02, TestConfig(), 1);
   ASSERT_EQ(result.refined.size(), 6u);
   double after = 0.0;
-  for (const auto& [frame, T] : result.refined) after += PoseError(T, views.truth[frame]);
+  for (const auto& [frame, T] : result.refined) after += test::BoxPoseError(T, views.truth[frame]);
   std::printf(
       "mean keyframe error %.2f mm -> %.2f mm (round %.2f s: fusion %.2f, build %.2f, "
       "solve %.2f; %zu residuals)\n",

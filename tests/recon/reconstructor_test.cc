@@ -1,0 +1,116 @@
+#include "ncslam/recon/reconstructor.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "ncslam/core/key.h"
+#include "tests/recon/analytic_views.h"
+
+namespace ncslam::recon {
+namespace {
+
+std::vector<SE3> BoxCameras() {
+  std::vector<SE3> cameras;
+  for (double sx : {1.0, -1.0}) {
+    for (double sy : {1.0, -1.0}) {
+      cameras.push_back(test::LookAtOrigin(Eigen::Vector3d(sx, 0.8 * sy, 0.6), 3.0));
+    }
+  }
+  return cameras;
+}
+
+ReconConfig SmallConfig() {
+  ReconConfig config;
+  config.voxel_size = 0.03;
+  config.round_keyframes = 2;
+  config.round_samples = 2000;
+  return config;
+}
+
+// Keyframes added while tracking go through background rounds: the refined ones are written
+// back to the graph and fixed (the anchor never moves), and Finish() builds the model from all.
+TEST(Reconstructor, BackgroundRoundsRefineAndFixKeyframesThenFinishBuildsTheModel) {
+  const test::Box box;
+  const std::vector<SE3> cameras = BoxCameras();
+  FactorGraph graph;
+  Reconstructor reconstructor(SmallConfig(), graph);
+  for (size_t i = 0; i < cameras.size(); ++i) {
+    const int frame = static_cast<int>(10 * i);
+    graph.AddPose(PoseKey(frame), cameras[i]);
+    if (i == 0) graph.SetFixed(PoseKey(frame), true);  // the anchor, as the tracker does
+    reconstructor.AddKeyframe(
+        std::make_shared<KeyframeImage>(test::RenderBox(box, cameras[i], frame, 320, 240, 300.0)));
+    if (i % 2 == 1) {
+      // Wait for the round this pair of keyframes starts (the tracker would go on meanwhile).
+      for (int wait = 0; wait < 600 && reconstructor.Summary().rounds.size() < (i + 1) / 2;
+           ++wait) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
+    }
+  }
+  EXPECT_EQ(reconstructor.Summary().rounds.size(), 2u);
+  reconstructor.Finish();
+  reconstructor.Finish();  // a second call does nothing
+  const ReconSummary summary = reconstructor.Summary();
+  ASSERT_EQ(summary.rounds.size(), 3u);
+  EXPECT_DOUBLE_EQ(summary.voxel_size, 0.03);
+  EXPECT_EQ(summary.rounds.back().keyframes, 4);
+  EXPECT_EQ(summary.rounds.back().free_keyframes, 0);  // the last round moves no pose
+  EXPECT_EQ(summary.refined_keyframes + summary.rejected_updates, 3);
+  EXPECT_GE(summary.refined_keyframes, 2);
+  for (size_t i = 0; i < cameras.size(); ++i) {
+    EXPECT_TRUE(graph.IsFixed(PoseKey(10 * i))) << "keyframe " << 10 * i;
+    const SE3 T = graph.PoseValue(PoseKey(10 * i));
+    // At the truth from the start: refinement keeps the box's corners within a fifth of a voxel.
+    EXPECT_LT(test::BoxPoseError(T, cameras[i]), 0.006) << "keyframe " << 10 * i;
+  }
+  EXPECT_EQ(graph.PoseValue(PoseKey(0)).translation(), cameras[0].translation());
+  const io::Mesh mesh = reconstructor.Mesh();
+  EXPECT_GT(mesh.NumTriangles(), 500);
+  EXPECT_GT(summary.peak_image_bytes, 0u);
+  EXPECT_GT(summary.peak_field_bytes, 0u);
+}
+
+// A keyframe that left the graph (evicted from the memory pool) is dropped from the next round.
+TEST(Reconstructor, DropsKeyframesThatLeftTheGraph) {
+  const test::Box box;
+  const std::vector<SE3> cameras = BoxCameras();
+  FactorGraph graph;
+  ReconConfig config = SmallConfig();
+  config.background = false;
+  Reconstructor reconstructor(config, graph);
+  for (size_t i = 0; i < 3; ++i) {
+    graph.AddPose(PoseKey(i), cameras[i]);
+    reconstructor.AddKeyframe(std::make_shared<KeyframeImage>(
+        test::RenderBox(box, cameras[i], static_cast<int>(i), 160, 120, 150.0)));
+  }
+  graph.RemoveVariable(PoseKey(1));
+  reconstructor.Finish();
+  ASSERT_EQ(reconstructor.Summary().rounds.size(), 1u);
+  EXPECT_EQ(reconstructor.Summary().rounds[0].keyframes, 2);
+}
+
+TEST(Reconstructor, RejectsBadConfigAndImages) {
+  FactorGraph graph;
+  ReconConfig config;
+  config.truncation_voxels = 0.5;
+  EXPECT_THROW(Reconstructor(config, graph), std::invalid_argument);
+  config = ReconConfig();
+  config.min_voxel_size = 0.1;
+  config.max_voxel_size = 0.01;
+  EXPECT_THROW(Reconstructor(config, graph), std::invalid_argument);
+  Reconstructor reconstructor(ReconConfig(), graph);
+  EXPECT_THROW(reconstructor.AddKeyframe(nullptr), std::invalid_argument);
+  auto bad = std::make_shared<KeyframeImage>();
+  bad->width = 2;
+  bad->height = 2;
+  EXPECT_THROW(reconstructor.AddKeyframe(bad), std::invalid_argument);
+  reconstructor.Finish();
+  EXPECT_FALSE(reconstructor.Summary().note.empty());  // nothing to reconstruct, and why
+  EXPECT_EQ(reconstructor.Mesh().NumVertices(), 0);
+}
+
+}  // namespace
+}  // namespace ncslam::recon
