@@ -94,6 +94,7 @@ void PrintSummary(const TrackSummary& s, const std::string& out, bool plot) {
   const bool has_poses = s.frames > static_cast<int>(s.skipped.size());
   std::cout << "Outputs in " << out << ": ob_in_cam/, trajectory_tum.txt, run.yaml"
             << (s.model_triangles > 0 ? ", model.ply" : "") << (s.evaluation ? ", report.txt" : "")
+            << (plot && s.evaluation && s.evaluation->chamfer ? ", model.png" : "")
             << (plot && has_poses ? ", euler_angles.png" : "")
             << (plot && s.evaluation && s.trf ? ", euler_angles_trf.png" : "") << "\n";
 }

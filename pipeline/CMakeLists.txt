@@ -7,6 +7,7 @@ find_package(CLI11 REQUIRED)
 ncslam_add_library(ncslam_pipeline pipeline SOURCES
   axes_overlay.cc
   heap_tuning.cc
+  model_render.cc
   png_file.cc
   pose_plot.cc
   recon_input.cc
@@ -15,7 +16,7 @@ ncslam_add_library(ncslam_pipeline pipeline SOURCES
 )
 target_link_libraries(ncslam_pipeline
   PUBLIC ncslam_frontends ncslam_recon ncslam_eval ncslam_io
-  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs fmt::fmt yaml-cpp
+  PRIVATE ncslam_sim opencv_core opencv_imgproc opencv_imgcodecs fmt::fmt yaml-cpp
 )
 
 # Measures the frontend on a sequence directory with ground truth: per-stage timings and, per

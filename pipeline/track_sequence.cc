@@ -15,11 +15,13 @@
 #include "ncslam/io/frame_files.h"
 #include "ncslam/io/matrix_text.h"
 #include "ncslam/io/mesh.h"
+#include "ncslam/io/mesh_io.h"
 #include "ncslam/io/ply_writer.h"
 #include "ncslam/io/pose_io.h"
 #include "ncslam/io/symmetry_io.h"
 #include "ncslam/io/tum_trajectory.h"
 #include "ncslam/pipeline/axes_overlay.h"
+#include "ncslam/pipeline/model_render.h"
 #include "ncslam/pipeline/pose_plot.h"
 #include "ncslam/pipeline/recon_input.h"
 #include "ncslam/pipeline/recon_report.h"
@@ -39,7 +41,7 @@ void RemoveFile(const fs::path& path) {
 // one run's files, never a mix of two.
 void RemoveEarlierRunOutputs(const fs::path& out) {
   for (const char* name : {io::kRunYamlFile, io::kTumTrajectoryFile, io::kReportFile,
-                           "euler_angles.png", "euler_angles_trf.png", "model.ply"}) {
+                           "euler_angles.png", "euler_angles_trf.png", "model.ply", "model.png"}) {
     RemoveFile(out / name);
   }
   io::RemoveFrameFiles(out / "overlay");
@@ -254,6 +256,19 @@ bool ScoreRun(const TrackOptions& options, const io::PoseMap& estimates, TrackSu
     report += "\n" + eval::FormatEvaluationTable(*summary.evaluation_trf);
   }
   io::WriteTextFile(options.out / io::kReportFile, report);
+  if (options.plot && summary.evaluation->chamfer) {
+    // The model beside the truth, in the true object frame, seen from the first camera's side.
+    const io::Mesh model = io::ReadMesh(*eval_options.est_mesh);
+    const io::Mesh true_mesh = io::ReadMesh(*eval_options.gt_mesh);
+    const SE3& T_est_obj = summary.evaluation->kpec.T_est_obj;
+    const auto first = truth.begin();
+    const Eigen::Vector3d towards_camera =
+        first == truth.end() ? Eigen::Vector3d(0, 0, -1)
+                             : Eigen::Vector3d(first->second.Inverse().translation());
+    WriteModelComparison(options.out / "model.png", io::TransformMesh(T_est_obj.Inverse(), model),
+                         true_mesh, towards_camera.normalized(),
+                         "ncslam track: " + options.data.filename().string());
+  }
   if (options.plot) {
     // The estimate in the true object frame: T_cam_srf * T_srf_obj (first-frame alignment).
     std::map<int, SE3> aligned;

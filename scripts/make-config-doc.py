@@ -23,6 +23,8 @@ INTRO = {
             'K-selection.',
     'graph': 'The current frame\'s window of the keyframe graph (eq. 2-4, docs/ARCHITECTURE.md '
              'section 3) solved by Ceres.',
+    'recon': 'The reconstruction (docs/RECONSTRUCTION.md): voxel size rule, the rounds run in '
+             'the background, the field factors\' weights, what refined keyframes may do.',
 }
 
 HEADER = """# Tracker configuration
