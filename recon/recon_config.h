@@ -30,7 +30,8 @@ struct ReconConfig {
   // Prior of a refined keyframe on its tracked pose, voxels (rotation: the same at the target's
   // radius); 0: none.
   double pose_prior_sigma_voxels = 0.25;
-  double max_pose_update_voxels = 2.0;  // a round that moves a keyframe more is not written back
+  double max_pose_update_voxels = 2.0;  // a refinement that moves the target's surface (as the
+                                        // keyframe sees it) more is not written back
   bool distance_terms = true;           // SdfDistanceFactor along the rays
   bool photometric_terms = true;        // PhotometricFactor
   bool curvature_terms = true;          // FieldCurvatureFactor

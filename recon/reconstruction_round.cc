@@ -223,6 +223,11 @@ class RoundGraph {
 
 }  // namespace
 
+double SurfaceDisplacement(const SE3& T_cam_srf_before, const SE3& T_cam_srf_after, double radius) {
+  const SE3 D = T_cam_srf_after.Inverse() * T_cam_srf_before;
+  return D.translation().norm() + SO3Log(D.rotation()).norm() * radius;
+}
+
 double ChooseVoxelSize(double diagonal, const ReconConfig& config) {
   const double h = std::isfinite(diagonal) && diagonal > 0.0 ? diagonal / config.voxels_per_diagonal
                                                              : config.max_voxel_size;
@@ -343,13 +348,14 @@ RoundResult RunReconstructionRound(const std::vector<RoundKeyframe>& keyframes, 
       RunPass(current, keyframes, voxel_size, config, result);
     }
   }
+  result.target_radius = 0.5 * FieldExtent(*result.field);
   for (size_t i = 0; i < keyframes.size(); ++i) {
     if (!keyframes[i].free || !solve) continue;
     const SE3& T = current[i].T_cam_srf;
     result.refined[keyframes[i].image->frame] = T;
-    result.stats.max_pose_update_m = std::max(
-        result.stats.max_pose_update_m,
-        (T.Inverse().translation() - keyframes[i].T_cam_srf.Inverse().translation()).norm());
+    result.stats.max_pose_update_m =
+        std::max(result.stats.max_pose_update_m,
+                 SurfaceDisplacement(keyframes[i].T_cam_srf, T, result.target_radius));
   }
   result.field_passes = solve ? (result.stats.free_keyframes > 0 ? config.passes : 1) : 0;
   result.stats.field_bytes = result.field->MemoryBytes();

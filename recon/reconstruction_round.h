@@ -48,7 +48,8 @@ struct RoundStats {
   int iterations = 0;
   double initial_cost = 0.0;
   double final_cost = 0.0;
-  double max_pose_update_m = 0.0;  // largest keyframe translation change
+  double max_pose_update_m = 0.0;  // largest move of the target's surface by a keyframe's
+                                   // refinement (SurfaceDisplacement)
   std::string termination;
 };
 
@@ -56,6 +57,7 @@ struct RoundResult {
   std::shared_ptr<VoxelField> field;  // fused, then refined
   std::map<int, SE3> refined;         // T_cam_srf of the free keyframes after the solve
   int field_passes = 0;               // fuse-and-solve passes run
+  double target_radius = 0.0;         // half the observed field's bounding-box diagonal
   RoundStats stats;
 };
 
@@ -63,6 +65,12 @@ struct RoundResult {
 // With no free keyframe the field alone is refined.
 RoundResult RunReconstructionRound(const std::vector<RoundKeyframe>& keyframes, double voxel_size,
                                    const ReconConfig& config, int round);
+
+// How far a pose change moves the target's surface as that camera sees it: with
+// D = T_after^-1 T_before, |t_D| + angle(D) * radius, radius the target's extent about the SRF
+// origin. Unlike the camera centre's move, it does not grow with the range (a 0.3 degree change
+// at 40 m moves the camera 20 cm but the points of a 3 m target 1 cm).
+double SurfaceDisplacement(const SE3& T_cam_srf_before, const SE3& T_cam_srf_after, double radius);
 
 // The voxel size for a target whose fused keyframes span a bounding box of this diagonal
 // (ReconConfig: diagonal / voxels_per_diagonal, clamped).

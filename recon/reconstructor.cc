@@ -205,7 +205,7 @@ void Reconstructor::RunRound(bool last) {
   for (const auto& [frame, T] : result.refined) {
     try {
       const SE3 before = graph_.PoseValue(PoseKey(frame));
-      const double moved = (before.Inverse().translation() - T.Inverse().translation()).norm();
+      const double moved = SurfaceDisplacement(before, T, result.target_radius);
       if (moved > config_.max_pose_update_voxels * voxel_size) {
         ++rejected;
         continue;

@@ -111,6 +111,20 @@ TEST(ReconstructionRound, RefinesPerturbedKeyframePoses) {
   EXPECT_EQ(fixed.stats.free_keyframes, 0);
 }
 
+// A camera 40 m away turned about the target moves its centre by the lever arm but the target's
+// surface only by angle x radius; a translation moves both the same.
+TEST(ReconstructionRound, SurfaceDisplacementDoesNotGrowWithRange) {
+  const SE3 far = test::LookAtOrigin(Eigen::Vector3d(0.3, -1.0, 0.2), 40.0);
+  const double angle = 0.005;  // rad
+  // Turned about the target's origin: the camera swings round it by 40 m x angle.
+  const SE3 turned = far * SE3(SO3Exp(Eigen::Vector3d(0.0, 0.0, angle)), Eigen::Vector3d::Zero());
+  EXPECT_GT((turned.Inverse().translation() - far.Inverse().translation()).norm(), 0.15);
+  EXPECT_NEAR(SurfaceDisplacement(far, turned, 1.5), angle * 1.5, 0.2 * angle * 1.5 + 1e-3);
+  const SE3 shifted = far * SE3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0.01, 0, 0));
+  EXPECT_NEAR(SurfaceDisplacement(far, shifted, 1.5), 0.01, 1e-9);
+  EXPECT_NEAR(SurfaceDisplacement(far, far, 1.5), 0.0, 1e-12);
+}
+
 TEST(ReconstructionRound, VoxelSizeRule) {
   ReconConfig config;
   EXPECT_DOUBLE_EQ(ChooseVoxelSize(3.2, config), 0.02);    // 3.2 m / 160
