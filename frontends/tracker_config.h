@@ -246,7 +246,8 @@ void VisitTrackerConfig(TrackerConfig& c, Visitor&& visit) {
   visit("recon.curvature_terms", rc.curvature_terms, "SDF smoothness terms");
   visit("recon.image_stride", rc.image_stride,
         "pixels between kept keyframe pixels; 0: about half a voxel apart");
-  visit("recon.background", rc.background, "rounds while tracking (false: one round at the end)");
+  visit("recon.background", rc.background,
+        "rounds in a background thread (false: in the tracking thread, deterministic)");
 }
 
 // Reads a YAML file over the defaults. Throws std::runtime_error naming the file and the key

@@ -36,7 +36,10 @@ struct ReconConfig {
   bool photometric_terms = true;        // PhotometricFactor
   bool curvature_terms = true;          // FieldCurvatureFactor
   int image_stride = 0;                 // kept keyframe pixels: 0 chooses about h / 2 per pixel
-  bool background = true;               // rounds in a background thread (false: at the end only)
+  // Rounds in a background thread while tracking goes on (which keyframes a round takes then
+  // depends on the machine's speed); false: each round runs in the tracking thread when it is
+  // due, which blocks tracking but gives the same result on every run.
+  bool background = true;
 };
 
 }  // namespace ncslam::recon

@@ -83,12 +83,23 @@ Reconstructor::~Reconstructor() {
 void Reconstructor::AddKeyframe(std::shared_ptr<const KeyframeImage> image) {
   if (!image) throw std::invalid_argument("Reconstructor::AddKeyframe: null image");
   ValidateKeyframeImage(*image);
+  bool run_now = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     images_[image->frame] = std::move(image);
     ++pending_;
+    // Without the background thread the round runs here, in the caller's thread, when it is
+    // due: the same rounds at the same keyframes on every run (deterministic, slower).
+    if (!config_.background && !finished_ && pending_ >= config_.round_keyframes) {
+      pending_ = 0;
+      run_now = true;
+    }
   }
-  wake_.notify_all();
+  if (run_now) {
+    RunRound(/*last=*/false);
+  } else {
+    wake_.notify_all();
+  }
 }
 
 void Reconstructor::Worker() {

@@ -49,7 +49,8 @@ class Reconstructor {
   Reconstructor(const Reconstructor&) = delete;
   Reconstructor& operator=(const Reconstructor&) = delete;
 
-  // A new keyframe (its pose is in the graph under PoseKey(image.frame)). Thread-safe, cheap.
+  // A new keyframe (its pose is in the graph under PoseKey(image.frame)). Thread-safe, cheap
+  // (with config.background false it runs the round that comes due, and returns after it).
   // Throws std::invalid_argument for an invalid image.
   void AddKeyframe(std::shared_ptr<const KeyframeImage> image);
   // Stops the background rounds and runs the last one over every keyframe still in the graph.

@@ -80,6 +80,7 @@ TEST(Reconstructor, DropsKeyframesThatLeftTheGraph) {
   FactorGraph graph;
   ReconConfig config = SmallConfig();
   config.background = false;
+  config.round_keyframes = 100;  // no round before Finish()
   Reconstructor reconstructor(config, graph);
   for (size_t i = 0; i < 3; ++i) {
     graph.AddPose(PoseKey(i), cameras[i]);
@@ -90,6 +91,25 @@ TEST(Reconstructor, DropsKeyframesThatLeftTheGraph) {
   reconstructor.Finish();
   ASSERT_EQ(reconstructor.Summary().rounds.size(), 1u);
   EXPECT_EQ(reconstructor.Summary().rounds[0].keyframes, 2);
+}
+
+// Without the background thread a round runs inside AddKeyframe when it comes due: the same
+// rounds at the same keyframes on every run.
+TEST(Reconstructor, ForegroundRoundsRunWhenDue) {
+  const test::Box box;
+  const std::vector<SE3> cameras = BoxCameras();
+  FactorGraph graph;
+  ReconConfig config = SmallConfig();
+  config.background = false;
+  Reconstructor reconstructor(config, graph);
+  for (size_t i = 0; i < 4; ++i) {
+    graph.AddPose(PoseKey(i), cameras[i]);
+    if (i == 0) graph.SetFixed(PoseKey(0), true);
+    reconstructor.AddKeyframe(std::make_shared<KeyframeImage>(
+        test::RenderBox(box, cameras[i], static_cast<int>(i), 160, 120, 150.0)));
+    EXPECT_EQ(reconstructor.Summary().rounds.size(), (i + 1) / 2) << "after keyframe " << i;
+  }
+  EXPECT_TRUE(graph.IsFixed(PoseKey(1)));  // refined by the first round
 }
 
 TEST(Reconstructor, RejectsBadConfigAndImages) {
