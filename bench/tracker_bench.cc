@@ -6,12 +6,16 @@
 //
 //   build/bench/ncslam_bench_tracker --benchmark_repetitions=5
 //
-// Arguments: preset index (0 gaofen_partial, the slowest preset; 1 hubble_large_motion) and
-// dense on (1) or off (0). The `Hz` counter is frames per wall-clock second of Tracker::Track.
+// BM_Track: arguments preset index (0 gaofen_partial, the slowest preset; 1 hubble_large_motion,
+// the largest target) and dense on (1) or off (0). The `Hz` counter is frames per wall-clock
+// second of Tracker::Track. BM_TrackWithReconstruction: preset, and the reconstruction on (1)
+// or off (0).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -19,6 +23,8 @@
 #include "ncslam/frontends/sequence_reader.h"
 #include "ncslam/frontends/tracker.h"
 #include "ncslam/pipeline/heap_tuning.h"
+#include "ncslam/pipeline/recon_input.h"
+#include "ncslam/recon/reconstructor.h"
 #include "ncslam/sim/generate_sequence.h"
 
 namespace ncslam {
@@ -62,6 +68,53 @@ BENCHMARK(BM_Track)
     ->Args({0, 0})
     ->Args({1, 1})
     ->Args({1, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The tracker with the reconstruction in its background thread (recon on: 1) against the same
+// config without it (0), alternating in one process: the target is a rate >= 15 Hz with
+// it and >= 80% of the rate without. `Hz` counts frames per wall-clock second of the tracking
+// loop (Track and the keyframes' hand-over; the last round, after the loop, is not timed);
+// `longest_round_s` and `rounds` come from the reconstruction's summary.
+void BM_TrackWithReconstruction(benchmark::State& state) {
+  const std::vector<RgbdFrame>& frames = Frames(static_cast<int>(state.range(0)));
+  TrackerConfig config;
+  const bool recon = state.range(1) != 0;
+  state.SetLabel(kPresets[state.range(0)] + (recon ? ", reconstruction" : ", no reconstruction"));
+  double longest = 0.0, rounds = 0.0;
+  for (auto _ : state) {
+    Tracker tracker(config);
+    std::unique_ptr<recon::Reconstructor> reconstructor;
+    if (recon)
+      reconstructor = std::make_unique<recon::Reconstructor>(config.recon, tracker.graph().graph());
+    for (const RgbdFrame& frame : frames) {
+      const FrameResult result = tracker.Track(frame);
+      if (reconstructor && result.keyframe) {
+        const cv::Mat& depth = tracker.last_target_depth();
+        auto image = MakeKeyframeImage(frame, depth, tracker.last_target_normals(),
+                                       ChooseImageStride(depth, frame.K, config.recon));
+        if (image->width > 0) reconstructor->AddKeyframe(std::move(image));
+      }
+    }
+    state.PauseTiming();
+    if (reconstructor) {
+      reconstructor->Finish();
+      const recon::ReconSummary summary = reconstructor->Summary();
+      rounds = static_cast<double>(summary.rounds.size());
+      for (const recon::RoundStats& r : summary.rounds) longest = std::max(longest, r.total_s);
+    }
+    state.ResumeTiming();
+  }
+  state.counters["Hz"] = benchmark::Counter(static_cast<double>(frames.size()) * state.iterations(),
+                                            benchmark::Counter::kIsRate);
+  state.counters["longest_round_s"] = longest;
+  state.counters["rounds"] = rounds;
+}
+BENCHMARK(BM_TrackWithReconstruction)
+    ->Args({1, 1})
+    ->Args({1, 0})
+    ->Args({0, 1})
+    ->Args({0, 0})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
