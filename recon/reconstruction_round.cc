@@ -32,8 +32,6 @@ double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
 }
 
-Key SdfKey(const Eigen::Vector3i& i) { return VoxelKey(kSdfKey, i.x(), i.y(), i.z()); }
-Key ColourKey(const Eigen::Vector3i& i) { return VoxelKey(kColourKey, i.x(), i.y(), i.z()); }
 Key ExposureKey(int frame) { return MakeKey(kExposureKey, static_cast<std::uint64_t>(frame)); }
 
 // The round's factor graph over a fused field: vertex variables are made when a factor first
@@ -180,30 +178,28 @@ class RoundGraph {
     return true;
   }
   std::array<Key, 8> SdfCorners(const Eigen::Vector3i& base) {
-    std::array<Key, 8> keys;
-    for (int c = 0; c < factors::kCellCorners; ++c) {
-      const int p = field_.Find(base + factors::CellCornerOffset(c));
-      auto it = sdf_.find(p);
-      if (it == sdf_.end()) {
-        const Key key = SdfKey(field_.vertex(p).index);
-        graph_.AddVariable(key, std::make_unique<VectorVariable>(
-                                    Eigen::VectorXd::Constant(1, field_.vertex(p).sdf)));
-        it = sdf_.emplace(p, key).first;
-      }
-      keys[c] = it->second;
-    }
-    return keys;
+    return CornerVariables(base, kSdfKey, sdf_, [](const FieldVertex& v) {
+      return Eigen::VectorXd::Constant(1, v.sdf);
+    });
   }
   std::array<Key, 8> ColourCorners(const Eigen::Vector3i& base) {
+    return CornerVariables(base, kColourKey, colour_,
+                           [](const FieldVertex& v) { return Eigen::VectorXd(v.appearance); });
+  }
+  // The keys of the cell's corner variables of one kind, each made (from the vertex's current
+  // value) the first time a factor needs it.
+  template <class InitialValue>
+  std::array<Key, 8> CornerVariables(const Eigen::Vector3i& base, char type,
+                                     std::unordered_map<int, Key>& made, InitialValue value) {
     std::array<Key, 8> keys;
     for (int c = 0; c < factors::kCellCorners; ++c) {
       const int p = field_.Find(base + factors::CellCornerOffset(c));
-      auto it = colour_.find(p);
-      if (it == colour_.end()) {
-        const Key key = ColourKey(field_.vertex(p).index);
-        graph_.AddVariable(
-            key, std::make_unique<VectorVariable>(Eigen::VectorXd(field_.vertex(p).appearance)));
-        it = colour_.emplace(p, key).first;
+      auto it = made.find(p);
+      if (it == made.end()) {
+        const Eigen::Vector3i& index = field_.vertex(p).index;
+        const Key key = VoxelKey(type, index.x(), index.y(), index.z());
+        graph_.AddVariable(key, std::make_unique<VectorVariable>(value(field_.vertex(p))));
+        it = made.emplace(p, key).first;
       }
       keys[c] = it->second;
     }

@@ -39,9 +39,8 @@ inline SE3 LookAtOrigin(const Eigen::Vector3d& from_obj, double range) {
   return T_obj_cam.Inverse();
 }
 
-// The sphere seen by a width x height pinhole camera at T_cam_obj.
-inline recon::KeyframeImage RenderSphere(const Sphere& sphere, const SE3& T_cam_obj, int frame,
-                                         int width = 160, int height = 120, double focal = 150.0) {
+// A width x height pinhole image with nothing in it (principal point at the centre).
+inline recon::KeyframeImage EmptyImage(int frame, int width, int height, double focal) {
   recon::KeyframeImage image;
   image.frame = frame;
   image.width = width;
@@ -49,6 +48,13 @@ inline recon::KeyframeImage RenderSphere(const Sphere& sphere, const SE3& T_cam_
   image.K << focal, 0, 0.5 * (width - 1), 0, focal, 0.5 * (height - 1), 0, 0, 1;
   image.depth.assign(static_cast<size_t>(width) * height, 0.0f);
   image.rgb.assign(static_cast<size_t>(width) * height, Eigen::Vector3f::Zero());
+  return image;
+}
+
+// The sphere seen by a width x height pinhole camera at T_cam_obj.
+inline recon::KeyframeImage RenderSphere(const Sphere& sphere, const SE3& T_cam_obj, int frame,
+                                         int width = 160, int height = 120, double focal = 150.0) {
+  recon::KeyframeImage image = EmptyImage(frame, width, height, focal);
   const Eigen::Vector3d c_cam = T_cam_obj * sphere.centre_obj;
   const SE3 T_obj_cam = T_cam_obj.Inverse();
   for (int v = 0; v < height; ++v) {
@@ -87,13 +93,7 @@ struct Box {
 // The box seen by a width x height pinhole camera at T_cam_obj (slab ray casting).
 inline recon::KeyframeImage RenderBox(const Box& box, const SE3& T_cam_obj, int frame,
                                       int width = 160, int height = 120, double focal = 150.0) {
-  recon::KeyframeImage image;
-  image.frame = frame;
-  image.width = width;
-  image.height = height;
-  image.K << focal, 0, 0.5 * (width - 1), 0, focal, 0.5 * (height - 1), 0, 0, 1;
-  image.depth.assign(static_cast<size_t>(width) * height, 0.0f);
-  image.rgb.assign(static_cast<size_t>(width) * height, Eigen::Vector3f::Zero());
+  recon::KeyframeImage image = EmptyImage(frame, width, height, focal);
   const SE3 T_obj_cam = T_cam_obj.Inverse();
   const Eigen::Vector3d origin = T_obj_cam.translation() - box.centre_obj;
   for (int v = 0; v < height; ++v) {
