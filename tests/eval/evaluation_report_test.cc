@@ -84,9 +84,12 @@ TEST(EvaluationReportTest, JsonHasTheDocumentedKeys) {
   evaluation.chamfer->chamfer = 0.00603;
   evaluation.chamfer->relative = 0.0012;
   evaluation.chamfer->reference_samples.effective_spacing = 0.005;
+  evaluation.chamfer->mean_estimate_to_reference = 0.002;
+  evaluation.chamfer->mean_reference_to_estimate = 0.01006;
   json = FormatEvaluationJson(evaluation);
   EXPECT_TRUE(Contains(json, "\"chamfer_cm\": 0.603, \"chamfer_rel\": 0.0012"));
-  EXPECT_TRUE(Contains(json, "\"chamfer_spacing_mm\": 5}"));
+  EXPECT_TRUE(Contains(json, "\"chamfer_spacing_mm\": 5, \"accuracy_cm\": 0.2, "
+                             "\"completeness_cm\": 1.006}"));
 }
 
 TEST(EvaluationReportTest, WarnsWhenTheSampleCapWasReached) {
