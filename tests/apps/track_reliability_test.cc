@@ -66,8 +66,8 @@ TEST_F(TrackReliabilityTest, ASequenceWithoutMetaYamlIsTrackedWithTheDefaultsSai
   TempDir dir;
   const fs::path seq = CopyOfSequence(dir);
   fs::remove(seq / "meta.yaml");
-  const CommandResult r = RunNcslam("track --no-trfe --max-frames 10 --data " + seq.string() +
-                                    " --out " + (dir / "run").string());
+  const CommandResult r = RunNcslam("track --no-trfe --no-recon --max-frames 10 --data " +
+                                    seq.string() + " --out " + (dir / "run").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(Contains(
       r.output, "note: " + (seq / "meta.yaml").string() + ": not found; using depth_scale 0.001"))
@@ -88,7 +88,9 @@ TEST_F(TrackReliabilityTest, LostFramesHaveNoPoseAndEvalSaysTheyWereLost) {
   }
   const fs::path run = dir / "run";
   ASSERT_EQ(
-      RunNcslam("track --no-trfe --data " + seq.string() + " --out " + run.string()).exit_code, 0);
+      RunNcslam("track --no-trfe --no-recon --data " + seq.string() + " --out " + run.string())
+          .exit_code,
+      0);
   const io::PoseMap poses = io::ReadPoseDirectory(run / "ob_in_cam");
   EXPECT_EQ(poses.size(), 18u);
   EXPECT_EQ(poses.count(10) + poses.count(11), 0u);
@@ -112,7 +114,7 @@ TEST_F(TrackReliabilityTest, ARunThatTracksNothingSaysSoAndFails) {
   }
   const fs::path run = dir / "run";
   const CommandResult r =
-      RunNcslam("track --no-trfe --data " + seq.string() + " --out " + run.string());
+      RunNcslam("track --no-trfe --no-recon --data " + seq.string() + " --out " + run.string());
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_TRUE(Contains(r.stdout_only, "Tracked 0 of 20 frames")) << r.stdout_only;
   EXPECT_TRUE(Contains(r.output, "no frame could be tracked")) << r.output;
@@ -129,7 +131,7 @@ TEST_F(TrackReliabilityTest, ABadGroundTruthFileCostsOnlyTheScores) {
   test::WriteFile(seq / "ob_in_cam" / "000004.txt", "1 0 0\n");
   const fs::path run = dir / "run";
   const CommandResult r =
-      RunNcslam("track --no-trfe --data " + seq.string() + " --out " + run.string());
+      RunNcslam("track --no-trfe --no-recon --data " + seq.string() + " --out " + run.string());
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(Contains(r.stdout_only, "Tracked 20 of 20 frames")) << r.stdout_only;
   EXPECT_TRUE(Contains(r.output, "warning: no scores, the ground truth could not be read: " +
@@ -141,16 +143,20 @@ TEST_F(TrackReliabilityTest, ABadGroundTruthFileCostsOnlyTheScores) {
   EXPECT_TRUE(fs::exists(run / "euler_angles.png"));  // the estimate alone
 }
 
-// A second run into the same directory leaves only its own files: no plot or report of the
-// first beside the second's run.yaml, no pose of a frame the second did not track.
+// A second run into the same directory leaves only its own files: no plot, report or model of
+// the first beside the second's run.yaml, no pose of a frame the second did not track.
 TEST_F(TrackReliabilityTest, ARerunLeavesOnlyItsOwnOutputs) {
   TempDir run;
   const std::string args = "track --no-trfe --data " + Seq() + " --out " + run.path().string();
   ASSERT_EQ(RunNcslam(args).exit_code, 0);
   ASSERT_TRUE(fs::exists(run / "euler_angles.png"));
-  const CommandResult r = RunNcslam(args + " --no-plot --max-frames 5");
+  ASSERT_TRUE(fs::exists(run / "model.ply"));
+  ASSERT_TRUE(fs::exists(run / "model.png"));
+  const CommandResult r = RunNcslam(args + " --no-plot --no-recon --max-frames 5");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_FALSE(fs::exists(run / "euler_angles.png"));
+  EXPECT_FALSE(fs::exists(run / "model.ply"));
+  EXPECT_FALSE(fs::exists(run / "model.png"));
   EXPECT_FALSE(Contains(r.stdout_only, "euler_angles.png")) << r.stdout_only;
   EXPECT_EQ(io::ReadPoseDirectory(run / "ob_in_cam").size(), 5u);
   EXPECT_TRUE(Contains(test::ReadFile(run / "run.yaml"), "frames: 5"));
