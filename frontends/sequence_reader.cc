@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdint>
+#include <cstring>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
@@ -47,13 +49,39 @@ std::string DescribeType(const cv::Mat& image) {
   return fmt::format("{} {}-channel", depth, image.channels());
 }
 
-// Reads an image as stored (no conversion). Throws naming the file when it is missing or does
-// not decode.
+// Larger than the frames of any sensor (8192 x 8192). The size in a PNG's header is allocated
+// before the image data is decoded, so a header claiming 30000 x 30000 RGBA, in a file of 100
+// bytes, would otherwise cost gigabytes (OpenCV's own limit is 2^30 pixels).
+constexpr std::uint64_t kMaxImagePixels = std::uint64_t{1} << 26;
+
+// Throws naming the file when it is a PNG whose header (IHDR) claims more than kMaxImagePixels;
+// files that are not PNGs are left to the decoder.
+void CheckPngSize(const fs::path& path, const char* what) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char header[24] = {};
+  if (!in.read(reinterpret_cast<char*>(header), sizeof header)) return;
+  static const unsigned char kSignature[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (std::memcmp(header, kSignature, 8) != 0 || std::memcmp(header + 12, "IHDR", 4) != 0) return;
+  const auto big_endian = [&](int at) {
+    return std::uint64_t{header[at]} << 24 | std::uint64_t{header[at + 1]} << 16 |
+           std::uint64_t{header[at + 2]} << 8 | std::uint64_t{header[at + 3]};
+  };
+  const std::uint64_t width = big_endian(16), height = big_endian(20);
+  if (width * height > kMaxImagePixels) {
+    throw std::runtime_error(
+        fmt::format("{}: {} image is {}x{}, larger than any frame (at most {} pixels)",
+                    path.string(), what, width, height, kMaxImagePixels));
+  }
+}
+
+// Reads an image as stored (no conversion). Throws naming the file when it is missing, does
+// not decode, or is a PNG larger than kMaxImagePixels.
 cv::Mat ReadImage(const fs::path& path, const char* what) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) {
     throw std::runtime_error(fmt::format("{}: {} image not found", path.string(), what));
   }
+  CheckPngSize(path, what);
   cv::Mat image;
   try {
     image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);

@@ -3,9 +3,10 @@
 // and masks/NNNNNN.png when the sequence has masks.
 //
 // Every error a user can cause throws std::runtime_error naming the file and what was wrong: a
-// missing directory or file, a PNG that does not decode, a depth PNG that is not 16-bit
-// single-channel, a colour or mask PNG that is not 8-bit, images of different sizes. A depth
-// image without any valid pixel is not an error (see rgbd_frame.h).
+// missing directory or file, a PNG that does not decode, a PNG whose header claims more than
+// 2^26 pixels (8192 x 8192: checked before decoding, which would allocate that much), a depth
+// PNG that is not 16-bit single-channel, a colour or mask PNG that is not 8-bit, images of
+// different sizes. A depth image without any valid pixel is not an error (see rgbd_frame.h).
 #pragma once
 
 #include <Eigen/Core>

@@ -17,7 +17,7 @@ namespace {
 // ("&a {x: *a}") would be flattened without end, and mappings of aliases of mappings
 // exponentially.
 constexpr int kMaxNesting = 8;
-constexpr int kMaxEntries = 100000;
+constexpr int kMaxEntries = 10000;
 
 // Flattens a YAML mapping into dotted keys of scalars; `entries` counts the entries visited.
 void Flatten(const YAML::Node& node, const std::string& prefix,

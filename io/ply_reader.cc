@@ -138,10 +138,15 @@ void ReadElement(const PlyElement& element, ValueReader& reader, Mesh* mesh,
       nxyz[d] = FindProperty(element, kNormals[d]);
       rgb[d] = FindProperty(element, kChannels[d]);
       if (xyz[d] < 0) reader.Fail(std::string("vertex element: no '") + kAxes[d] + "'");
-      if (nxyz[d] >= 0) {
-        if (element.properties[nxyz[d]].is_list) {
-          reader.Fail(std::string("vertex element: '") + kNormals[d] + "' is a list");
+      // A list is read and dropped: its vertex values would be left unset.
+      const std::pair<int, const char*> read[] = {
+          {xyz[d], kAxes[d]}, {nxyz[d], kNormals[d]}, {rgb[d], kChannels[d]}};
+      for (const auto& [index, name] : read) {
+        if (index >= 0 && element.properties[index].is_list) {
+          reader.Fail(std::string("vertex element: '") + name + "' is a list");
         }
+      }
+      if (nxyz[d] >= 0) {
         found_normals += (num_normals++ > 0 ? ", '" : "'") + std::string(kNormals[d]) + "'";
       }
     }
@@ -179,14 +184,17 @@ void ReadElement(const PlyElement& element, ValueReader& reader, Mesh* mesh,
         }
         continue;
       }
+      // An ascii count can be anything strtod reads: NaN, or 2.5.
       const double count = reader.Next(property.count_type);
-      if (count < 0 || count > reader.RemainingBytes()) reader.Fail("bad list length");
+      if (!(count >= 0 && count <= reader.RemainingBytes()) || count != std::floor(count)) {
+        reader.Fail(fmt::format("bad list length {}", count));
+      }
       values.resize(static_cast<size_t>(count));
       for (double& v : values) v = reader.Next(property.type);
       if (index != indices) continue;
       if (values.size() < 3) reader.Fail("a face with fewer than 3 vertices");
       for (double v : values) {
-        if (!(v >= 0.0 && v <= std::numeric_limits<int>::max())) {
+        if (!(v >= 0.0 && v <= std::numeric_limits<int>::max()) || v != std::floor(v)) {
           reader.Fail(fmt::format("vertex index {} out of range", v));
         }
       }

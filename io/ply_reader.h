@@ -17,7 +17,8 @@ namespace ncslam::io {
 
 // Throws std::runtime_error naming the file and what was wrong (missing file, bad header,
 // unsupported type, truncated data, non-finite coordinates or normals, only some of nx, ny, nz,
-// index out of range, ...).
+// a coordinate, normal or colour given as a list, a list length or vertex index that is not a
+// whole number, index out of range, ...).
 Mesh ReadPly(const std::filesystem::path& path);
 
 }  // namespace ncslam::io

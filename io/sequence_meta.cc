@@ -18,12 +18,17 @@ constexpr const char* kKnownKeys = "depth_scale, fps, object, preset, seed, sens
   throw std::runtime_error(fmt::format("{}: '{}' must be {}", path.string(), key, expected));
 }
 
+// A positive number within [min, max] (`unit` says what it measures, for the message).
 double PositiveNumber(const YAML::Node& node, const std::filesystem::path& path,
-                      const std::string& key) {
+                      const std::string& key, double min, double max, const char* unit) {
   double value = 0.0;
   if (!node.IsScalar() || !YAML::convert<double>::decode(node, value) || !std::isfinite(value) ||
       !(value > 0.0)) {
     ThrowBadValue(path, key, "a positive number");
+  }
+  if (value < min || value > max) {
+    ThrowBadValue(path, key,
+                  fmt::format("in [{:g}, {:g}] ({}), found {:g}", min, max, unit, value));
   }
   return value;
 }
@@ -54,9 +59,10 @@ SequenceMeta ReadSequenceMeta(const std::filesystem::path& path) {
     const std::string key = item.first.Scalar();
     const YAML::Node& value = item.second;
     if (key == "depth_scale") {
-      meta.depth_scale = PositiveNumber(value, path, key);
+      meta.depth_scale =
+          PositiveNumber(value, path, key, kMinDepthScale, kMaxDepthScale, "metres per unit");
     } else if (key == "fps") {
-      meta.fps = PositiveNumber(value, path, key);
+      meta.fps = PositiveNumber(value, path, key, kMinFps, kMaxFps, "frames per second");
     } else if (key == "object") {
       meta.object = Text(value, path, key);
     } else if (key == "preset") {

@@ -183,6 +183,47 @@ TEST(SequenceReaderTest, FrameErrorsNameTheFile) {
   }
 }
 
+// Found with the fuzz target (tests/fuzz/sequence_reader_fuzzer.cc, out of memory) on a
+// hand-made input: a PNG of 100 bytes whose header claims 30000 x 30000 pixels made OpenCV
+// allocate the image (2.7 GB in RGB, 7.2 GB in 16-bit RGBA) before finding the data missing.
+TEST(SequenceReaderTest, APngHeaderClaimingGigapixelsIsAnErrorBeforeDecoding) {
+  const auto crc32 = [](const std::string& bytes) {  // PNG's
+    uint32_t crc = 0xffffffffu;
+    for (unsigned char byte : bytes) {
+      crc ^= byte;
+      for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
+    }
+    return ~crc;
+  };
+  // A valid PNG whose header (width, height and its CRC) says width x height.
+  const auto claiming = [&](const cv::Mat& image, uint32_t width, uint32_t height) {
+    std::vector<uchar> encoded;
+    cv::imencode(".png", image, encoded);
+    std::string png(encoded.begin(), encoded.end());
+    for (int i = 0; i < 4; ++i) {
+      png[16 + i] = static_cast<char>(width >> (24 - 8 * i));
+      png[20 + i] = static_cast<char>(height >> (24 - 8 * i));
+    }
+    const uint32_t crc = crc32(png.substr(12, 17));
+    for (int i = 0; i < 4; ++i) png[29 + i] = static_cast<char>(crc >> (24 - 8 * i));
+    return png;
+  };
+  const std::pair<std::string, std::string> cases[] = {
+      {"rgb/000000.png", claiming(cv::Mat(4, 4, CV_8UC3, cv::Scalar(1, 2, 3)), 30000, 30000)},
+      {"depth/000000.png", claiming(cv::Mat(4, 4, CV_16UC1, cv::Scalar(900)), 65535, 65535)},
+      {"masks/000000.png", claiming(cv::Mat(4, 4, CV_8UC1, cv::Scalar(1)), 8193, 8192)},
+  };
+  for (const auto& [file, png] : cases) {
+    TempDir dir;
+    test::WriteTestSequence(dir.path(), 1, /*masks=*/true);
+    test::WriteFile(dir / file, png);
+    SequenceReader reader(dir.path());
+    const std::string error = ErrorOf([&] { reader.Read(0); });
+    EXPECT_TRUE(Contains(error, (dir / file).string() + ": ")) << file;
+    EXPECT_TRUE(Contains(error, "larger than any frame (at most 67108864 pixels)")) << error;
+  }
+}
+
 // No valid depth (target out of range, sensor dropout) is a frame, not an error: the reader
 // returns it and preprocessing reports no target.
 TEST(SequenceReaderTest, EmptyDepthIsADegradedFrameNotAnError) {

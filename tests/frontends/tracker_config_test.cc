@@ -75,6 +75,45 @@ TEST(TrackerConfig, ErrorsNameTheFileAndTheKey) {
   EXPECT_NE(e.find("missing.yaml"), std::string::npos) << e;
 }
 
+// Found by fuzzing (tests/fuzz/tracker_config_fuzzer.cc): a mapping as a key threw yaml-cpp's
+// bad conversion, which names no file. Then with the fuzz target on hand-made inputs: an alias
+// cycle recursed until the stack overflowed, and aliases of aliases of mappings were flattened
+// to 10^7 entries.
+TEST(TrackerConfig, KeysThatAreNotNamesAndAliasLoopsAreErrorsNamingTheFile) {
+  test::TempDir dir;
+  const std::pair<std::string, std::string> cases[] = {
+      {"features:\n  ? {detector: akaze}\n  : orb\n",
+       "'features' has a key that is not a parameter name"},
+      {"? [tracking]\n: 1\n", "the file has a key that is not a parameter name"},
+      {"tracking: &a {memory_frames: 3, again: *a}\n", "is nested deeper than any parameter"},
+  };
+  int i = 0;
+  for (const auto& [text, expected] : cases) {
+    const auto path = dir / ("keys" + std::to_string(i++) + ".yaml");
+    test::WriteFile(path, text);
+    EXPECT_THROW(LoadTrackerConfig(path), std::runtime_error);
+    const std::string e = test::ErrorOf([&] { LoadTrackerConfig(path); });
+    EXPECT_NE(e.find(path.string() + ": "), std::string::npos) << e;
+    EXPECT_NE(e.find(expected), std::string::npos) << e;
+  }
+}
+
+TEST(TrackerConfig, AliasesRepeatingAMappingAreBounded) {
+  test::TempDir dir;
+  std::string text = "l0: &l0 {memory_frames: 1}\n";  // 10^7 entries once expanded
+  for (int level = 1; level < 8; ++level) {
+    text += "l" + std::to_string(level) + ": &l" + std::to_string(level) + " {";
+    for (int k = 0; k < 10; ++k) {
+      text += (k > 0 ? ", k" : "k") + std::to_string(k) + ": *l" + std::to_string(level - 1);
+    }
+    text += "}\n";
+  }
+  test::WriteFile(dir / "laughs.yaml", text + "tracking: *l7\n");
+  const std::string e = test::ErrorOf([&] { LoadTrackerConfig(dir / "laughs.yaml"); });
+  EXPECT_NE(e.find((dir / "laughs.yaml").string() + ": more than 10000 entries"), std::string::npos)
+      << e;
+}
+
 TEST(TrackerConfig, NamesAreUniqueAndAllDocumented) {
   const std::vector<std::string> names = ParameterNames();
   EXPECT_EQ(std::set<std::string>(names.begin(), names.end()).size(), names.size());

@@ -173,5 +173,53 @@ TEST(PlyReaderTest, CorruptFilesAreErrorsNamingTheFile) {
   EXPECT_TRUE(Contains(ErrorOf([&] { ReadPly(dir / "absent.ply"); }), "not found"));
 }
 
+// Found while writing the fuzz target (tests/fuzz/ply_fuzzer.cc, whose UndefinedBehaviorSanitizer
+// reports it): an ascii list length of nan was converted to size_t (undefined behaviour); 3.5
+// was read as 3, a vertex index of 1.5 as 1.
+TEST(PlyReaderTest, ListLengthsAndVertexIndicesMustBeWholeNumbers) {
+  TempDir dir;
+  const std::string body = std::string(kAsciiHeader) + "0 0 0\n1 0 0\n1 1 0\n0 1 0\n";
+  const std::pair<std::string, std::string> cases[] = {
+      {body + "nan 0 1 2\n", "bad list length nan"},
+      {body + "3.5 0 1 2\n", "bad list length 3.5"},
+      {body + "3 0 1.5 2\n", "vertex index 1.5 out of range"},
+  };
+  int i = 0;
+  for (const auto& [text, expected] : cases) {
+    const std::filesystem::path path = dir / ("list" + std::to_string(i++) + ".ply");
+    WriteFile(path, text);
+    EXPECT_THROW(ReadPly(path), std::runtime_error);
+    const std::string error = ErrorOf([&] { ReadPly(path); });
+    EXPECT_TRUE(Contains(error, path.string()));
+    EXPECT_TRUE(Contains(error, expected));
+  }
+}
+
+// A list is read and dropped, so a coordinate, normal or colour given as one left the vertex
+// values unset (uninitialised memory in the mesh).
+TEST(PlyReaderTest, CoordinatesNormalsOrColoursGivenAsListsAreErrors) {
+  TempDir dir;
+  const std::string xy =
+      "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
+      "property float y\n";
+  const std::pair<std::string, std::string> cases[] = {
+      {xy + "property list uchar float z\nend_header\n0 0 1 0\n", "'z' is a list"},
+      {xy + "property float z\nproperty float nx\nproperty float ny\n"
+            "property list uchar float nz\nend_header\n0 0 0 1 0 1 1\n",
+       "'nz' is a list"},
+      {xy + "property float z\nproperty uchar red\nproperty list uchar uchar green\n"
+            "property uchar blue\nend_header\n0 0 0 1 1 2 3\n",
+       "'green' is a list"},
+  };
+  int i = 0;
+  for (const auto& [text, expected] : cases) {
+    const std::filesystem::path path = dir / ("vertex" + std::to_string(i++) + ".ply");
+    WriteFile(path, text);
+    const std::string error = ErrorOf([&] { ReadPly(path); });
+    EXPECT_TRUE(Contains(error, path.string()));
+    EXPECT_TRUE(Contains(error, expected));
+  }
+}
+
 }  // namespace
 }  // namespace ncslam::io

@@ -73,5 +73,29 @@ TEST(SequenceMetaTest, BadFilesNameTheFileAndKey) {
   EXPECT_TRUE(Contains(ErrorOf([&] { ReadSequenceMeta(dir / "none.yaml"); }), "not found"));
 }
 
+// Found with the sequence reader's fuzz target (tests/fuzz/sequence_reader_fuzzer.cc): a
+// depth_scale of 1e300 made every depth pixel inf, and the pixels without a measurement NaN
+// (0 * inf); 1e-300 made them all 0; an fps of 1e-300 made the frame times inf.
+TEST(SequenceMetaTest, DepthScaleAndFpsOutsideTheirRangesAreErrors) {
+  TempDir dir;
+  const std::pair<std::string, std::string> cases[] = {
+      {"depth_scale: 1e300\n",
+       "'depth_scale' must be in [1e-06, 1] (metres per unit), found 1e+300"},
+      {"depth_scale: 1e-300\n", "'depth_scale' must be in [1e-06, 1]"},
+      {"fps: 1e-300\n", "'fps' must be in [0.001, 1e+06] (frames per second), found 1e-300"},
+      {"fps: 1e7\n", "'fps' must be in [0.001, 1e+06]"},
+  };
+  for (const auto& [text, expected] : cases) {
+    WriteFile(dir / "meta.yaml", text);
+    const std::string error = ErrorOf([&] { ReadSequenceMeta(dir / "meta.yaml"); });
+    EXPECT_TRUE(Contains(error, (dir / "meta.yaml").string()));
+    EXPECT_TRUE(Contains(error, expected));
+  }
+  WriteFile(dir / "meta.yaml", "depth_scale: 1\nfps: 0.001\n");  // the bounds are accepted
+  EXPECT_EQ(ReadSequenceMeta(dir / "meta.yaml").depth_scale, 1.0);
+  WriteFile(dir / "meta.yaml", "depth_scale: 1e-6\nfps: 1e6\n");
+  EXPECT_EQ(ReadSequenceMeta(dir / "meta.yaml").fps, 1e6);
+}
+
 }  // namespace
 }  // namespace ncslam::io
