@@ -5,12 +5,15 @@
 #   make bench   build and run the benchmarks (not part of the tests)
 #   make sanitize  the fast test suites (core, factors, backends, io, eval) built with
 #                AddressSanitizer and UndefinedBehaviorSanitizer in build-sanitize/, and run
+#   make fuzz    the libFuzzer targets of the file readers (tests/fuzz/) built with clang in
+#                build-fuzz/, each run for a fixed number of inputs on its seed corpus; any finding
+#                (crash, sanitizer report, undocumented exception, hang) fails it
 BUILD_DIR ?= build
 BUILD_TYPE ?= Release
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 NCSLAM := $(BUILD_DIR)/apps/ncslam
 
-.PHONY: all deps configure build build-app test demo bench sanitize format clean
+.PHONY: all deps configure build build-app test demo bench sanitize fuzz format clean
 
 all: build
 
@@ -59,8 +62,30 @@ sanitize: deps
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitize/lsan.supp \
 	  $(SANITIZE_DIR)/tests/$$t --gtest_brief=1; done
 
+FUZZ_DIR ?= build-fuzz
+# tests/fuzz/run-fuzzers.sh runs the targets, JOBS at a time: each for the inputs
+# tests/fuzz/CMakeLists.txt gives it (FUZZ_RUNS=N: N for every one), from libFuzzer seed
+# FUZZ_SEED (1: the same inputs every run; 0: a new seed each time), at most FUZZ_MAX_SECONDS
+# each. Findings go to $(FUZZ_DIR)/fuzz/findings/.
+FUZZ_RUNS ?=
+FUZZ_SEED ?= 1
+FUZZ_MAX_SECONDS ?= 60
+
+# Only the fuzz targets and what they link (the readers, instrumented, and ncslam_core).
+fuzz: deps
+	@echo 'extern "C" int LLVMFuzzerTestOneInput(const char*, unsigned long) { return 0; }' | \
+	  clang++ -x c++ -fsanitize=fuzzer -o /dev/null - 2> /dev/null || (echo "make fuzz needs" \
+	  "clang++ with libFuzzer (Debian: clang, libclang-rt-dev)"; exit 1)
+	@CC=clang CXX=clang++ cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=Release \
+	  -DNCSLAM_BUILD_FUZZERS=ON -DNCSLAM_BUILD_BENCHMARKS=OFF \
+	  > $(FUZZ_DIR).configure.log 2>&1 || (cat $(FUZZ_DIR).configure.log; exit 1)
+	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target ncslam_fuzzers
+	@FUZZ_RUNS=$(FUZZ_RUNS) FUZZ_SEED=$(FUZZ_SEED) FUZZ_MAX_SECONDS=$(FUZZ_MAX_SECONDS) \
+	  tests/fuzz/run-fuzzers.sh $(FUZZ_DIR) $(JOBS)
+
 format:
 	@git ls-files '*.h' '*.cc' | xargs clang-format -i
 
 clean:
-	@rm -rf $(BUILD_DIR) $(BUILD_DIR).configure.log $(SANITIZE_DIR) $(SANITIZE_DIR).configure.log
+	@rm -rf $(BUILD_DIR) $(BUILD_DIR).configure.log $(SANITIZE_DIR) $(SANITIZE_DIR).configure.log \
+	  $(FUZZ_DIR) $(FUZZ_DIR).configure.log

@@ -31,6 +31,12 @@ add_subdirectory(apps)
 add_subdirectory(trfe)
 add_subdirectory(training)
 
+# libFuzzer targets for every reader (tests/fuzz/, `make fuzz`); clang only.
+option(NCSLAM_BUILD_FUZZERS "Build the libFuzzer targets of the file readers (clang)" OFF)
+if(NCSLAM_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
+
 # Every document a source file cites is in the repository.
 add_test(NAME repository.DocumentReferencesResolve
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-doc-references.sh ${PROJECT_SOURCE_DIR})
