@@ -72,7 +72,8 @@ FUZZ_SEED ?= 1
 FUZZ_MAX_SECONDS ?= 60
 
 # Only the fuzz targets and what they link (the readers, instrumented, and ncslam_core).
-fuzz: deps
+fuzz:
+	@scripts/install-deps.sh --fuzz
 	@echo 'extern "C" int LLVMFuzzerTestOneInput(const char*, unsigned long) { return 0; }' | \
 	  clang++ -x c++ -fsanitize=fuzzer -o /dev/null - 2> /dev/null || (echo "make fuzz needs" \
 	  "clang++ with libFuzzer (Debian: clang, libclang-rt-dev)"; exit 1)

@@ -3,6 +3,7 @@
 # are missing, so running it again is cheap. Uses sudo when not root.
 #   scripts/install-deps.sh           install what is missing
 #   scripts/install-deps.sh --check   list what is missing and exit 1 if anything is
+#   scripts/install-deps.sh --fuzz    also clang and libFuzzer (make fuzz); --check --fuzz works
 set -euo pipefail
 
 PACKAGES=(
@@ -22,6 +23,11 @@ PACKAGES=(
   libbenchmark-dev
 )
 
+# clang and libFuzzer, for `make fuzz` only.
+for arg in "$@"; do
+  [[ $arg == --fuzz ]] && PACKAGES+=(clang libclang-rt-14-dev)
+done
+
 missing=()
 for pkg in "${PACKAGES[@]}"; do
   status=$(dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null || true)
@@ -33,7 +39,7 @@ if ((${#missing[@]} == 0)); then
   exit 0
 fi
 
-if [[ ${1:-} == --check ]]; then
+if [[ " $* " == *" --check "* ]]; then
   echo "install-deps: missing: ${missing[*]}"
   exit 1
 fi
