@@ -238,9 +238,17 @@ TEST_F(TrfeCommandTest, TrackingReportsTheBodyFrame) {
   EXPECT_TRUE(Contains(yaml, "T_srf_trf:")) << yaml;
   EXPECT_TRUE(Contains(yaml, "direction_confidence: ")) << yaml;
   EXPECT_TRUE(Contains(test::ReadFile(tmp / "run" / "report.txt"), "trf (estimate scored"));
+  // model.ply is in the poses' frame (the TRF): moved to the true object frame by the same
+  // alignment as the poses it lies on the true model (a model left in the SRF would be off by
+  // T_srf_trf, decimetres and tens of degrees).
+  r = RunNcslam("eval --json --gt " + (tmp / "seq").string() + " --est " + (tmp / "run").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const size_t at = r.stdout_only.find("\"accuracy_cm\": ");
+  ASSERT_NE(at, std::string::npos) << r.stdout_only;
+  EXPECT_LT(std::stod(r.stdout_only.substr(at + 15)), 3.0) << r.stdout_only;
 
-  r = RunNcslam("track --no-plot --no-trfe --data " + (tmp / "seq").string() + " --out " +
-                (tmp / "run2").string());
+  r = RunNcslam("track --no-plot --no-trfe --no-recon --data " + (tmp / "seq").string() +
+                " --out " + (tmp / "run2").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   yaml = test::ReadFile(tmp / "run2" / "run.yaml");
   EXPECT_TRUE(Contains(yaml, "pose_frame: srf")) << yaml;
