@@ -88,8 +88,9 @@ TEST(EvaluationReportTest, JsonHasTheDocumentedKeys) {
   evaluation.chamfer->mean_reference_to_estimate = 0.01006;
   json = FormatEvaluationJson(evaluation);
   EXPECT_TRUE(Contains(json, "\"chamfer_cm\": 0.603, \"chamfer_rel\": 0.0012"));
-  EXPECT_TRUE(Contains(json, "\"chamfer_spacing_mm\": 5, \"accuracy_cm\": 0.2, "
-                             "\"completeness_cm\": 1.006}"));
+  EXPECT_TRUE(Contains(json,
+                       "\"chamfer_spacing_mm\": 5, \"accuracy_cm\": 0.2, "
+                       "\"completeness_cm\": 1.006}"));
 }
 
 TEST(EvaluationReportTest, WarnsWhenTheSampleCapWasReached) {
