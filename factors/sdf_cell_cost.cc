@@ -104,4 +104,15 @@ void ValidateSdfCellResidual(const SdfCellResidual& residual, const std::string&
   }
 }
 
+SdfCellResidual MakeSdfCellResidual(const Eigen::Vector3d& p_cam, const Eigen::Vector3i& cell_base,
+                                    double voxel_size, double label, const std::string& type_name) {
+  SdfCellResidual residual;
+  residual.p_cam = p_cam;
+  residual.cell_base = cell_base;
+  residual.voxel_size = voxel_size;
+  residual.label = label;
+  ValidateSdfCellResidual(residual, type_name);
+  return residual;
+}
+
 }  // namespace ncslam::factors

@@ -83,5 +83,8 @@ std::vector<Key> SdfCellKeys(Key pose, const std::array<Key, kCellCorners>& sdf_
 // Throws std::invalid_argument "<type_name>: ..." unless p_cam and the label are finite and
 // the voxel size is positive and finite.
 void ValidateSdfCellResidual(const SdfCellResidual& residual, const std::string& type_name);
+// The residual of a point (label 0: on the surface), validated as above.
+SdfCellResidual MakeSdfCellResidual(const Eigen::Vector3d& p_cam, const Eigen::Vector3i& cell_base,
+                                    double voxel_size, double label, const std::string& type_name);
 
 }  // namespace ncslam::factors

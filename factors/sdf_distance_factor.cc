@@ -11,13 +11,7 @@ constexpr const char* kTypeName = "SdfDistanceFactor";
 
 factors::SdfCellResidual Validated(const Eigen::Vector3i& cell_base, double voxel_size,
                                    const Eigen::Vector3d& p_cam_sample, double label) {
-  factors::SdfCellResidual residual;
-  residual.p_cam = p_cam_sample;
-  residual.cell_base = cell_base;
-  residual.voxel_size = voxel_size;
-  residual.label = label;
-  factors::ValidateSdfCellResidual(residual, kTypeName);
-  return residual;
+  return factors::MakeSdfCellResidual(p_cam_sample, cell_base, voxel_size, label, kTypeName);
 }
 
 }  // namespace

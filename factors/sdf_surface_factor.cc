@@ -7,12 +7,7 @@ constexpr const char* kTypeName = "SdfSurfaceFactor";
 
 factors::SdfCellResidual Validated(const Eigen::Vector3i& cell_base, double voxel_size,
                                    const Eigen::Vector3d& p_cam) {
-  factors::SdfCellResidual residual;
-  residual.p_cam = p_cam;
-  residual.cell_base = cell_base;
-  residual.voxel_size = voxel_size;
-  factors::ValidateSdfCellResidual(residual, kTypeName);
-  return residual;
+  return factors::MakeSdfCellResidual(p_cam, cell_base, voxel_size, 0.0, kTypeName);
 }
 
 }  // namespace
