@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <set>
 #include <unordered_map>
@@ -353,7 +351,6 @@ RoundResult RunReconstructionRound(const std::vector<RoundKeyframe>& keyframes, 
         std::max(result.stats.max_pose_update_m,
                  SurfaceDisplacement(keyframes[i].T_cam_srf, T, result.target_radius));
   }
-  result.field_passes = solve ? (result.stats.free_keyframes > 0 ? config.passes : 1) : 0;
   result.stats.field_bytes = result.field->MemoryBytes();
   result.stats.total_s = Seconds(start);
   return result;

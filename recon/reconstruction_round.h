@@ -56,7 +56,6 @@ struct RoundStats {
 struct RoundResult {
   std::shared_ptr<VoxelField> field;  // fused, then refined
   std::map<int, SE3> refined;         // T_cam_srf of the free keyframes after the solve
-  int field_passes = 0;               // fuse-and-solve passes run
   double target_radius = 0.0;         // half the observed field's bounding-box diagonal
   RoundStats stats;
 };
