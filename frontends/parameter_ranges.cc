@@ -45,6 +45,7 @@ const std::map<std::string, ParameterRange>& Ranges() {
       {"preprocess.outliers.gap_pixels", Closed(0, 20)},
       {"preprocess.outliers.max_jump_per_pixel", Positive(10)},
       {"preprocess.outliers.max_relative_deviation", Positive(100)},
+      {"preprocess.outliers.touch_pixels", Closed(0, 100)},
       {"preprocess.normals.step", Closed(1, 20)},
       {"preprocess.normals.max_jump_per_pixel", Positive(10)},
       {"features.max_features", Closed(1, 100000)},

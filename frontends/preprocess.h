@@ -5,7 +5,8 @@
 //      with a given mask, depth outside it is dropped (it is not the target)
 //   2. edge-preserving denoising of the valid depth (depth_denoise.h)
 //   3. flying pixels at depth edges removed (flying_pixels.h)
-//   4. isolated outliers removed: small surfaces, depths far from the median (depth_outliers.h)
+//   4. isolated outliers removed: small surfaces (and, when asked, surfaces far from the target;
+//      depth_outliers.h)
 //   5. organised cloud and per-pixel normals, towards the camera (normal_map.h)
 //   6. target mask: the given mask AND the valid-depth region, else the valid-depth region (in
 //      space nothing but the target returns depth); the region is the valid pixels closed by

@@ -128,8 +128,12 @@ void VisitTrackerConfig(TrackerConfig& c, Visitor&& visit) {
   visit("preprocess.outliers.gap_pixels", p.outliers.gap_pixels, "gaps bridged");
   visit("preprocess.outliers.max_jump_per_pixel", p.outliers.max_jump_per_pixel,
         "times z per pixel");
+  visit("preprocess.outliers.remove_far_surfaces", p.outliers.remove_far_surfaces,
+        "remove surfaces far from the largest one (other objects in range)");
   visit("preprocess.outliers.max_relative_deviation", p.outliers.max_relative_deviation,
-        "|z - median| / median above this is removed");
+        "surfaces farther than this times the median depth are far");
+  visit("preprocess.outliers.touch_pixels", p.outliers.touch_pixels,
+        "surfaces this close to the target in the image are not far");
   visit("preprocess.normals.step", p.normals.step, "pixels of the central differences");
   visit("preprocess.normals.max_jump_per_pixel", p.normals.max_jump_per_pixel, "times z per pixel");
   auto& f = c.features;
