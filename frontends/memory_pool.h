@@ -26,9 +26,10 @@ struct MemoryPoolConfig {
   double keyframe_rotation_deg = 10.0;       // new keyframe beyond this rotation ...
   double keyframe_displacement_ratio = 0.1;  // ... or this camera displacement / range
   int max_keyframes = 120;                   // bound on the pool (memory)
-  int cloud_stride = 8;                      // pixels between the target points kept per keyframe
-  double visibility_cos = 0.1;               // a point faces the camera when n . view > this
-  double min_visible_fraction = 0.3;         // of a keyframe's points, to be selectable
+  int cloud_stride = 8;         // pixels between the target points kept per keyframe, at most ...
+  int min_cloud_points = 100;   // ... and less where the stride would keep fewer points than this
+  double visibility_cos = 0.1;  // a point faces the camera when n . view > this
+  double min_visible_fraction = 0.3;  // of a keyframe's points, to be selectable
 };
 
 struct Keyframe {

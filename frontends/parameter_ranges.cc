@@ -79,6 +79,7 @@ const std::map<std::string, ParameterRange>& Ranges() {
       {"pool.keyframe_displacement_ratio", Positive(100)},
       {"pool.max_keyframes", Closed(2, 10000)},
       {"pool.cloud_stride", Closed(1, 100)},
+      {"pool.min_cloud_points", Closed(0, 1e6)},
       {"pool.visibility_cos", Closed(-1, 1)},
       {"pool.min_visible_fraction", Closed(0, 1)},
       {"graph.huber_width", Positive(100)},

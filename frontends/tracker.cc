@@ -24,6 +24,19 @@ std::vector<PointMatch> Select(const std::vector<PointMatch>& matches,
   return out;
 }
 
+// The keyframe's target cloud for visibility and the dense term: every cloud_stride-th pixel, or
+// denser where that would keep fewer than min_cloud_points (why: a 1U CubeSat at 3 m covers
+// about 900 pixels, and at stride 8 its keyframes kept 13 points, too few for the dense term
+// to hold a frame whose features fail).
+OrientedCloud KeyframeCloud(const PreprocessedFrame& pre, const MemoryPoolConfig& pool) {
+  int stride = pool.cloud_stride;
+  while (stride > 1 &&
+         pre.stats.with_normal < static_cast<double>(pool.min_cloud_points) * stride * stride) {
+    --stride;
+  }
+  return ExtractCloud(pre, stride);
+}
+
 }  // namespace
 
 std::string TrackingStateName(TrackingState state) {
@@ -341,7 +354,8 @@ bool Tracker::Localise(const std::vector<RefMatch>& matched, const PreprocessedF
 }
 
 bool Tracker::HoldByDenseTerm(const Keyframe& current, const PreprocessedFrame& pre,
-                              const Eigen::Matrix3d& K, const SE3& T_pred, FrameResult& result) {
+                              const Eigen::Matrix3d& K, const SE3& T_pred, bool check_jump,
+                              FrameResult& result) {
   const auto graph_start = std::chrono::steady_clock::now();
   std::vector<RefMatch> refs;
   for (const auto& kf : pool_.Select(T_pred, config_.tracking.memory_frames)) {
@@ -352,6 +366,14 @@ bool Tracker::HoldByDenseTerm(const Keyframe& current, const PreprocessedFrame& 
     m.thresholds = PairThresholds(*kf, current);
     refs.push_back(std::move(m));
   }
+  // Enough associations: dense.min_tracking_matches, or half the largest reference cloud where
+  // that is smaller (a small target), but never fewer than a dense edge needs.
+  size_t largest_cloud = 0;
+  for (const RefMatch& m : refs)
+    largest_cloud = std::max(largest_cloud, m.ref.keyframe->p_cam.size());
+  const int required =
+      std::min(config_.dense.min_tracking_matches,
+               std::max(config_.dense.min_matches, static_cast<int>(largest_cloud / 2)));
   FrameWindow window;
   window.frame = current.frame_index;
   for (const RefMatch& m : refs) {
@@ -367,8 +389,7 @@ bool Tracker::HoldByDenseTerm(const Keyframe& current, const PreprocessedFrame& 
   result.graph_vertices = solved.parameter_blocks / 2;
   result.graph_edges = solved.residual_blocks;
   const SE3 T = graph_.Pose(current.frame_index);
-  if (result.dense_matches < config_.dense.min_tracking_matches || !solved.usable ||
-      IsJump(T, T_pred)) {
+  if (result.dense_matches < required || !solved.usable || IsJump(T, T_pred)) {
     return false;
   }
   for (WindowEdge& e : window.edges) e.match = nullptr;  // `refs` ends here
@@ -411,7 +432,7 @@ void Tracker::Initialise(std::shared_ptr<Keyframe> keyframe, const PreprocessedF
   // gauge: fixed for every module.
   keyframe->T_cam_srf = SE3(Eigen::Quaterniond::Identity(), pre.centroid_cam);
   keyframe->fixed = true;
-  const OrientedCloud cloud = ExtractCloud(pre, config_.pool.cloud_stride);
+  const OrientedCloud cloud = KeyframeCloud(pre, config_.pool);
   keyframe->p_cam = cloud.p_cam;
   keyframe->n_cam = cloud.n_cam;
   graph_.AddFrame(keyframe->frame_index, keyframe->T_cam_srf);
@@ -467,7 +488,7 @@ void Tracker::Accept(std::shared_ptr<Keyframe> keyframe, const PreprocessedFrame
   graph_.RemoveEdges(frame);
   const bool insert = pool_.ShouldInsert(result.T_cam_srf);
   if (insert) {
-    const OrientedCloud cloud = ExtractCloud(pre, config_.pool.cloud_stride);
+    const OrientedCloud cloud = KeyframeCloud(pre, config_.pool);
     keyframe->p_cam = cloud.p_cam;
     keyframe->n_cam = cloud.n_cam;
     // The new keyframe's edges to the keyframes it was solved against stay in the graph.
@@ -534,13 +555,18 @@ FrameResult Tracker::Track(const RgbdFrame& frame) {
     ok = TrackWithFeatures(*keyframe, pre, frame.K, T_pred, lost_before, result);
   }
   // Features failed (too few of them, or too few inliers even against the whole pool): the
-  // dense term alone from the prediction, while the track is fresh (ICP through a feature-poor
-  // view, e.g. a CubeSat face seen head-on, or a blinded camera).
-  if (!ok && pre.num_points > 0 && velocity_.has_value() && !lost_before &&
-      HoldByDenseTerm(*keyframe, pre, frame.K, T_pred, result)) {
+  // dense term alone from the prediction (ICP through a feature-poor view, e.g. a CubeSat face
+  // seen head-on, a small dark target, or a blinded camera). After lost frames the prediction
+  // is the constant-velocity extrapolation over the gap, and every lost frame tries again, so
+  // the track comes back as the view changes (the jump test is then off, as for
+  // re-localisation by features).
+  if (!ok && pre.num_points > 0 &&
+      HoldByDenseTerm(*keyframe, pre, frame.K, T_pred, !lost_before, result)) {
     ok = true;
-    result.state = TrackingState::kTracking;
-    result.note = "dense only (features: " + result.note + ")";
+    result.state = lost_before ? TrackingState::kRelocalised : TrackingState::kTracking;
+    result.note =
+        (lost_before ? "relocalised by the dense term (features: " : "dense only (features: ") +
+        result.note + ")";
   }
   if (!ok) {
     MarkLost(frame.index, T_pred, result);

@@ -7,10 +7,12 @@
 //
 // States, per frame:
 //   initialised   the first frame with enough target features; it defines the SRF
-//   tracking      matched and refined
-//   relocalised   tracking was lost (too few inliers, or an implausible jump from the
-//                 constant-velocity prediction) and the frame was found again against the
-//                 whole memory pool
+//   tracking      matched and refined (the note says "dense only" when the features failed and
+//                 the dense term alone held the frame from the prediction)
+//   relocalised   the frame before was lost, or tracking failed (too few inliers, or an
+//                 implausible jump from the constant-velocity prediction), and the frame was
+//                 found again: by features against the whole memory pool, else by the dense
+//                 term alone from the prediction (the note says which)
 //   lost          neither: the pose is the constant-velocity prediction, nothing is learnt
 //                 from the frame (no keyframe, no velocity update). Frames without target
 //                 depth (the target out of view, empty depth) are lost with that reason.
@@ -135,9 +137,11 @@ class Tracker {
                          const Eigen::Matrix3d& K, const SE3& T_pred, bool lost_before,
                          FrameResult& result);
   // The dense term alone from the prediction, against the selected fixed keyframes; false when
-  // fewer than dense.min_tracking_matches associations or a jump.
+  // too few associations (dense.min_tracking_matches, or half the largest reference cloud where
+  // that is smaller) or, with check_jump, a jump from the prediction.
   bool HoldByDenseTerm(const Keyframe& current, const PreprocessedFrame& pre,
-                       const Eigen::Matrix3d& K, const SE3& T_pred, FrameResult& result);
+                       const Eigen::Matrix3d& K, const SE3& T_pred, bool check_jump,
+                       FrameResult& result);
   void MarkLost(int frame, const SE3& T_pred, FrameResult& result);
   // Velocity, keyframe decision, the graph's bookkeeping (edges kept between keyframes, the
   // previous frame's variable released, the evicted keyframe removed).

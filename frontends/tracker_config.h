@@ -179,7 +179,9 @@ void VisitTrackerConfig(TrackerConfig& c, Visitor&& visit) {
   visit("pool.keyframe_displacement_ratio", k.keyframe_displacement_ratio,
         "or beyond this camera displacement / range");
   visit("pool.max_keyframes", k.max_keyframes, "bound on the pool");
-  visit("pool.cloud_stride", k.cloud_stride, "pixels between kept target points");
+  visit("pool.cloud_stride", k.cloud_stride, "pixels between kept target points (at most)");
+  visit("pool.min_cloud_points", k.min_cloud_points,
+        "a denser cloud where the stride would keep fewer points (small targets)");
   visit("pool.visibility_cos", k.visibility_cos, "a point faces the camera above this");
   visit("pool.min_visible_fraction", k.min_visible_fraction, "to be selectable");
   auto& g = c.graph;

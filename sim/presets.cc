@@ -95,6 +95,20 @@ std::vector<Preset> MakePresets() {
     p.trajectory.flyaround_rate_deg_s = 2.0;
     presets.push_back(p);
   }
+  {
+    Preset p;
+    p.name = "cubesat_small_dark";
+    p.description =
+        "3U CubeSat with panels at 3 -> 2.5 m, backlit (dark, little texture), about 30 x 90 "
+        "pixels: features fail, the dense term and re-localisation must hold the track";
+    p.model = "cubesat_1u";
+    p.trajectory.frames = 150;
+    p.trajectory.spin_rate_deg_s = 5.0;
+    p.trajectory.start_range = 3.0;
+    p.trajectory.end_range = 2.5;
+    p.trajectory.sun_phase_deg = 150.0;
+    presets.push_back(p);
+  }
   return presets;
 }
 

@@ -179,6 +179,80 @@ TEST_F(TrackerTest, FeaturelessFramesAreTrackedByTheDenseTerm) {
   }
 }
 
+// Lost frames (no depth) followed by frames without texture: the features cannot relocalise,
+// so the dense term tries from the constant-velocity prediction at every lost frame and brings
+// the track back (state relocalised, then tracking by the dense term alone) within a degree or
+// two of the truth; a track lost on a feature-poor view no longer stays lost.
+TEST_F(TrackerTest, LostFramesWithoutFeaturesAreRelocalisedByTheDenseTerm) {
+  const SequenceReader reader(Sequence());
+  const io::PoseMap gt = io::ReadPoseDirectory(Sequence() / "ob_in_cam");
+  Tracker tracker{TrackerConfig{}};
+  std::vector<FrameResult> results;
+  for (int k = 0; k < 16; ++k) {
+    RgbdFrame frame = reader.Read(k);
+    if (k >= 8 && k < 10) frame.depth.setTo(0.0f);
+    if (k >= 10) frame.rgb.setTo(cv::Scalar::all(90));
+    results.push_back(tracker.Track(frame));
+  }
+  for (int k : {8, 9}) EXPECT_EQ(results[k].state, TrackingState::kLost) << k;
+  EXPECT_EQ(results[10].state, TrackingState::kRelocalised) << results[10].note;
+  EXPECT_NE(results[10].note.find("relocalised by the dense term"), std::string::npos)
+      << results[10].note;
+  for (int k = 11; k < 16; ++k) {
+    EXPECT_EQ(results[k].state, TrackingState::kTracking) << k << ": " << results[k].note;
+    EXPECT_NE(results[k].note.find("dense only"), std::string::npos) << results[k].note;
+  }
+  for (int k = 10; k < 16; ++k) {
+    const SE3 est = results[k].T_cam_srf * results[0].T_cam_srf.Inverse();
+    const SE3 truth = gt.at(k) * gt.at(0).Inverse();
+    EXPECT_LT(RotationGeodesicDistance(est.rotation(), truth.rotation()) * 180 / M_PI, 2.0) << k;
+  }
+}
+
+// A 1U CubeSat at 3 m, backlit (the cubesat_small_dark preset, seed 2: about 900 target pixels,
+// under 12 RANSAC inliers from frame 1 on). Its keyframes keep a cloud dense enough for the
+// dense term to hold the frames the features lose; at the fixed stride of 8 pixels the cloud
+// has about 13 points and every frame after the first is lost.
+TEST(TrackerSmallTarget, ASmallDarkTargetIsHeldByTheDenseTerm) {
+  test::TempDir dir;
+  sim::GenerateOptions options;
+  options.preset = "cubesat_small_dark";
+  options.seed = 2;
+  options.frames = 30;
+  options.out = dir.path() / "seq";
+  sim::GenerateSequence(options);
+  const SequenceReader reader(options.out);
+  const io::PoseMap gt = io::ReadPoseDirectory(options.out / "ob_in_cam");
+  for (const int min_cloud_points : {100, 0}) {
+    TrackerConfig config;
+    config.pool.min_cloud_points = min_cloud_points;
+    Tracker tracker{config};
+    std::vector<FrameResult> results;
+    for (int k = 0; k < reader.NumFrames(); ++k) results.push_back(tracker.Track(reader.Read(k)));
+    ASSERT_EQ(results[0].state, TrackingState::kInitialised);
+    int lost = 0, dense_only = 0;
+    double max_error_deg = 0.0;
+    for (int k = 1; k < reader.NumFrames(); ++k) {
+      if (results[k].state == TrackingState::kLost) {
+        ++lost;
+        continue;
+      }
+      if (results[k].note.find("dense only") != std::string::npos) ++dense_only;
+      const SE3 est = results[k].T_cam_srf * results[0].T_cam_srf.Inverse();
+      const SE3 truth = gt.at(k) * gt.at(0).Inverse();
+      max_error_deg = std::max(
+          max_error_deg, RotationGeodesicDistance(est.rotation(), truth.rotation()) * 180 / M_PI);
+    }
+    if (min_cloud_points == 0) {
+      EXPECT_GT(lost, 20);  // the sparse cloud: the track is not held
+      continue;
+    }
+    EXPECT_EQ(lost, 0);
+    EXPECT_GT(dense_only, 0);
+    EXPECT_LT(max_error_deg, 5.0);
+  }
+}
+
 // A run into the directory of an earlier one replaces its pose files: a frame this run does not
 // write must not be scored with the earlier run's pose. Other files stay.
 TEST_F(TrackerTest, ARunReplacesThePoseFilesOfAnEarlierRun) {
