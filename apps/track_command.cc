@@ -66,6 +66,14 @@ void PrintSummary(const TrackSummary& s, const std::string& out, bool plot) {
       TrackedFrames(s), s.frames, s.frame_rate_hz, s.reading_seconds, s.keyframes, states,
       m.preprocess_ms, m.features_ms, m.matching_ms, m.filter_ms, m.ransac_ms, m.graph_ms,
       m.total_ms);
+  if (s.losses.episodes > 0) {
+    const LossSummary& l = s.losses;
+    std::cout << fmt::format(
+        "Lost the target {} time(s), {} frames in all (longest run {} frames); came back {} "
+        "time(s) ({:.0f}%), after {:.1f} frames on average\n",
+        l.episodes, l.lost_frames, l.longest_lost_run, l.recovered, 100 * l.success_rate(),
+        l.mean_frames_to_recover);
+  }
   if (s.trf) {
     const TrfEstimate& e = *s.trf;
     std::cout << fmt::format(

@@ -7,6 +7,7 @@ find_package(CLI11 REQUIRED)
 ncslam_add_library(ncslam_pipeline pipeline SOURCES
   axes_overlay.cc
   heap_tuning.cc
+  loss_summary.cc
   model_render.cc
   png_file.cc
   pose_plot.cc

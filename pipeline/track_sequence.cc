@@ -148,6 +148,15 @@ void WriteRunYaml(const fs::path& path, const TrackOptions& options, const Track
   WriteReconYaml(out, s.recon, s.model_vertices, s.model_triangles, s.recon_note);
   out << "states:\n";
   for (const auto& [name, count] : s.states) out << "  " << name << ": " << count << "\n";
+  const LossSummary& l = s.losses;
+  out << "losses:  # episodes = runs of consecutive lost frames; recovered = a posed frame "
+         "followed\n"
+      << "  episodes: " << l.episodes << "\n  recovered: " << l.recovered
+      << "\n  relocalisation_success_rate: " << l.success_rate()
+      << "\n  longest_lost_run: " << l.longest_lost_run
+      << "\n  mean_frames_to_recover: " << l.mean_frames_to_recover
+      << "\n  relocalised_by_features: " << l.relocalised_by_features
+      << "\n  relocalised_by_dense_term: " << l.relocalised_by_dense << "\n";
   out << "per_frame:  # frame, state, inliers, references, graph vertices/edges, "
          "dense (point-to-plane) associations, keyframe, ms\n";
   for (const FrameResult& r : results) {
@@ -419,6 +428,7 @@ TrackSummary TrackSequence(const TrackOptions& options) {
   summary.graph_variables = static_cast<int>(tracker.graph().graph().NumVariables());
   summary.graph_factors = static_cast<int>(tracker.graph().graph().NumFactors());
   summary.median_ms = MedianTimings(results);
+  summary.losses = SummariseLosses(results);
 
   io::WriteTumTrajectory(options.out / io::kTumTrajectoryFile, estimates, reader.meta().fps);
   WriteRunYaml(options.out / io::kRunYamlFile, options, summary, results);

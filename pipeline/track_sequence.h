@@ -28,6 +28,7 @@
 
 #include "ncslam/eval/run_evaluation.h"
 #include "ncslam/frontends/tracker.h"
+#include "ncslam/pipeline/loss_summary.h"
 #include "ncslam/recon/reconstructor.h"
 
 namespace ncslam {
@@ -49,6 +50,7 @@ struct TrackSummary {
   double reading_seconds = 0.0;
   double frame_rate_hz = 0.0;  // frames / tracking_seconds
   std::map<std::string, int> states;
+  LossSummary losses;  // loss episodes and how the track came back (loss_summary.h)
   // What the sequence reader assumed or passed over (SequenceReader::notes()).
   std::vector<std::string> notes;
   // Frames whose files could not be read (frame index, the error naming the file): skipped,
