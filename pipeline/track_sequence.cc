@@ -1,5 +1,7 @@
 #include "ncslam/pipeline/track_sequence.h"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <fstream>
@@ -136,6 +138,7 @@ void WriteRunYaml(const fs::path& path, const TrackOptions& options, const Track
   out << "tracking_seconds: " << s.tracking_seconds << "\n";
   out << "reading_seconds: " << s.reading_seconds << "\n";
   out << "keyframes: " << s.keyframes << "\n";
+  out << "peak_rss_mb: " << s.peak_rss_mb << "  # of the process, up to the end of the run\n";
   out << "keyframe_graph:  # at the end of the run (docs/ARCHITECTURE.md section 3)\n"
       << "  variables: " << s.graph_variables << "\n  factors: " << s.graph_factors << "\n";
   out << "median_ms:\n";
@@ -429,6 +432,8 @@ TrackSummary TrackSequence(const TrackOptions& options) {
   summary.graph_factors = static_cast<int>(tracker.graph().graph().NumFactors());
   summary.median_ms = MedianTimings(results);
   summary.losses = SummariseLosses(results);
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) == 0) summary.peak_rss_mb = usage.ru_maxrss / 1024.0;
 
   io::WriteTumTrajectory(options.out / io::kTumTrajectoryFile, estimates, reader.meta().fps);
   WriteRunYaml(options.out / io::kRunYamlFile, options, summary, results);

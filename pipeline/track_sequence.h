@@ -57,7 +57,8 @@ struct TrackSummary {
   // the rest of the run goes on.
   std::vector<std::pair<int, std::string>> skipped;
   int keyframes = 0;
-  int graph_variables = 0;  // in the keyframe graph at the end: keyframes, T_srf_trf, ...
+  double peak_rss_mb = 0.0;  // peak resident memory of the process (getrusage), at the end
+  int graph_variables = 0;   // in the keyframe graph at the end: keyframes, T_srf_trf, ...
   int graph_factors = 0;
   StageTimings median_ms;                             // per stage, median over frames
   std::optional<eval::RunEvaluation> evaluation;      // when the sequence has ground truth

@@ -99,8 +99,8 @@ std::vector<Preset> MakePresets() {
     Preset p;
     p.name = "cubesat_small_dark";
     p.description =
-        "3U CubeSat with panels at 3 -> 2.5 m, backlit (dark, little texture), about 30 x 90 "
-        "pixels: features fail, the dense term and re-localisation must hold the track";
+        "1U CubeSat at 3 -> 2.5 m, backlit (dark, little texture), about 30 x 30 pixels: "
+        "features fail, the dense term and re-localisation must hold the track";
     p.model = "cubesat_1u";
     p.trajectory.frames = 150;
     p.trajectory.spin_rate_deg_s = 5.0;
