@@ -19,6 +19,26 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Rotation error (degrees) of frame k's tracked pose against the truth, both relative to frame
+// 0 (the SRF is frame 0's camera, so the first-frame alignment is this).
+double RelativeRotationErrorDeg(const std::vector<FrameResult>& results, const io::PoseMap& gt,
+                                int k) {
+  const SE3 est = results[k].T_cam_srf * results[0].T_cam_srf.Inverse();
+  const SE3 truth = gt.at(k) * gt.at(0).Inverse();
+  return RotationGeodesicDistance(est.rotation(), truth.rotation()) * 180 / M_PI;
+}
+
+// `frames` frames of a preset, generated into dir/seq.
+fs::path GeneratePreset(const fs::path& dir, const std::string& preset, unsigned seed, int frames) {
+  sim::GenerateOptions options;
+  options.preset = preset;
+  options.seed = seed;
+  options.frames = frames;
+  options.out = dir / "seq";
+  sim::GenerateSequence(options);
+  return options.out;
+}
+
 // 40 frames of the demo preset, generated once for the whole suite.
 class TrackerTest : public ::testing::Test {
  protected:
@@ -63,14 +83,8 @@ TEST_F(TrackerTest, TracksTheDemoSequence) {
 // these 60 frames); the dense point-to-plane rounds hold it (measured 0.07 deg).
 TEST(TrackerDense, HoldsTheRollOfASurfaceOfRevolution) {
   test::TempDir dir;
-  sim::GenerateOptions generate;
-  generate.preset = "hubble_large_motion";
-  generate.seed = 3;
-  generate.frames = 60;
-  generate.out = dir.path() / "seq";
-  sim::GenerateSequence(generate);
   TrackOptions options;
-  options.data = generate.out;
+  options.data = GeneratePreset(dir.path(), "hubble_large_motion", 3, 60);
   options.out = dir.path() / "run";
   options.config.trfe.enabled = false;
   const TrackSummary s = TrackSequence(options);
@@ -171,9 +185,7 @@ TEST_F(TrackerTest, FeaturelessFramesAreTrackedByTheDenseTerm) {
       EXPECT_TRUE(results[k].has_pose) << k;
       EXPECT_NE(results[k].note.find("dense only"), std::string::npos) << results[k].note;
       // T_cam_srf against the truth, both relative to frame 0 (the SRF is frame 0's camera).
-      const SE3 est = results[k].T_cam_srf * results[0].T_cam_srf.Inverse();
-      const SE3 truth = gt.at(k) * gt.at(0).Inverse();
-      EXPECT_LT(RotationGeodesicDistance(est.rotation(), truth.rotation()) * 180 / M_PI, 1.0);
+      EXPECT_LT(RelativeRotationErrorDeg(results, gt, k), 1.0);
     }
     EXPECT_EQ(results[13].state, TrackingState::kTracking);
   }
@@ -203,9 +215,7 @@ TEST_F(TrackerTest, LostFramesWithoutFeaturesAreRelocalisedByTheDenseTerm) {
     EXPECT_NE(results[k].note.find("dense only"), std::string::npos) << results[k].note;
   }
   for (int k = 10; k < 16; ++k) {
-    const SE3 est = results[k].T_cam_srf * results[0].T_cam_srf.Inverse();
-    const SE3 truth = gt.at(k) * gt.at(0).Inverse();
-    EXPECT_LT(RotationGeodesicDistance(est.rotation(), truth.rotation()) * 180 / M_PI, 2.0) << k;
+    EXPECT_LT(RelativeRotationErrorDeg(results, gt, k), 2.0) << k;
   }
 }
 
@@ -215,14 +225,9 @@ TEST_F(TrackerTest, LostFramesWithoutFeaturesAreRelocalisedByTheDenseTerm) {
 // has about 13 points and every frame after the first is lost.
 TEST(TrackerSmallTarget, ASmallDarkTargetIsHeldByTheDenseTerm) {
   test::TempDir dir;
-  sim::GenerateOptions options;
-  options.preset = "cubesat_small_dark";
-  options.seed = 2;
-  options.frames = 30;
-  options.out = dir.path() / "seq";
-  sim::GenerateSequence(options);
-  const SequenceReader reader(options.out);
-  const io::PoseMap gt = io::ReadPoseDirectory(options.out / "ob_in_cam");
+  const fs::path seq = GeneratePreset(dir.path(), "cubesat_small_dark", 2, 30);
+  const SequenceReader reader(seq);
+  const io::PoseMap gt = io::ReadPoseDirectory(seq / "ob_in_cam");
   for (const int min_cloud_points : {100, 0}) {
     TrackerConfig config;
     config.pool.min_cloud_points = min_cloud_points;
@@ -238,10 +243,7 @@ TEST(TrackerSmallTarget, ASmallDarkTargetIsHeldByTheDenseTerm) {
         continue;
       }
       if (results[k].note.find("dense only") != std::string::npos) ++dense_only;
-      const SE3 est = results[k].T_cam_srf * results[0].T_cam_srf.Inverse();
-      const SE3 truth = gt.at(k) * gt.at(0).Inverse();
-      max_error_deg = std::max(
-          max_error_deg, RotationGeodesicDistance(est.rotation(), truth.rotation()) * 180 / M_PI);
+      max_error_deg = std::max(max_error_deg, RelativeRotationErrorDeg(results, gt, k));
     }
     if (min_cloud_points == 0) {
       EXPECT_GT(lost, 20);  // the sparse cloud: the track is not held
@@ -304,9 +306,7 @@ TEST_F(TrackerTest, ATargetLeavingTheViewIsLostThenFoundAgain) {
   }
   for (int k = 15; k < static_cast<int>(hidden.size()); ++k) {
     EXPECT_EQ(results[k].state, TrackingState::kTracking) << k << ": " << results[k].note;
-    const SE3 est = results[k].T_cam_srf * results[0].T_cam_srf.Inverse();
-    const SE3 truth = gt.at(k) * gt.at(0).Inverse();
-    EXPECT_LT(RotationGeodesicDistance(est.rotation(), truth.rotation()) * 180 / M_PI, 3.0) << k;
+    EXPECT_LT(RelativeRotationErrorDeg(results, gt, k), 3.0) << k;
   }
 }
 
