@@ -117,6 +117,7 @@ const std::map<std::string, ParameterRange>& Ranges() {
       {"recon.pose_prior_sigma_voxels", NonNegative(1000)},
       {"recon.max_pose_update_voxels", Positive(1000)},
       {"recon.image_stride", Closed(0, 64)},
+      {"recon.held_images", Closed(0, 100000)},
   };
   return ranges;
 }

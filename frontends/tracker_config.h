@@ -252,6 +252,8 @@ void VisitTrackerConfig(TrackerConfig& c, Visitor&& visit) {
   visit("recon.curvature_terms", rc.curvature_terms, "SDF smoothness terms");
   visit("recon.image_stride", rc.image_stride,
         "pixels between kept keyframe pixels; 0: about half a voxel apart");
+  visit("recon.held_images", rc.held_images,
+        "keyframe images held; older ones are fused into the model and dropped (0: all)");
   visit("recon.background", rc.background,
         "rounds in a background thread (false: in the tracking thread, deterministic)");
 }

@@ -22,6 +22,9 @@ void WriteReconYaml(std::ostream& out, const std::optional<recon::ReconSummary>&
   out << "  rejected_updates: " << s.rejected_updates << "\n";
   out << "  peak_field_mb: " << s.peak_field_bytes / 1e6 << "\n";
   out << "  peak_images_mb: " << s.peak_image_bytes / 1e6 << "\n";
+  out << "  retired_images: " << s.retired_images
+      << "  # fused into the base field and dropped (recon.held_images)\n";
+  out << "  peak_base_field_mb: " << s.peak_base_field_bytes / 1e6 << "\n";
   double longest = 0.0;
   for (const recon::RoundStats& r : s.rounds) longest = std::max(longest, r.total_s);
   out << "  rounds: " << s.rounds.size() << "\n  longest_round_s: " << longest << "\n";

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <set>
+#include <stdexcept>
 #include <unordered_map>
 
 #include "ncslam/backends/ceres_backend.h"
@@ -261,12 +262,24 @@ double FieldExtent(const VoxelField& field) {
   return (hi.array() >= lo.array()).all() ? (hi - lo).norm() : 0.0;
 }
 
+std::shared_ptr<VoxelField> NewField(double voxel_size, const ReconConfig& config,
+                                     const VoxelField* base) {
+  if (base) {
+    if (base->voxel_size() != voxel_size) {
+      throw std::invalid_argument("RunReconstructionRound: base field of another voxel size");
+    }
+    return std::make_shared<VoxelField>(*base);
+  }
+  return std::make_shared<VoxelField>(voxel_size, config.truncation_voxels * voxel_size);
+}
+
 // One pass: fuse with the current poses, build the factors, solve; the free poses of `keyframes`
 // are updated in place when the solve is usable.
 void RunPass(std::vector<RoundKeyframe>& keyframes, const std::vector<RoundKeyframe>& tracked,
-             double voxel_size, const ReconConfig& config, RoundResult& result) {
+             double voxel_size, const ReconConfig& config, const VoxelField* base,
+             RoundResult& result) {
   auto start = Clock::now();
-  result.field = std::make_shared<VoxelField>(voxel_size, config.truncation_voxels * voxel_size);
+  result.field = NewField(voxel_size, config, base);
   VoxelField& field = *result.field;
   for (const RoundKeyframe& k : keyframes) FuseKeyframe(*k.image, k.T_cam_srf, field);
   result.stats.fusion_s += Seconds(start);
@@ -319,7 +332,7 @@ void RunPass(std::vector<RoundKeyframe>& keyframes, const std::vector<RoundKeyfr
 }  // namespace
 
 RoundResult RunReconstructionRound(const std::vector<RoundKeyframe>& keyframes, double voxel_size,
-                                   const ReconConfig& config, int round) {
+                                   const ReconConfig& config, int round, const VoxelField* base) {
   const auto start = Clock::now();
   RoundResult result;
   result.stats.round = round;
@@ -329,7 +342,7 @@ RoundResult RunReconstructionRound(const std::vector<RoundKeyframe>& keyframes, 
       config.iterations > 0 && config.samples_per_keyframe > 0 && config.round_samples > 0;
   std::vector<RoundKeyframe> current = keyframes;
   if (!solve) {
-    result.field = std::make_shared<VoxelField>(voxel_size, config.truncation_voxels * voxel_size);
+    result.field = NewField(voxel_size, config, base);
     for (const RoundKeyframe& k : current) FuseKeyframe(*k.image, k.T_cam_srf, *result.field);
     result.stats.fusion_s = Seconds(start);
     result.stats.vertices = result.field->size();
@@ -339,7 +352,7 @@ RoundResult RunReconstructionRound(const std::vector<RoundKeyframe>& keyframes, 
     // the initial pose errors (the prior holds each pass's field near its fused values).
     const int passes = result.stats.free_keyframes > 0 ? config.passes : 1;
     for (int pass = 0; pass < passes; ++pass) {
-      RunPass(current, keyframes, voxel_size, config, result);
+      RunPass(current, keyframes, voxel_size, config, base, result);
     }
   }
   result.target_radius = 0.5 * FieldExtent(*result.field);

@@ -61,9 +61,11 @@ struct RoundResult {
 };
 
 // Fuses `keyframes` into a field of the given voxel size and refines it (and the free poses).
-// With no free keyframe the field alone is refined.
+// With no free keyframe the field alone is refined. With `base` (keyframes fused earlier whose
+// images are no longer held, of the same voxel size), the field starts as a copy of it.
 RoundResult RunReconstructionRound(const std::vector<RoundKeyframe>& keyframes, double voxel_size,
-                                   const ReconConfig& config, int round);
+                                   const ReconConfig& config, int round,
+                                   const VoxelField* base = nullptr);
 
 // How far a pose change moves the target's surface as that camera sees it: with
 // D = T_after^-1 T_before, |t_D| + angle(D) * radius, radius the target's extent about the SRF

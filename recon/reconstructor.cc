@@ -10,6 +10,7 @@
 
 #include "ncslam/core/key.h"
 #include "ncslam/recon/field_mesher.h"
+#include "ncslam/recon/tsdf_fusion.h"
 
 namespace ncslam::recon {
 namespace {
@@ -63,6 +64,7 @@ void ValidateReconConfig(const ReconConfig& c) {
   Require(std::isfinite(c.pose_prior_sigma_voxels) && c.pose_prior_sigma_voxels >= 0.0,
           "pose_prior_sigma_voxels", "finite and >= 0");
   Require(c.image_stride >= 0 && c.image_stride <= 64, "image_stride", "in [0, 64]");
+  Require(c.held_images >= 0 && c.held_images <= 100000, "held_images", "in [0, 100000]");
 }
 
 Reconstructor::Reconstructor(const ReconConfig& config, FactorGraph& graph)
@@ -207,7 +209,8 @@ void Reconstructor::RunRound(bool last) {
     std::lock_guard<std::mutex> lock(mutex_);
     round_number = static_cast<int>(summary_.rounds.size()) + 1;
   }
-  RoundResult result = RunReconstructionRound(round, voxel_size, config_, round_number);
+  RoundResult result = RunReconstructionRound(round, voxel_size, config_, round_number,
+                                              last ? base_.get() : nullptr);
 
   // Write the refined poses back and fix them (xi_nerf), unless a keyframe moved further than
   // the field can justify (then the round's estimate is not trusted for it).
@@ -229,6 +232,7 @@ void Reconstructor::RunRound(bool last) {
     written_frames.push_back(frame);
     ++written;
   }
+  if (!last) RetireImages(voxel_size);
   std::lock_guard<std::mutex> lock(mutex_);
   refined_.insert(refined_.end(), written_frames.begin(), written_frames.end());
   summary_.refined_keyframes += written;
@@ -236,6 +240,35 @@ void Reconstructor::RunRound(bool last) {
   summary_.peak_field_bytes = std::max(summary_.peak_field_bytes, result.stats.field_bytes);
   summary_.rounds.push_back(result.stats);
   field_ = result.field;
+}
+
+void Reconstructor::RetireImages(double voxel_size) {
+  if (config_.held_images <= 0) return;
+  std::vector<std::shared_ptr<const KeyframeImage>> retired;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    while (static_cast<int>(images_.size()) > config_.held_images) {
+      retired.push_back(images_.begin()->second);  // the oldest
+      images_.erase(images_.begin());
+    }
+  }
+  for (const auto& image : retired) {
+    SE3 T_cam_srf;
+    try {
+      T_cam_srf = graph_.PoseValue(PoseKey(image->frame));
+    } catch (const std::invalid_argument&) {
+      continue;  // it left the pool: its pose is gone with it
+    }
+    if (!base_) {
+      base_ = std::make_shared<VoxelField>(voxel_size, config_.truncation_voxels * voxel_size);
+    }
+    FuseKeyframe(*image, T_cam_srf, *base_);
+  }
+  if (base_) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    summary_.retired_images += static_cast<int>(retired.size());
+    summary_.peak_base_field_bytes = std::max(summary_.peak_base_field_bytes, base_->MemoryBytes());
+  }
 }
 
 io::Mesh Reconstructor::Mesh() const {

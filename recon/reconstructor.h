@@ -6,9 +6,11 @@
 // the tracker uses the refined poses at its next frame. Finish() runs the last round over
 // every keyframe still held; Mesh() is the field's zero level (field_mesher.h) in the SRF.
 //
-// Memory: the images of keyframes that left the keyframe graph (evicted from the memory pool)
-// are dropped at the next round, so what is held is bounded by the pool's size and the
-// target's, not by the sequence's length.
+// Memory: after each round the images beyond the newest recon.held_images are fused into a base
+// field with their current poses and dropped (the last round starts from that field and fuses
+// the images still held on top); images of keyframes that left the keyframe graph (evicted from
+// the memory pool) are dropped at the next round. What is held is then bounded by held_images
+// and the target's size, not by the sequence's length or the pool's size.
 #pragma once
 
 #include <condition_variable>
@@ -37,7 +39,9 @@ struct ReconSummary {
   int rejected_updates = 0;     // keyframe updates beyond max_pose_update_voxels, not written
   size_t peak_field_bytes = 0;  // largest field held
   size_t peak_image_bytes = 0;  // largest set of keyframe images held
-  std::string note;             // why there is no model, when there is none
+  int retired_images = 0;       // fused into the base field and dropped (recon.held_images)
+  size_t peak_base_field_bytes = 0;
+  std::string note;  // why there is no model, when there is none
 };
 
 class Reconstructor {
@@ -64,6 +68,8 @@ class Reconstructor {
   void Worker();
   // One round over the keyframes held now; `last` refines every unrefined keyframe.
   void RunRound(bool last);
+  // Fuses the images beyond the newest config_.held_images into base_ and drops them.
+  void RetireImages(double voxel_size);
 
   ReconConfig config_;
   FactorGraph& graph_;
@@ -76,7 +82,8 @@ class Reconstructor {
   bool finished_ = false;
   ReconSummary summary_;
   std::shared_ptr<const VoxelField> field_;
-  std::mutex round_mutex_;  // one round at a time
+  std::mutex round_mutex_;            // one round at a time
+  std::shared_ptr<VoxelField> base_;  // fused retired images (only rounds touch it)
   std::thread worker_;
 };
 

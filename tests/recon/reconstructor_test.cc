@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <map>
 #include <thread>
 
 #include "ncslam/core/key.h"
@@ -110,6 +111,41 @@ TEST(Reconstructor, ForegroundRoundsRunWhenDue) {
     EXPECT_EQ(reconstructor.Summary().rounds.size(), (i + 1) / 2) << "after keyframe " << i;
   }
   EXPECT_TRUE(graph.IsFixed(PoseKey(1)));  // refined by the first round
+}
+
+// Bounded memory: with recon.held_images = 1, the images of older keyframes are fused into
+// the base field after each round and dropped. The last round then fuses only what is held, on
+// top of that field, and the model still covers every view: about as many triangles as with
+// every image kept (0), from a quarter of the images.
+TEST(Reconstructor, RetiredImagesStayInTheModel) {
+  const test::Box box;
+  const std::vector<SE3> cameras = BoxCameras();
+  std::map<int, ReconSummary> summaries;
+  std::map<int, int> triangles;
+  for (const int held : {0, 1}) {
+    FactorGraph graph;
+    ReconConfig config = SmallConfig();
+    config.background = false;
+    config.held_images = held;
+    Reconstructor reconstructor(config, graph);
+    for (size_t i = 0; i < cameras.size(); ++i) {
+      graph.AddPose(PoseKey(i), cameras[i]);
+      if (i == 0) graph.SetFixed(PoseKey(0), true);
+      reconstructor.AddKeyframe(std::make_shared<KeyframeImage>(
+          test::RenderBox(box, cameras[i], static_cast<int>(i), 160, 120, 150.0)));
+    }
+    reconstructor.Finish();
+    summaries[held] = reconstructor.Summary();
+    triangles[held] = reconstructor.Mesh().NumTriangles();
+  }
+  EXPECT_EQ(summaries[0].retired_images, 0);
+  EXPECT_EQ(summaries[0].rounds.back().keyframes, 4);
+  EXPECT_EQ(summaries[1].retired_images, 3);  // after round 1 one, after round 2 two more
+  EXPECT_EQ(summaries[1].rounds.back().keyframes, 1);
+  EXPECT_GT(summaries[1].peak_base_field_bytes, 0u);
+  EXPECT_LT(summaries[1].peak_image_bytes, summaries[0].peak_image_bytes);
+  ASSERT_GT(triangles[0], 500);
+  EXPECT_NEAR(triangles[1], triangles[0], 0.15 * triangles[0]);
 }
 
 TEST(Reconstructor, RejectsBadConfigAndImages) {
