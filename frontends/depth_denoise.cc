@@ -19,19 +19,71 @@ constexpr double kSecondDifferenceGain = 2.449489742783178;  // sqrt(6)
 void CheckConfig(const DepthDenoiseConfig& config) {
   if (config.radius < 1 || !(config.sigma_space > 0.0) || !(config.max_sigmas > 0.0) ||
       !(config.noise_sigmas > 0.0) || !(config.min_sigma_depth > 0.0) ||
-      config.min_noise_samples < 1 || !(config.sigma_depth >= 0.0) ||
+      config.min_noise_samples < 1 || config.noise_bands < 1 || !(config.sigma_depth >= 0.0) ||
       !(config.sigma_depth_per_metre >= 0.0) ||
       !(config.sigma_depth + config.sigma_depth_per_metre > 0.0)) {
     throw std::invalid_argument(
         "DenoiseDepth: need radius >= 1, sigma_space, max_sigmas, noise_sigmas and "
-        "min_sigma_depth > 0, min_noise_samples >= 1, sigma_depth and sigma_depth_per_metre >= 0 "
+        "min_sigma_depth > 0, min_noise_samples and noise_bands >= 1, sigma_depth and "
+        "sigma_depth_per_metre >= 0 "
         "and not both 0");
   }
 }
 
 }  // namespace
 
-std::optional<double> EstimateDepthNoise(const cv::Mat& depth, int min_samples, int row_step) {
+std::vector<NoiseBand> EstimateDepthNoiseBands(const cv::Mat& depth, int min_samples, int bands,
+                                               int row_step) {
+  if (depth.type() != CV_32FC1 || row_step < 1 || bands < 1) {
+    throw std::invalid_argument(
+        "EstimateDepthNoiseBands: depth must be CV_32FC1, row_step and bands >= 1");
+  }
+  // (mean depth, |second difference|): banded by the triple's mean, which is uncorrelated with
+  // its second difference (by the middle depth, the nearest band would take the triples whose
+  // middle pixel's noise is negative: a biased estimate).
+  std::vector<std::pair<float, float>> triples;
+  for (int v = 0; v < depth.rows; v += row_step) {
+    const float* row = depth.ptr<float>(v);
+    for (int u = 1; u + 1 < depth.cols; ++u) {
+      if (row[u - 1] > 0.0f && row[u] > 0.0f && row[u + 1] > 0.0f) {
+        triples.emplace_back((row[u - 1] + row[u] + row[u + 1]) / 3.0f,
+                             std::abs(row[u - 1] - 2.0f * row[u] + row[u + 1]));
+      }
+    }
+  }
+  std::vector<NoiseBand> out;
+  const size_t per_band = triples.size() / bands;
+  if (static_cast<int>(triples.size()) < min_samples || per_band == 0) return out;
+  std::sort(triples.begin(), triples.end());
+  for (int b = 0; b < bands; ++b) {
+    const auto first = triples.begin() + b * per_band;
+    const auto last = b + 1 == bands ? triples.end() : first + per_band;
+    std::vector<float> d;
+    d.reserve(last - first);
+    for (auto it = first; it != last; ++it) d.push_back(it->second);
+    auto middle = d.begin() + d.size() / 2;
+    std::nth_element(d.begin(), middle, d.end());
+    out.push_back(
+        {(first + (last - first) / 2)->first, kMadToSigma * *middle / kSecondDifferenceGain});
+  }
+  return out;
+}
+
+double NoiseAt(const std::vector<NoiseBand>& bands, double z) {
+  if (bands.empty()) return 0.0;
+  if (z <= bands.front().depth) return bands.front().sigma;
+  for (size_t i = 1; i < bands.size(); ++i) {
+    if (z <= bands[i].depth) {
+      const double span = bands[i].depth - bands[i - 1].depth;
+      const double t = span > 0.0 ? (z - bands[i - 1].depth) / span : 1.0;
+      return bands[i - 1].sigma + t * (bands[i].sigma - bands[i - 1].sigma);
+    }
+  }
+  return bands.back().sigma;
+}
+
+std::optional<double> EstimateDepthNoise(const cv::Mat& depth, int min_samples, int row_step,
+                                         float min_depth) {
   if (depth.type() != CV_32FC1 || row_step < 1) {
     throw std::invalid_argument("EstimateDepthNoise: depth must be CV_32FC1, row_step >= 1");
   }
@@ -39,7 +91,7 @@ std::optional<double> EstimateDepthNoise(const cv::Mat& depth, int min_samples, 
   for (int v = 0; v < depth.rows; v += row_step) {
     const float* row = depth.ptr<float>(v);
     for (int u = 1; u + 1 < depth.cols; ++u) {
-      if (row[u - 1] > 0.0f && row[u] > 0.0f && row[u + 1] > 0.0f) {
+      if (row[u - 1] > 0.0f && row[u] > 0.0f && row[u + 1] > 0.0f && row[u] >= min_depth) {
         d.push_back(std::abs(row[u - 1] - 2.0f * row[u] + row[u + 1]));
       }
     }
@@ -61,6 +113,13 @@ cv::Mat DenoiseDepth(const cv::Mat& depth, const DepthDenoiseConfig& config, dou
   if (config.estimate_noise) estimated = EstimateDepthNoise(depth, config.min_noise_samples);
   if (noise_sigma != nullptr) *noise_sigma = estimated.value_or(0.0);
   const bool use_estimate = estimated.has_value();
+  // Per depth band where there are samples enough (stereo noise grows with z^2: a wing at 3 m
+  // and the body at 10 m in one frame differ ninefold), else the frame's one estimate.
+  const std::vector<NoiseBand> bands =
+      use_estimate && config.noise_bands > 1
+          ? EstimateDepthNoiseBands(depth, config.min_noise_samples * config.noise_bands,
+                                    config.noise_bands)
+          : std::vector<NoiseBand>{};
   const float estimated_sigma_r = static_cast<float>(
       std::max(config.min_sigma_depth, config.noise_sigmas * estimated.value_or(0.0)));
 
@@ -90,7 +149,9 @@ cv::Mat DenoiseDepth(const cv::Mat& depth, const DepthDenoiseConfig& config, dou
         const float z = center_row[u];
         if (!(z > 0.0f)) continue;
         const float sigma_r =
-            use_estimate
+            !bands.empty() ? static_cast<float>(std::max(config.min_sigma_depth,
+                                                         config.noise_sigmas * NoiseAt(bands, z)))
+            : use_estimate
                 ? estimated_sigma_r
                 : static_cast<float>(config.sigma_depth + config.sigma_depth_per_metre * z);
         const float inv_var = 1.0f / (sigma_r * sigma_r);

@@ -41,7 +41,9 @@ struct Keyframe {
   std::vector<Eigen::Vector3d> n_cam;
   double depth_noise = 0.0;   // metres, estimated sigma of the frame's depth (0: unknown)
   double median_depth = 0.0;  // metres, of the target
-  double focal = 0.0;         // pixels, fx of the frame's camera
+  double far_depth = 0.0;     // metres, and the noise there (PreprocessStats::far_depth*)
+  double far_depth_noise = 0.0;
+  double focal = 0.0;  // pixels, fx of the frame's camera
 };
 
 class MemoryPool {

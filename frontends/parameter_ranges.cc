@@ -39,6 +39,7 @@ const std::map<std::string, ParameterRange>& Ranges() {
       {"preprocess.denoise.noise_sigmas", Positive(100)},
       {"preprocess.denoise.min_sigma_depth", Positive(100)},
       {"preprocess.denoise.min_noise_samples", Closed(1, 1e7)},
+      {"preprocess.denoise.noise_bands", Closed(1, 16)},
       {"preprocess.flying_pixels.step", Closed(1, 20)},
       {"preprocess.flying_pixels.max_jump_per_pixel", Positive(10)},
       {"preprocess.outliers.min_component_pixels", Closed(0, 1e7)},

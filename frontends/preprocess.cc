@@ -8,6 +8,29 @@
 namespace ncslam {
 namespace {
 
+// PreprocessStats::far_depth and far_depth_noise: the input depth's noise over the kept pixels
+// at or beyond the 75th percentile of the kept depths.
+void FarDepthNoise(const cv::Mat& input, const cv::Mat& kept, const DepthDenoiseConfig& config,
+                   PreprocessStats& stats) {
+  std::vector<float> z;
+  for (int v = 0; v < kept.rows; ++v) {
+    const float* row = kept.ptr<float>(v);
+    for (int u = 0; u < kept.cols; ++u) {
+      if (row[u] > 0.0f) z.push_back(row[u]);
+    }
+  }
+  if (z.empty()) return;
+  auto quartile = z.begin() + (3 * z.size()) / 4;
+  std::nth_element(z.begin(), quartile, z.end());
+  stats.far_depth = *quartile;
+  if (!config.estimate_noise) return;
+  cv::Mat far = cv::Mat::zeros(input.size(), CV_32FC1);
+  input.copyTo(far, kept > 0.0f);
+  const std::optional<double> sigma =
+      EstimateDepthNoise(far, std::max(1, config.min_noise_samples / 4), 2, *quartile);
+  stats.far_depth_noise = sigma.value_or(0.0);
+}
+
 double MsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
       .count();
@@ -81,6 +104,7 @@ PreprocessedFrame Preprocess(const RgbdFrame& frame, const PreprocessConfig& con
 
   // 2. Denoising.
   auto t = std::chrono::steady_clock::now();
+  const cv::Mat input = depth;
   depth = DenoiseDepth(depth, config.denoise, &stats.depth_noise);
   stats.ms_denoise = MsSince(t);
 
@@ -91,6 +115,7 @@ PreprocessedFrame Preprocess(const RgbdFrame& frame, const PreprocessConfig& con
   stats.removed_small = outlier_stats.removed_small;
   stats.removed_far = outlier_stats.removed_far;
   stats.median_depth = outlier_stats.median_depth;
+  FarDepthNoise(input, depth, config.denoise, stats);
   stats.ms_outliers = MsSince(t);
 
   // 5. Cloud and normals.

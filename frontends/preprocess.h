@@ -52,10 +52,16 @@ struct PreprocessStats {
   int with_normal = 0;        // of those, with a valid normal
   double median_depth = 0.0;  // metres
   double depth_noise = 0.0;   // metres, estimated sigma_n of the input depth (0: not estimated)
-  double ms_denoise = 0.0;    // step 2
-  double ms_outliers = 0.0;   // steps 3 and 4
-  double ms_normals = 0.0;    // step 5
-  double ms_total = 0.0;      // steps 1 to 7
+  // The far part of the target: the 75th percentile of the kept depths, and sigma_n of the input
+  // depth over the kept pixels at least that far (0: not estimated). Match thresholds use them:
+  // a frame with a wing at 3 m and the body at 10 m has one sigma_n, the wing's (stereo noise
+  // grows with z^2), which is too tight for the body's features.
+  double far_depth = 0.0;
+  double far_depth_noise = 0.0;
+  double ms_denoise = 0.0;   // step 2
+  double ms_outliers = 0.0;  // steps 3 and 4
+  double ms_normals = 0.0;   // step 5
+  double ms_total = 0.0;     // steps 1 to 7
 };
 
 struct PreprocessedFrame {

@@ -100,9 +100,18 @@ double NoiseMatchThreshold(const TrackingConfig& c, double depth_noise, double z
 
 Tracker::Thresholds Tracker::PairThresholds(const Keyframe& a, const Keyframe& b) const {
   Thresholds t{config_.ransac, config_.filter};
+  // The noise of the pair's far parts where it is known (the larger of the two), else of the
+  // whole frames: a frame's near parts have less stereo noise, and a threshold from them
+  // threw out the far parts' features (a wing at 3 m over the body at 10 m).
+  const auto noise = [](const Keyframe& k) {
+    return k.far_depth_noise > 0.0 ? k.far_depth_noise : k.depth_noise;
+  };
+  const auto range = [](const Keyframe& k) {
+    return k.far_depth > 0.0 ? k.far_depth : k.median_depth;
+  };
   const double threshold =
-      NoiseMatchThreshold(config_.tracking, std::max(a.depth_noise, b.depth_noise),
-                          std::max(a.median_depth, b.median_depth), std::max(a.focal, b.focal));
+      NoiseMatchThreshold(config_.tracking, std::max(noise(a), noise(b)),
+                          std::max(range(a), range(b)), std::max(a.focal, b.focal));
   if (threshold <= 0.0) return t;
   t.ransac.inlier_threshold = std::max(t.ransac.inlier_threshold, threshold);
   t.ransac.inlier_threshold_per_metre = 0.0;
@@ -416,6 +425,8 @@ std::shared_ptr<Keyframe> Tracker::PrepareFrame(const RgbdFrame& frame,
   keyframe->features.index = frame.index;
   keyframe->depth_noise = pre.stats.depth_noise;
   keyframe->median_depth = pre.stats.median_depth;
+  keyframe->far_depth = pre.stats.far_depth;
+  keyframe->far_depth_noise = pre.stats.far_depth_noise;
   keyframe->focal = frame.K(0, 0);
   result.timings.features_ms = MsSince(t);
   return keyframe;

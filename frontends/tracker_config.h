@@ -118,6 +118,8 @@ void VisitTrackerConfig(TrackerConfig& c, Visitor&& visit) {
         "metres, floor of the range sigma");
   visit("preprocess.denoise.min_noise_samples", p.denoise.min_noise_samples,
         "fewer: the fixed noise model is used");
+  visit("preprocess.denoise.noise_bands", p.denoise.noise_bands,
+        "noise estimated per depth band (quantiles); 1: one value per frame");
   visit("preprocess.flying_pixels.enabled", p.flying_pixels.enabled, "remove flying pixels");
   visit("preprocess.flying_pixels.step", p.flying_pixels.step, "pixels to the neighbours");
   visit("preprocess.flying_pixels.max_jump_per_pixel", p.flying_pixels.max_jump_per_pixel,

@@ -36,6 +36,40 @@ TEST(DepthDenoiseTest, EstimatesTheNoiseOfTheFrame) {
   EXPECT_FALSE(EstimateDepthNoise(cv::Mat(50, 3, CV_32FC1, cv::Scalar(1.0f)), 200).has_value());
 }
 
+// Two surfaces in one frame, a near one with 1 cm of noise and a far one with 9 cm (stereo noise
+// grows with z^2): the bands give each its own sigma, where one estimate for the frame gives
+// the near one's for both.
+TEST(DepthDenoiseTest, EstimatesTheNoisePerDepthBand) {
+  cv::Mat near(test::kHeight, test::kWidth, CV_32FC1, cv::Scalar(3.0f));
+  cv::Mat far(test::kHeight, test::kWidth, CV_32FC1, cv::Scalar(10.0f));
+  test::AddNoise(near, 0.01, 3);
+  test::AddNoise(far, 0.09, 4);
+  cv::Mat depth = near.clone();
+  far(cv::Rect(0, 0, test::kWidth / 3, test::kHeight))
+      .copyTo(depth(cv::Rect(0, 0, test::kWidth / 3, test::kHeight)));
+  const std::vector<NoiseBand> bands = EstimateDepthNoiseBands(depth, 200, 4);
+  ASSERT_EQ(bands.size(), 4u);
+  EXPECT_NEAR(bands.front().sigma, 0.01, 0.002);
+  EXPECT_NEAR(bands.back().depth, 10.0, 0.3);
+  EXPECT_NEAR(bands.back().sigma, 0.09, 0.015);
+  EXPECT_NEAR(NoiseAt(bands, 3.0), 0.01, 0.002);
+  EXPECT_NEAR(NoiseAt(bands, 12.0), bands.back().sigma, 1e-12);  // constant beyond the bands
+  EXPECT_LT(*EstimateDepthNoise(depth, 200), 0.02);              // the frame's one value
+  EXPECT_TRUE(EstimateDepthNoiseBands(cv::Mat(50, 3, CV_32FC1, cv::Scalar(1.0f)), 200, 4).empty());
+  EXPECT_DOUBLE_EQ(NoiseAt({}, 5.0), 0.0);
+  // The far surface is smoothed by its own sigma: with the bands its error falls well below
+  // the 9 cm of noise, with one sigma for the frame (the near one's) it barely does.
+  const cv::Rect far_roi(20, 20, test::kWidth / 3 - 40, test::kHeight - 40);
+  cv::Mat truth = depth.clone();
+  truth(far_roi).setTo(10.0f);
+  DepthDenoiseConfig banded, single;
+  single.noise_bands = 1;
+  const double banded_error = ErrorStats(DenoiseDepth(depth, banded), truth, far_roi).second;
+  const double single_error = ErrorStats(DenoiseDepth(depth, single), truth, far_roi).second;
+  EXPECT_LT(banded_error, 0.5 * 0.09);
+  EXPECT_GT(single_error, 0.8 * 0.09);
+}
+
 TEST(DepthDenoiseTest, ReducesNoiseOnASlantedPlaneWithoutBias) {
   const cv::Mat truth = test::PlaneDepth(Eigen::Vector3d(0.3, -0.2, 1.0).normalized(), 8.0);
   cv::Mat noisy = truth.clone();

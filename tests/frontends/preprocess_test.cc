@@ -23,6 +23,24 @@ TEST(PreprocessTest, GivenMaskIsRespected) {
   EXPECT_LT((pre.centroid_cam - expected).norm(), 1e-4);
 }
 
+// A wing at 3 m (1 cm of noise) over the body at 10 m (9 cm), the wing on most pixels: the far
+// part's depth and noise are reported apart from the frame's one estimate (the wing's), for the
+// match thresholds.
+TEST(PreprocessTest, ReportsTheDepthAndNoiseOfTheFarPart) {
+  cv::Mat depth(test::kHeight, test::kWidth, CV_32FC1, cv::Scalar(0.0f));
+  cv::Mat wing(test::kHeight, test::kWidth, CV_32FC1, cv::Scalar(3.0f));
+  cv::Mat body(test::kHeight, test::kWidth, CV_32FC1, cv::Scalar(10.0f));
+  test::AddNoise(wing, 0.01, 5);
+  test::AddNoise(body, 0.09, 6);
+  wing(cv::Rect(200, 100, 300, 300)).copyTo(depth(cv::Rect(200, 100, 300, 300)));
+  body(cv::Rect(60, 100, 130, 300)).copyTo(depth(cv::Rect(60, 100, 130, 300)));
+  const PreprocessedFrame pre = Preprocess(test::MakeFrame(depth), {});
+  EXPECT_LT(pre.stats.depth_noise, 0.02);
+  EXPECT_NEAR(pre.stats.far_depth, 10.0, 0.3);
+  EXPECT_NEAR(pre.stats.far_depth_noise, 0.09, 0.015);
+  EXPECT_LT(pre.stats.median_depth, 3.5);
+}
+
 TEST(PreprocessTest, GivenMaskWithoutDepthIsNotTarget) {
   cv::Mat depth(test::kHeight, test::kWidth, CV_32FC1, cv::Scalar(0.0f));
   depth(cv::Rect(100, 100, 100, 100)).setTo(5.0f);
