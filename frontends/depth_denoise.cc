@@ -52,19 +52,36 @@ std::vector<NoiseBand> EstimateDepthNoiseBands(const cv::Mat& depth, int min_sam
     }
   }
   std::vector<NoiseBand> out;
-  const size_t per_band = triples.size() / bands;
-  if (static_cast<int>(triples.size()) < min_samples || per_band == 0) return out;
-  std::sort(triples.begin(), triples.end());
+  if (static_cast<int>(triples.size()) < min_samples ||
+      triples.size() < static_cast<size_t>(bands)) {
+    return out;
+  }
+  // Band edges at the quantiles of the mean depth, then each band's median |d| and median
+  // depth: nth_element only (a full sort cost several ms per frame).
+  std::vector<float> means(triples.size());
+  for (size_t i = 0; i < triples.size(); ++i) means[i] = triples[i].first;
+  std::vector<float> edges;  // bands - 1 inner edges, ascending
+  for (int b = 1; b < bands; ++b) {
+    auto q = means.begin() + (b * means.size()) / bands;
+    std::nth_element(means.begin(), q, means.end());
+    edges.push_back(*q);
+  }
+  std::sort(edges.begin(), edges.end());
+  std::vector<std::vector<float>> d(bands), z(bands);
+  for (const auto& [mean, diff] : triples) {
+    const int b =
+        static_cast<int>(std::upper_bound(edges.begin(), edges.end(), mean) - edges.begin());
+    d[b].push_back(diff);
+    z[b].push_back(mean);
+  }
+  const auto median = [](std::vector<float>& v) {
+    auto middle = v.begin() + v.size() / 2;
+    std::nth_element(v.begin(), middle, v.end());
+    return *middle;
+  };
   for (int b = 0; b < bands; ++b) {
-    const auto first = triples.begin() + b * per_band;
-    const auto last = b + 1 == bands ? triples.end() : first + per_band;
-    std::vector<float> d;
-    d.reserve(last - first);
-    for (auto it = first; it != last; ++it) d.push_back(it->second);
-    auto middle = d.begin() + d.size() / 2;
-    std::nth_element(d.begin(), middle, d.end());
-    out.push_back(
-        {(first + (last - first) / 2)->first, kMadToSigma * *middle / kSecondDifferenceGain});
+    if (d[b].empty()) continue;  // ties at an edge
+    out.push_back({median(z[b]), kMadToSigma * median(d[b]) / kSecondDifferenceGain});
   }
   return out;
 }
