@@ -398,7 +398,7 @@ bool Tracker::HoldByDenseTerm(const Keyframe& current, const PreprocessedFrame& 
   result.graph_vertices = solved.parameter_blocks / 2;
   result.graph_edges = solved.residual_blocks;
   const SE3 T = graph_.Pose(current.frame_index);
-  if (result.dense_matches < required || !solved.usable || IsJump(T, T_pred)) {
+  if (result.dense_matches < required || !solved.usable || (check_jump && IsJump(T, T_pred))) {
     return false;
   }
   for (WindowEdge& e : window.edges) e.match = nullptr;  // `refs` ends here
