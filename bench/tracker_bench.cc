@@ -7,7 +7,8 @@
 //   build/bench/ncslam_bench_tracker --benchmark_repetitions=5
 //
 // BM_Track: arguments preset index (0 gaofen_partial, the slowest preset; 1 hubble_large_motion,
-// the largest target) and dense on (1) or off (0). The `Hz` counter is frames per wall-clock
+// the largest target) and dense on (1) or off (0). BM_TrackNoiseBands: preset and
+// preprocess.denoise.noise_bands (4 or 1). The `Hz` counter is frames per wall-clock
 // second of Tracker::Track. BM_TrackWithReconstruction: preset, and the reconstruction on (1)
 // or off (0).
 #include <benchmark/benchmark.h>
@@ -68,6 +69,28 @@ BENCHMARK(BM_Track)
     ->Args({0, 0})
     ->Args({1, 1})
     ->Args({1, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The cost of the depth noise per depth band (preprocess.denoise.noise_bands 4, the default)
+// against one estimate per frame (1): arguments preset and noise_bands.
+void BM_TrackNoiseBands(benchmark::State& state) {
+  const std::vector<RgbdFrame>& frames = Frames(static_cast<int>(state.range(0)));
+  TrackerConfig config;
+  config.preprocess.denoise.noise_bands = static_cast<int>(state.range(1));
+  state.SetLabel(kPresets[state.range(0)] + ", noise_bands " + std::to_string(state.range(1)));
+  for (auto _ : state) {
+    Tracker tracker(config);
+    for (const RgbdFrame& frame : frames) benchmark::DoNotOptimize(tracker.Track(frame));
+  }
+  state.counters["Hz"] = benchmark::Counter(static_cast<double>(frames.size()) * state.iterations(),
+                                            benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_TrackNoiseBands)
+    ->Args({0, 4})
+    ->Args({0, 1})
+    ->Args({1, 4})
+    ->Args({1, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
