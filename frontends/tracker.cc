@@ -574,6 +574,7 @@ FrameResult Tracker::Track(const RgbdFrame& frame) {
   if (!ok && pre.num_points > 0 &&
       HoldByDenseTerm(*keyframe, pre, frame.K, T_pred, !lost_before, result)) {
     ok = true;
+    result.dense_only = true;
     result.state = lost_before ? TrackingState::kRelocalised : TrackingState::kTracking;
     result.note =
         (lost_before ? "relocalised by the dense term (features: " : "dense only (features: ") +

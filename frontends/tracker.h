@@ -70,7 +70,8 @@ struct FrameResult {
   int graph_edges = 0;
   int dense_matches = 0;  // point-to-plane associations in the last graph solve
   bool keyframe = false;
-  std::string note;  // why a frame was lost, etc.
+  bool dense_only = false;  // held (or relocalised) by the dense term alone: the features failed
+  std::string note;         // why a frame was lost, etc.
   StageTimings timings;
 };
 

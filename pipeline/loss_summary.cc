@@ -20,8 +20,7 @@ LossSummary SummariseLosses(const std::vector<FrameResult>& frames) {
         break;
       default:
         if (f.state == TrackingState::kRelocalised) {
-          const bool dense = f.note.find("dense term") != std::string::npos;
-          ++(dense ? s.relocalised_by_dense : s.relocalised_by_features);
+          ++(f.dense_only ? s.relocalised_by_dense : s.relocalised_by_features);
         }
         if (run > 0 && f.has_pose) {
           ++s.recovered;

@@ -208,6 +208,7 @@ TEST_F(TrackerTest, LostFramesWithoutFeaturesAreRelocalisedByTheDenseTerm) {
   }
   for (int k : {8, 9}) EXPECT_EQ(results[k].state, TrackingState::kLost) << k;
   EXPECT_EQ(results[10].state, TrackingState::kRelocalised) << results[10].note;
+  EXPECT_TRUE(results[10].dense_only);
   EXPECT_NE(results[10].note.find("relocalised by the dense term"), std::string::npos)
       << results[10].note;
   for (int k = 11; k < 16; ++k) {

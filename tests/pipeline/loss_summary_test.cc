@@ -29,7 +29,7 @@ std::vector<FrameResult> Frames(const std::string& states) {
         break;
       case 'd':
         f.state = TrackingState::kRelocalised;
-        f.note = "relocalised by the dense term (features: x)";
+        f.dense_only = true;
         break;
       case 's':
         f.state = TrackingState::kSkipped;
