@@ -30,36 +30,54 @@ void CheckConfig(const DepthDenoiseConfig& config) {
   }
 }
 
-}  // namespace
+// The horizontal second differences |z(u-1) - 2 z(u) + z(u+1)| of the valid triples on every
+// row_step-th row whose middle pixel is at least min_depth away, and each triple's mean depth
+// (for the bands: uncorrelated with its second difference, whereas banding by the middle
+// depth would give the nearest band the triples whose middle pixel's noise is negative, a
+// biased estimate).
+struct Triples {
+  std::vector<float> mean;
+  std::vector<float> diff;
+};
 
-std::vector<NoiseBand> EstimateDepthNoiseBands(const cv::Mat& depth, int min_samples, int bands,
-                                               int row_step) {
-  if (depth.type() != CV_32FC1 || row_step < 1 || bands < 1) {
-    throw std::invalid_argument(
-        "EstimateDepthNoiseBands: depth must be CV_32FC1, row_step and bands >= 1");
-  }
-  // (mean depth, |second difference|): banded by the triple's mean, which is uncorrelated with
-  // its second difference (by the middle depth, the nearest band would take the triples whose
-  // middle pixel's noise is negative: a biased estimate).
-  std::vector<std::pair<float, float>> triples;
+Triples CollectTriples(const cv::Mat& depth, int row_step, float min_depth = 0.0f) {
+  Triples t;
   for (int v = 0; v < depth.rows; v += row_step) {
     const float* row = depth.ptr<float>(v);
     for (int u = 1; u + 1 < depth.cols; ++u) {
-      if (row[u - 1] > 0.0f && row[u] > 0.0f && row[u + 1] > 0.0f) {
-        triples.emplace_back((row[u - 1] + row[u] + row[u + 1]) / 3.0f,
-                             std::abs(row[u - 1] - 2.0f * row[u] + row[u + 1]));
+      if (row[u - 1] > 0.0f && row[u] > 0.0f && row[u + 1] > 0.0f && row[u] >= min_depth) {
+        t.mean.push_back((row[u - 1] + row[u] + row[u + 1]) / 3.0f);
+        t.diff.push_back(std::abs(row[u - 1] - 2.0f * row[u] + row[u + 1]));
       }
     }
   }
+  return t;
+}
+
+float Median(std::vector<float>& v) {
+  auto middle = v.begin() + v.size() / 2;
+  std::nth_element(v.begin(), middle, v.end());
+  return *middle;
+}
+
+// sigma_n from second differences (reorders `diff`).
+double NoiseSigma(std::vector<float>& diff) {
+  return kMadToSigma * Median(diff) / kSecondDifferenceGain;
+}
+
+std::optional<double> NoiseOf(std::vector<float> diff, int min_samples) {
+  if (static_cast<int>(diff.size()) < min_samples || diff.empty()) return std::nullopt;
+  return NoiseSigma(diff);
+}
+
+std::vector<NoiseBand> BandsOf(const Triples& t, int min_samples, int bands) {
   std::vector<NoiseBand> out;
-  if (static_cast<int>(triples.size()) < min_samples ||
-      triples.size() < static_cast<size_t>(bands)) {
+  if (static_cast<int>(t.diff.size()) < min_samples || t.diff.size() < static_cast<size_t>(bands)) {
     return out;
   }
   // Band edges at the quantiles of the mean depth, then each band's median |d| and median
   // depth: nth_element only (a full sort cost several ms per frame).
-  std::vector<float> means(triples.size());
-  for (size_t i = 0; i < triples.size(); ++i) means[i] = triples[i].first;
+  std::vector<float> means = t.mean;
   std::vector<float> edges;  // bands - 1 inner edges, ascending
   for (int b = 1; b < bands; ++b) {
     auto q = means.begin() + (b * means.size()) / bands;
@@ -68,22 +86,28 @@ std::vector<NoiseBand> EstimateDepthNoiseBands(const cv::Mat& depth, int min_sam
   }
   std::sort(edges.begin(), edges.end());
   std::vector<std::vector<float>> d(bands), z(bands);
-  for (const auto& [mean, diff] : triples) {
+  for (size_t i = 0; i < t.diff.size(); ++i) {
     const int b =
-        static_cast<int>(std::upper_bound(edges.begin(), edges.end(), mean) - edges.begin());
-    d[b].push_back(diff);
-    z[b].push_back(mean);
+        static_cast<int>(std::upper_bound(edges.begin(), edges.end(), t.mean[i]) - edges.begin());
+    d[b].push_back(t.diff[i]);
+    z[b].push_back(t.mean[i]);
   }
-  const auto median = [](std::vector<float>& v) {
-    auto middle = v.begin() + v.size() / 2;
-    std::nth_element(v.begin(), middle, v.end());
-    return *middle;
-  };
   for (int b = 0; b < bands; ++b) {
     if (d[b].empty()) continue;  // ties at an edge
-    out.push_back({median(z[b]), kMadToSigma * median(d[b]) / kSecondDifferenceGain});
+    out.push_back({Median(z[b]), NoiseSigma(d[b])});
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<NoiseBand> EstimateDepthNoiseBands(const cv::Mat& depth, int min_samples, int bands,
+                                               int row_step) {
+  if (depth.type() != CV_32FC1 || row_step < 1 || bands < 1) {
+    throw std::invalid_argument(
+        "EstimateDepthNoiseBands: depth must be CV_32FC1, row_step and bands >= 1");
+  }
+  return BandsOf(CollectTriples(depth, row_step), min_samples, bands);
 }
 
 double NoiseAt(const std::vector<NoiseBand>& bands, double z) {
@@ -104,19 +128,7 @@ std::optional<double> EstimateDepthNoise(const cv::Mat& depth, int min_samples, 
   if (depth.type() != CV_32FC1 || row_step < 1) {
     throw std::invalid_argument("EstimateDepthNoise: depth must be CV_32FC1, row_step >= 1");
   }
-  std::vector<float> d;
-  for (int v = 0; v < depth.rows; v += row_step) {
-    const float* row = depth.ptr<float>(v);
-    for (int u = 1; u + 1 < depth.cols; ++u) {
-      if (row[u - 1] > 0.0f && row[u] > 0.0f && row[u + 1] > 0.0f && row[u] >= min_depth) {
-        d.push_back(std::abs(row[u - 1] - 2.0f * row[u] + row[u + 1]));
-      }
-    }
-  }
-  if (static_cast<int>(d.size()) < min_samples || d.empty()) return std::nullopt;
-  auto middle = d.begin() + d.size() / 2;
-  std::nth_element(d.begin(), middle, d.end());
-  return kMadToSigma * *middle / kSecondDifferenceGain;
+  return NoiseOf(std::move(CollectTriples(depth, row_step, min_depth).diff), min_samples);
 }
 
 cv::Mat DenoiseDepth(const cv::Mat& depth, const DepthDenoiseConfig& config, double* noise_sigma) {
@@ -126,17 +138,20 @@ cv::Mat DenoiseDepth(const cv::Mat& depth, const DepthDenoiseConfig& config, dou
   CheckConfig(config);
 
   // Range sigma: estimated (one value for the frame) or the fixed model (per pixel).
+  // Per depth band where there are samples enough (stereo noise grows with z^2: a wing at 3 m
+  // and the body at 10 m in one frame differ ninefold), else the frame's one estimate; both
+  // from one pass over the image.
   std::optional<double> estimated;
-  if (config.estimate_noise) estimated = EstimateDepthNoise(depth, config.min_noise_samples);
+  std::vector<NoiseBand> bands;
+  if (config.estimate_noise) {
+    const Triples triples = CollectTriples(depth, 2);
+    estimated = NoiseOf(triples.diff, config.min_noise_samples);
+    if (estimated && config.noise_bands > 1) {
+      bands = BandsOf(triples, config.min_noise_samples * config.noise_bands, config.noise_bands);
+    }
+  }
   if (noise_sigma != nullptr) *noise_sigma = estimated.value_or(0.0);
   const bool use_estimate = estimated.has_value();
-  // Per depth band where there are samples enough (stereo noise grows with z^2: a wing at 3 m
-  // and the body at 10 m in one frame differ ninefold), else the frame's one estimate.
-  const std::vector<NoiseBand> bands =
-      use_estimate && config.noise_bands > 1
-          ? EstimateDepthNoiseBands(depth, config.min_noise_samples * config.noise_bands,
-                                    config.noise_bands)
-          : std::vector<NoiseBand>{};
   const float estimated_sigma_r = static_cast<float>(
       std::max(config.min_sigma_depth, config.noise_sigmas * estimated.value_or(0.0)));
 
