@@ -52,17 +52,22 @@ const std::vector<RgbdFrame>& Frames(int preset) {
   return cache.emplace(preset, std::move(frames)).first->second;
 }
 
-void BM_Track(benchmark::State& state) {
-  const std::vector<RgbdFrame>& frames = Frames(static_cast<int>(state.range(0)));
-  TrackerConfig config;
-  config.dense.enabled = state.range(1) != 0;
-  state.SetLabel(kPresets[state.range(0)] + (config.dense.enabled ? ", dense" : ", features only"));
+// Tracks the whole sequence once per iteration; the `Hz` counter is frames per second.
+void TrackEveryFrame(benchmark::State& state, const std::vector<RgbdFrame>& frames,
+                     const TrackerConfig& config) {
   for (auto _ : state) {
     Tracker tracker(config);
     for (const RgbdFrame& frame : frames) benchmark::DoNotOptimize(tracker.Track(frame));
   }
   state.counters["Hz"] = benchmark::Counter(static_cast<double>(frames.size()) * state.iterations(),
                                             benchmark::Counter::kIsRate);
+}
+
+void BM_Track(benchmark::State& state) {
+  TrackerConfig config;
+  config.dense.enabled = state.range(1) != 0;
+  state.SetLabel(kPresets[state.range(0)] + (config.dense.enabled ? ", dense" : ", features only"));
+  TrackEveryFrame(state, Frames(static_cast<int>(state.range(0))), config);
 }
 BENCHMARK(BM_Track)
     ->Args({0, 1})
@@ -75,16 +80,10 @@ BENCHMARK(BM_Track)
 // The cost of the depth noise per depth band (preprocess.denoise.noise_bands 4, the default)
 // against one estimate per frame (1): arguments preset and noise_bands.
 void BM_TrackNoiseBands(benchmark::State& state) {
-  const std::vector<RgbdFrame>& frames = Frames(static_cast<int>(state.range(0)));
   TrackerConfig config;
   config.preprocess.denoise.noise_bands = static_cast<int>(state.range(1));
   state.SetLabel(kPresets[state.range(0)] + ", noise_bands " + std::to_string(state.range(1)));
-  for (auto _ : state) {
-    Tracker tracker(config);
-    for (const RgbdFrame& frame : frames) benchmark::DoNotOptimize(tracker.Track(frame));
-  }
-  state.counters["Hz"] = benchmark::Counter(static_cast<double>(frames.size()) * state.iterations(),
-                                            benchmark::Counter::kIsRate);
+  TrackEveryFrame(state, Frames(static_cast<int>(state.range(0))), config);
 }
 BENCHMARK(BM_TrackNoiseBands)
     ->Args({0, 4})
