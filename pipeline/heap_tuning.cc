@@ -16,4 +16,12 @@ bool KeepLargeBlocksInHeap(std::size_t max_heap_block) {
 #endif
 }
 
+bool ReleaseFreeHeapMemory() {
+#if defined(__GLIBC__)
+  return malloc_trim(0) == 1;
+#else
+  return false;
+#endif
+}
+
 }  // namespace ncslam

@@ -18,4 +18,10 @@ namespace ncslam {
 // Returns false where the C library is not glibc (nothing is done) or rejects the size.
 bool KeepLargeBlocksInHeap(std::size_t max_heap_block = std::size_t{32} << 20);
 
+// Returns the free memory of every allocator arena to the system (glibc: malloc_trim(0)), the
+// counterpart of KeepLargeBlocksInHeap for the rare points where a large transient allocation
+// has just gone (a reconstruction round): the next frame's buffers then fault in again once.
+// Returns false where the C library is not glibc or nothing could be released.
+bool ReleaseFreeHeapMemory();
+
 }  // namespace ncslam

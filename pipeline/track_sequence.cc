@@ -23,6 +23,7 @@
 #include "ncslam/io/symmetry_io.h"
 #include "ncslam/io/tum_trajectory.h"
 #include "ncslam/pipeline/axes_overlay.h"
+#include "ncslam/pipeline/heap_tuning.h"
 #include "ncslam/pipeline/model_render.h"
 #include "ncslam/pipeline/pose_plot.h"
 #include "ncslam/pipeline/recon_input.h"
@@ -337,8 +338,8 @@ TrackSummary TrackSequence(const TrackOptions& options) {
   std::vector<FrameResult> results;
   std::unique_ptr<recon::Reconstructor> reconstructor;
   if (options.config.recon.enabled) {
-    reconstructor =
-        std::make_unique<recon::Reconstructor>(options.config.recon, tracker.graph().graph());
+    reconstructor = std::make_unique<recon::Reconstructor>(
+        options.config.recon, tracker.graph().graph(), [] { ReleaseFreeHeapMemory(); });
   } else {
     summary.recon_note = "disabled (recon.enabled: false)";
   }

@@ -67,8 +67,9 @@ void ValidateReconConfig(const ReconConfig& c) {
   Require(c.held_images >= 0 && c.held_images <= 100000, "held_images", "in [0, 100000]");
 }
 
-Reconstructor::Reconstructor(const ReconConfig& config, FactorGraph& graph)
-    : config_(config), graph_(graph) {
+Reconstructor::Reconstructor(const ReconConfig& config, FactorGraph& graph,
+                             std::function<void()> release_memory)
+    : config_(config), graph_(graph), release_memory_(std::move(release_memory)) {
   ValidateReconConfig(config_);
   if (config_.background) worker_ = std::thread([this] { Worker(); });
 }
@@ -126,6 +127,7 @@ void Reconstructor::Finish() {
   }
   wake_.notify_all();
   if (worker_.joinable()) worker_.join();
+  if (release_memory_) release_memory_();
   RunRound(/*last=*/true);
 }
 
@@ -162,6 +164,12 @@ void Reconstructor::RunRound(bool last) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (summary_.rounds.empty()) summary_.note = "no keyframe reached the reconstruction";
     return;
+  }
+  if (last) {
+    // The last round rebuilds the field from the base and every image held: the previous
+    // round's field would only sit beside it until it is replaced.
+    std::lock_guard<std::mutex> lock(mutex_);
+    field_.reset();
   }
 
   // Free: the newest keyframes not refined yet (every one in the last round), never the anchor
@@ -233,13 +241,16 @@ void Reconstructor::RunRound(bool last) {
     ++written;
   }
   if (!last) RetireImages(voxel_size);
-  std::lock_guard<std::mutex> lock(mutex_);
-  refined_.insert(refined_.end(), written_frames.begin(), written_frames.end());
-  summary_.refined_keyframes += written;
-  summary_.rejected_updates += rejected;
-  summary_.peak_field_bytes = std::max(summary_.peak_field_bytes, result.stats.field_bytes);
-  summary_.rounds.push_back(result.stats);
-  field_ = result.field;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    refined_.insert(refined_.end(), written_frames.begin(), written_frames.end());
+    summary_.refined_keyframes += written;
+    summary_.rejected_updates += rejected;
+    summary_.peak_field_bytes = std::max(summary_.peak_field_bytes, result.stats.field_bytes);
+    summary_.rounds.push_back(result.stats);
+    field_ = result.field;
+  }
+  if (release_memory_ && !last) release_memory_();
 }
 
 void Reconstructor::RetireImages(double voxel_size) {

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <condition_variable>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -47,8 +48,13 @@ struct ReconSummary {
 class Reconstructor {
  public:
   // `graph` is the tracker's keyframe graph (PoseKey(frame) = T_cam_srf); it must outlive this.
+  // `release_memory`, when given, runs after every round and before the last one: the
+  // application's way to hand the memory a round freed back to the system (a round's solve is
+  // the largest transient allocation of a run, and the background thread's allocator arena
+  // would otherwise keep it beside the last round's, which runs in the caller's thread).
   // Throws std::invalid_argument for an invalid config.
-  Reconstructor(const ReconConfig& config, FactorGraph& graph);
+  Reconstructor(const ReconConfig& config, FactorGraph& graph,
+                std::function<void()> release_memory = {});
   ~Reconstructor();  // stops the background thread (the round in progress finishes first)
   Reconstructor(const Reconstructor&) = delete;
   Reconstructor& operator=(const Reconstructor&) = delete;
@@ -73,6 +79,7 @@ class Reconstructor {
 
   ReconConfig config_;
   FactorGraph& graph_;
+  std::function<void()> release_memory_;
   mutable std::mutex mutex_;  // images_, pending_, stop_, summary_, field_
   std::condition_variable wake_;
   std::map<int, std::shared_ptr<const KeyframeImage>> images_;

@@ -1,3 +1,3 @@
 ncslam_add_test_suite(ncslam_pipeline_tests
-  SOURCES loss_summary_test.cc recon_input_test.cc
+  SOURCES heap_tuning_test.cc loss_summary_test.cc recon_input_test.cc
   LIBS ncslam_pipeline ncslam_sim)

@@ -113,6 +113,33 @@ TEST(Reconstructor, ForegroundRoundsRunWhenDue) {
   EXPECT_TRUE(graph.IsFixed(PoseKey(1)));  // refined by the first round
 }
 
+// The application's memory release (pipeline/heap_tuning.h) runs once after every round, in
+// the thread that ran it, and once more before the last round, so that the memory a round freed
+// is not kept beside the last round's.
+TEST(Reconstructor, ReleasesMemoryAfterEveryRoundAndBeforeTheLast) {
+  const test::Box box;
+  const std::vector<SE3> cameras = BoxCameras();
+  FactorGraph graph;
+  ReconConfig config = SmallConfig();
+  config.background = false;
+  std::vector<size_t> rounds_at_release;
+  Reconstructor* self = nullptr;
+  Reconstructor reconstructor(config, graph,
+                              [&] { rounds_at_release.push_back(self->Summary().rounds.size()); });
+  self = &reconstructor;
+  for (size_t i = 0; i < 4; ++i) {
+    graph.AddPose(PoseKey(i), cameras[i]);
+    if (i == 0) graph.SetFixed(PoseKey(0), true);
+    reconstructor.AddKeyframe(std::make_shared<KeyframeImage>(
+        test::RenderBox(box, cameras[i], static_cast<int>(i), 160, 120, 150.0)));
+  }
+  reconstructor.Finish();
+  // Rounds after keyframes 2 and 4 (round_keyframes 2), then the release before the last round.
+  EXPECT_EQ(rounds_at_release, (std::vector<size_t>{1, 2, 2}));
+  EXPECT_EQ(reconstructor.Summary().rounds.size(), 3u);
+  EXPECT_GT(reconstructor.Mesh().NumTriangles(), 0);
+}
+
 // Bounded memory: with recon.held_images = 1, the images of older keyframes are fused into
 // the base field after each round and dropped. The last round then fuses only what is held, on
 // top of that field, and the model still covers every view: about as many triangles as with
