@@ -13,6 +13,11 @@
 
 namespace ncslam::sim {
 
+// The generator's output version: raised whenever the same options give different files
+// (a renderer, sensor or preset change), so that caches of generated sequences (`ncslam bench`)
+// know theirs are stale.
+inline constexpr int kGeneratorVersion = 1;
+
 struct GenerateOptions {
   std::string preset = "demo";
   std::filesystem::path out;

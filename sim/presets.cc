@@ -5,6 +5,72 @@
 namespace ncslam::sim {
 namespace {
 
+// The rest of the paper's grid (three targets x four conditions, the `paper` suite of `ncslam
+// bench`): each condition's trajectory and light as in the preset above that has it, at ranges
+// that fit each target in the image (Hubble ~13 m long, by lidar; Gaofen ~7 m with its wings;
+// the 3U CubeSat 0.34 m).
+void AddConditionGrid(std::vector<Preset>& presets) {
+  struct Target {
+    const char* model;
+    const char* label;
+    const char* prefix;
+    double fov;
+    double near_range;  // the condition presets' ranges, in units of this
+  };
+  const Target targets[] = {{"hubble", "Hubble-like telescope", "hubble", 50.0, 20.0},
+                            {"gaofen", "Gaofen-like satellite", "gaofen", 60.0, 6.0},
+                            {"cubesat_3u", "3U CubeSat", "cubesat", 50.0, 0.9}};
+  for (const Target& t : targets) {
+    const auto add = [&](const std::string& condition, const std::string& what, const auto& set) {
+      const std::string name = std::string(t.prefix) + "_" + condition;
+      for (const Preset& p : presets) {
+        if (p.name == name) return;  // defined above
+      }
+      Preset p;
+      p.name = name;
+      p.model = t.model;
+      p.horizontal_fov_deg = t.fov;
+      p.description = std::string(t.label) + ": " + what + " (the paper's grid)";
+      set(p.trajectory);
+      presets.push_back(p);
+    };
+    const double r = t.near_range;
+    add("large_motion", "tumbling at up to 12 deg/s with sudden changes of angular acceleration",
+        [&](TrajectorySpec& s) {
+          s.spin_rate_deg_s = 8.0;
+          s.max_spin_rate_deg_s = 12.0;
+          s.accel_changes_per_s = 0.5;
+          s.max_accel_deg_s2 = 4.0;
+          s.start_range = 1.5 * r;
+          s.end_range = 1.1 * r;
+          s.flyaround_rate_deg_s = 1.0;
+          s.sun_phase_deg = 50.0;
+        });
+    add("specular", "lit from near the camera (saturated specular highlights), 3 deg/s tumble",
+        [&](TrajectorySpec& s) {
+          s.spin_rate_deg_s = 3.0;
+          s.start_range = 1.6 * r;
+          s.end_range = r;
+          s.sun_phase_deg = 12.0;
+        });
+    add("symmetric", "6 deg/s tumble seen close, where look-alike views come round",
+        [&](TrajectorySpec& s) {
+          s.spin_rate_deg_s = 6.0;
+          s.start_range = 1.4 * r;
+          s.end_range = r;
+          s.sun_phase_deg = 60.0;
+        });
+    add("partial", "the camera's pointing swings sideways so the target leaves the image in part",
+        [&](TrajectorySpec& s) {
+          s.spin_rate_deg_s = 3.0;
+          s.start_range = 1.4 * r;
+          s.end_range = 1.1 * r;
+          s.pointing_swing = 0.9;
+          s.pointing_period_s = 6.0;
+        });
+  }
+}
+
 std::vector<Preset> MakePresets() {
   std::vector<Preset> presets;
   {
@@ -109,6 +175,7 @@ std::vector<Preset> MakePresets() {
     p.trajectory.sun_phase_deg = 150.0;
     presets.push_back(p);
   }
+  AddConditionGrid(presets);
   return presets;
 }
 
