@@ -9,6 +9,7 @@ class App;
 
 namespace ncslam::apps {
 
+void AddBenchCommand(CLI::App& app);
 void AddDemoCommand(CLI::App& app);
 void AddEvalCommand(CLI::App& app);
 void AddGenerateCommand(CLI::App& app);

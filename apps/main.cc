@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
       "ncslam: 6-DoF pose tracking and 3D reconstruction of an unknown spacecraft from RGB-D "
       "sequences.\nRun `ncslam <subcommand> --help` for the options of each subcommand."};
   app.require_subcommand(1);
+  ncslam::apps::AddBenchCommand(app);
   ncslam::apps::AddDemoCommand(app);
   ncslam::apps::AddEvalCommand(app);
   ncslam::apps::AddGenerateCommand(app);

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <iostream>
+#include <optional>
 
 #include "apps/commands.h"
 #include "apps/progress_bar.h"
@@ -29,6 +30,7 @@ struct TrackArgs {
   bool no_recon = false;
   bool no_recon_pose_opt = false;
   std::string trfe_weights;
+  std::string tracker = "ncslam";
 };
 
 TrackerConfig ConfigFrom(const TrackArgs& args) {
@@ -61,9 +63,10 @@ void PrintSummary(const TrackSummary& s, const std::string& out, bool plot) {
   const StageTimings& m = s.median_ms;
   std::cout << fmt::format(
       "Tracked {} of {} frames at {:.1f} Hz (tracking only; reading images took {:.1f} s more), "
-      "{} keyframes;{}\n  median ms per frame: preprocess {:.1f}, features {:.1f}, matching "
+      "{} keyframes{};{}\n  median ms per frame: preprocess {:.1f}, features {:.1f}, matching "
       "{:.1f}, 3D filter {:.1f}, RANSAC {:.1f}, graph {:.1f}, total {:.1f}\n",
-      TrackedFrames(s), s.frames, s.frame_rate_hz, s.reading_seconds, s.keyframes, states,
+      TrackedFrames(s), s.frames, s.frame_rate_hz, s.reading_seconds, s.keyframes,
+      s.tracker == "ncslam" ? "" : " (tracker " + s.tracker + ": total time only)", states,
       m.preprocess_ms, m.features_ms, m.matching_ms, m.filter_ms, m.ransac_ms, m.graph_ms,
       m.total_ms);
   if (s.losses.episodes > 0) {
@@ -109,8 +112,10 @@ void PrintSummary(const TrackSummary& s, const std::string& out, bool plot) {
 
 TrackSummary RunTracking(const std::string& data, const std::string& out,
                          const TrackerConfig& config, int max_frames, bool plot, bool draw_axes,
-                         const std::string& trfe_weights = "") {
+                         const std::string& trfe_weights = "",
+                         std::optional<PeerMethod> peer = std::nullopt) {
   TrackOptions options;
+  options.peer = peer;
   options.trfe_weights = trfe_weights;
   options.data = data;
   options.out = out;
@@ -163,6 +168,12 @@ void AddTrackCommand(CLI::App& app) {
                 "optimisation')");
   cmd->add_option("--trfe-weights", args->trfe_weights,
                   "TRFE-Net weights (default models/trfe_net.pt of the source tree)");
+  cmd->add_option("--tracker", args->tracker,
+                  "ncslam (default), or a peer to compare with on the same data: opencv-rgbdicp "
+                  "(OpenCV contrib's RgbdICPOdometry, frame to frame), opencv-rgbd "
+                  "(RgbdOdometry) or opencv-icp (ICPOdometry); peers write the same outputs, "
+                  "without model.ply or TRFE (docs/BENCHMARKS.md)")
+      ->check(CLI::IsMember({"ncslam", "opencv-rgbdicp", "opencv-rgbd", "opencv-icp"}));
   cmd->add_flag("--print-config", args->print_config,
                 "Print every parameter with its value and exit");
   cmd->callback([args] {
@@ -174,8 +185,9 @@ void AddTrackCommand(CLI::App& app) {
     if (args->data.empty() || args->out.empty()) {
       throw std::invalid_argument("--data SEQ_DIR and --out RUN_DIR are required");
     }
-    const TrackSummary summary = RunTracking(args->data, args->out, config, args->max_frames,
-                                             !args->no_plot, args->draw_axes, args->trfe_weights);
+    const TrackSummary summary =
+        RunTracking(args->data, args->out, config, args->max_frames, !args->no_plot,
+                    args->draw_axes, args->trfe_weights, ParsePeerMethod(args->tracker));
     PrintSummary(summary, args->out, !args->no_plot);
     if (TrackedFrames(summary) == 0) {
       // The run's files say what happened to each frame; the status says nothing was tracked.

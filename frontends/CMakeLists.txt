@@ -3,7 +3,7 @@
 # matching, the 3D consistency filter, RANSAC, the memory pool, the keyframe graph, the tracker
 # and TRF estimation (docs/ARCHITECTURE.md). Frontends may use OpenCV (cv::Mat in the frame
 # structs); core, factors and backends must not.
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d rgbd)
 
 ncslam_add_library(ncslam_frontends frontends SOURCES
   consistency_filter.cc
@@ -15,6 +15,7 @@ ncslam_add_library(ncslam_frontends frontends SOURCES
   flying_pixels.cc
   memory_pool.cc
   normal_map.cc
+  opencv_odometry.cc
   parameter_ranges.cc
   keyframe_graph.cc
   preprocess.cc
@@ -28,6 +29,6 @@ ncslam_add_library(ncslam_frontends frontends SOURCES
 )
 target_link_libraries(ncslam_frontends
   PUBLIC ncslam_backends ncslam_io ncslam_factors ncslam_trfe
-         opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_calib3d
+         opencv_core opencv_imgproc opencv_imgcodecs opencv_features2d opencv_calib3d opencv_rgbd
   PRIVATE fmt::fmt yaml-cpp
 )

@@ -6,6 +6,9 @@ find_package(CLI11 REQUIRED)
 
 ncslam_add_library(ncslam_pipeline pipeline SOURCES
   axes_overlay.cc
+  bench_report.cc
+  bench_runner.cc
+  bench_suite.cc
   heap_tuning.cc
   loss_summary.cc
   model_render.cc

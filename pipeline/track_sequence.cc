@@ -129,7 +129,16 @@ void WriteRunYaml(const fs::path& path, const TrackOptions& options, const Track
     out << "notes:  # what the sequence reader assumed or passed over\n";
     for (const std::string& note : s.notes) out << "  - " << YamlQuoted(note) << "\n";
   }
-  out << "frames: " << s.frames << "\n";
+  out << "tracker: " << s.tracker;
+  if (options.peer) {
+    const PeerOdometryConfig c = DefaultPeerOdometryConfig(*options.peer);
+    out << "  # OpenCV contrib cv::rgbd odometry, frame to frame (frontends/opencv_odometry.h): "
+           "depth "
+        << c.min_depth_m << "-" << c.max_depth_m << " m, max depth difference "
+        << c.max_depth_diff_ratio << " z, max motion " << c.max_translation_ratio << " z and "
+        << c.max_rotation_deg << " deg per frame, " << c.iterations.size() << " pyramid levels";
+  }
+  out << "\nframes: " << s.frames << "\n";
   if (s.trf) {
     out << "pose_frame: trf  # poses are T_cam_trf = T_cam_srf * T_srf_trf (spacecraft-centric)\n";
   } else {
@@ -180,6 +189,10 @@ void WriteRunYaml(const fs::path& path, const TrackOptions& options, const Track
 
 // TRFE-Net when enabled and weights exist; the reason otherwise.
 std::unique_ptr<trfe::TrfePredictor> LoadPredictor(const TrackOptions& options, std::string* note) {
+  if (options.peer) {
+    *note = "not with the peer tracker " + PeerMethodName(*options.peer);
+    return nullptr;
+  }
   if (!options.config.trfe.enabled) {
     *note = "disabled (trfe.enabled: false)";
     return nullptr;
@@ -297,6 +310,22 @@ bool ScoreRun(const TrackOptions& options, const io::PoseMap& estimates, TrackSu
   return true;
 }
 
+// The peer's frame in the tracker's terms: states, pose and the time as the total stage time.
+// `initialised`: the frames before had no pose (this one defines the SRF when it has one).
+FrameResult PeerFrameResult(const PeerResult& p, bool initialised) {
+  FrameResult r;
+  r.frame_index = p.frame_index;
+  r.has_pose = p.has_pose;
+  r.T_cam_srf = p.T_cam_srf;
+  r.state = !p.has_pose   ? TrackingState::kWaiting
+            : !p.ok       ? TrackingState::kLost
+            : initialised ? TrackingState::kTracking
+                          : TrackingState::kInitialised;
+  r.timings.total_ms = 1e3 * p.seconds;
+  r.note = p.note;
+  return r;
+}
+
 }  // namespace
 
 TrackSummary TrackSequence(const TrackOptions& options) {
@@ -337,7 +366,12 @@ TrackSummary TrackSequence(const TrackOptions& options) {
   if (options.max_frames) total = std::min(total, *options.max_frames);
   std::vector<FrameResult> results;
   std::unique_ptr<recon::Reconstructor> reconstructor;
-  if (options.config.recon.enabled) {
+  std::unique_ptr<PeerOdometry> peer;
+  if (options.peer) {
+    peer = std::make_unique<PeerOdometry>(DefaultPeerOdometryConfig(*options.peer));
+    summary.tracker = PeerMethodName(*options.peer);
+    summary.recon_note = "not with the peer tracker " + summary.tracker;
+  } else if (options.config.recon.enabled) {
     reconstructor = std::make_unique<recon::Reconstructor>(
         options.config.recon, tracker.graph().graph(), [] { ReleaseFreeHeapMemory(); });
   } else {
@@ -364,7 +398,8 @@ TrackSummary TrackSequence(const TrackOptions& options) {
     summary.reading_seconds +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     start = std::chrono::steady_clock::now();
-    const FrameResult result = tracker.Track(frame);
+    const FrameResult result =
+        peer ? PeerFrameResult(peer->Track(frame), !estimates.empty()) : tracker.Track(frame);
     summary.tracking_seconds +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     // Lost frames get no pose file (docs/DATASET.md): their pose is only the prediction.
@@ -428,7 +463,7 @@ TrackSummary TrackSequence(const TrackOptions& options) {
   }
   summary.frames = total;
   summary.frame_rate_hz = summary.tracking_seconds > 0 ? total / summary.tracking_seconds : 0.0;
-  summary.keyframes = tracker.pool().size();
+  summary.keyframes = peer ? 0 : tracker.pool().size();
   summary.graph_variables = static_cast<int>(tracker.graph().graph().NumVariables());
   summary.graph_factors = static_cast<int>(tracker.graph().graph().NumFactors());
   summary.median_ms = MedianTimings(results);

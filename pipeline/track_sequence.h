@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "ncslam/eval/run_evaluation.h"
+#include "ncslam/frontends/opencv_odometry.h"
 #include "ncslam/frontends/tracker.h"
 #include "ncslam/pipeline/loss_summary.h"
 #include "ncslam/recon/reconstructor.h"
@@ -41,10 +42,15 @@ struct TrackOptions {
   bool plot = true;
   bool draw_axes = false;  // RUN/overlay/NNNNNN.png: the tracked axes over each colour image
   std::filesystem::path trfe_weights;  // empty: trfe::DefaultTrfeWeights()
+  // Instead of ncslam's tracker, OpenCV's frame-to-frame RGB-D odometry (the peer a user would
+  // pick otherwise; frontends/opencv_odometry.h), for comparisons on the same data with the
+  // same outputs and scores. No reconstruction, no TRFE: its poses stay in the SRF.
+  std::optional<PeerMethod> peer;
   std::function<void(int done, int total, const FrameResult& frame)> progress;
 };
 
 struct TrackSummary {
+  std::string tracker = "ncslam";  // or the peer's name (PeerMethodName)
   int frames = 0;
   double tracking_seconds = 0.0;  // inside Tracker::Track only (not image reading or writing)
   double reading_seconds = 0.0;

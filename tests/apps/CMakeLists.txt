@@ -1,6 +1,7 @@
 # End-to-end tests of the `ncslam` program: they run the built binary on files they write.
 ncslam_add_test_suite(ncslam_apps_tests
   SOURCES
+    bench_command_test.cc
     eval_command_test.cc
     generate_command_test.cc
     track_command_test.cc

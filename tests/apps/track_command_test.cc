@@ -108,6 +108,27 @@ TEST_F(TrackCommandTest, AblationsAndConfigAreRecorded) {
   EXPECT_FALSE(fs::exists(run / "out" / "euler_angles.png"));
 }
 
+// The peer (OpenCV's RGB-D odometry, frontends/opencv_odometry.h) through the same command:
+// the same outputs and scores, no model, no TRFE, its name and settings in run.yaml.
+TEST_F(TrackCommandTest, RunsThePeerTrackerWithTheSameOutputs) {
+  TempDir run;
+  const CommandResult r =
+      RunNcslam("track --tracker opencv-rgbdicp --data " + Seq() + " --out " + run.path().string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(Contains(r.stdout_only, "tracker opencv-rgbdicp")) << r.stdout_only;
+  EXPECT_TRUE(Contains(r.stdout_only, "E_R")) << r.stdout_only;
+  EXPECT_GE(io::ReadPoseDirectory(run / "ob_in_cam").size(), 15u);
+  const std::string yaml = test::ReadFile(run / "run.yaml");
+  EXPECT_TRUE(Contains(yaml, "tracker: opencv-rgbdicp  # OpenCV contrib")) << yaml;
+  EXPECT_TRUE(Contains(yaml, "not with the peer tracker")) << yaml;
+  EXPECT_TRUE(fs::exists(run / "report.txt"));
+  EXPECT_FALSE(fs::exists(run / "model.ply"));
+  const CommandResult bad =
+      RunNcslam("track --tracker orb-slam --data " + Seq() + " --out " + run.path().string());
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_TRUE(Contains(bad.output, "--tracker")) << bad.output;
+}
+
 TEST_F(TrackCommandTest, PrintConfigAndErrors) {
   CommandResult r = RunNcslam("track --print-config");
   ASSERT_EQ(r.exit_code, 0) << r.output;

@@ -11,6 +11,7 @@ ncslam_add_test_suite(ncslam_frontend_tests
     keyframe_graph_test.cc
     memory_pool_test.cc
     normal_map_test.cc
+    opencv_odometry_test.cc
     parameter_ranges_test.cc
     preprocess_test.cc
     ransac_test.cc

@@ -1,3 +1,4 @@
 ncslam_add_test_suite(ncslam_pipeline_tests
-  SOURCES heap_tuning_test.cc loss_summary_test.cc recon_input_test.cc
-  LIBS ncslam_pipeline ncslam_sim)
+  SOURCES bench_report_test.cc bench_suite_test.cc heap_tuning_test.cc loss_summary_test.cc
+          recon_input_test.cc
+  LIBS ncslam_pipeline ncslam_sim fmt::fmt)
