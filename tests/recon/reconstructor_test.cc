@@ -30,6 +30,16 @@ ReconConfig SmallConfig() {
   return config;
 }
 
+// Keyframe i of BoxCameras(): its pose into the graph (frame 0 fixed when `fix_first`), its
+// rendered image to the reconstruction.
+void AddBoxKeyframe(const test::Box& box, const std::vector<SE3>& cameras, size_t i,
+                    FactorGraph& graph, Reconstructor& reconstructor, bool fix_first = true) {
+  graph.AddPose(PoseKey(i), cameras[i]);
+  if (i == 0 && fix_first) graph.SetFixed(PoseKey(0), true);
+  reconstructor.AddKeyframe(std::make_shared<KeyframeImage>(
+      test::RenderBox(box, cameras[i], static_cast<int>(i), 160, 120, 150.0)));
+}
+
 // Keyframes added while tracking go through background rounds: the refined ones are written
 // back to the graph and fixed (the anchor never moves), and Finish() builds the model from all.
 TEST(Reconstructor, BackgroundRoundsRefineAndFixKeyframesThenFinishBuildsTheModel) {
@@ -84,9 +94,7 @@ TEST(Reconstructor, DropsKeyframesThatLeftTheGraph) {
   config.round_keyframes = 100;  // no round before Finish()
   Reconstructor reconstructor(config, graph);
   for (size_t i = 0; i < 3; ++i) {
-    graph.AddPose(PoseKey(i), cameras[i]);
-    reconstructor.AddKeyframe(std::make_shared<KeyframeImage>(
-        test::RenderBox(box, cameras[i], static_cast<int>(i), 160, 120, 150.0)));
+    AddBoxKeyframe(box, cameras, i, graph, reconstructor, /*fix_first=*/false);
   }
   graph.RemoveVariable(PoseKey(1));
   reconstructor.Finish();
@@ -104,10 +112,7 @@ TEST(Reconstructor, ForegroundRoundsRunWhenDue) {
   config.background = false;
   Reconstructor reconstructor(config, graph);
   for (size_t i = 0; i < 4; ++i) {
-    graph.AddPose(PoseKey(i), cameras[i]);
-    if (i == 0) graph.SetFixed(PoseKey(0), true);
-    reconstructor.AddKeyframe(std::make_shared<KeyframeImage>(
-        test::RenderBox(box, cameras[i], static_cast<int>(i), 160, 120, 150.0)));
+    AddBoxKeyframe(box, cameras, i, graph, reconstructor);
     EXPECT_EQ(reconstructor.Summary().rounds.size(), (i + 1) / 2) << "after keyframe " << i;
   }
   EXPECT_TRUE(graph.IsFixed(PoseKey(1)));  // refined by the first round
@@ -128,10 +133,7 @@ TEST(Reconstructor, ReleasesMemoryAfterEveryRoundAndBeforeTheLast) {
                               [&] { rounds_at_release.push_back(self->Summary().rounds.size()); });
   self = &reconstructor;
   for (size_t i = 0; i < 4; ++i) {
-    graph.AddPose(PoseKey(i), cameras[i]);
-    if (i == 0) graph.SetFixed(PoseKey(0), true);
-    reconstructor.AddKeyframe(std::make_shared<KeyframeImage>(
-        test::RenderBox(box, cameras[i], static_cast<int>(i), 160, 120, 150.0)));
+    AddBoxKeyframe(box, cameras, i, graph, reconstructor);
   }
   reconstructor.Finish();
   // Rounds after keyframes 2 and 4 (round_keyframes 2), then the release before the last round.
@@ -156,10 +158,7 @@ TEST(Reconstructor, RetiredImagesStayInTheModel) {
     config.held_images = held;
     Reconstructor reconstructor(config, graph);
     for (size_t i = 0; i < cameras.size(); ++i) {
-      graph.AddPose(PoseKey(i), cameras[i]);
-      if (i == 0) graph.SetFixed(PoseKey(0), true);
-      reconstructor.AddKeyframe(std::make_shared<KeyframeImage>(
-          test::RenderBox(box, cameras[i], static_cast<int>(i), 160, 120, 150.0)));
+      AddBoxKeyframe(box, cameras, i, graph, reconstructor);
     }
     reconstructor.Finish();
     summaries[held] = reconstructor.Summary();
