@@ -26,49 +26,6 @@ struct TargetDepth {
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
 };
 
-// Fills runs of at most max_gap pixels without depth, inside the target mask, between two valid
-// depths of the same row or column that agree within max_ratio of their depth (linear in
-// between): the rows a scanning lidar skips and small stereo holes. OpenCV's pyramid averages
-// depth with the zeros of such gaps (a row-interleaved lidar image becomes half as far at the
-// next level) and its normals see them as points at the camera centre.
-void FillGaps(cv::Mat& depth, cv::Mat& valid, const cv::Mat& target, int max_gap,
-              double max_ratio) {
-  const cv::Mat original = depth.clone();
-  const auto fill = [&](int n, auto at_original, auto at_depth, auto allowed) {
-    int last = -1;  // index of the last valid sample along the line
-    for (int i = 0; i < n; ++i) {
-      const float z = at_original(i);
-      if (!(z > 0.0f)) continue;
-      const int gap = i - last - 1;
-      if (last >= 0 && gap > 0 && gap <= max_gap) {
-        const float z0 = at_original(last);
-        if (std::abs(z - z0) <= max_ratio * std::min(z, z0)) {
-          for (int j = last + 1; j < i; ++j) {
-            if (!allowed(j) || at_depth(j) > 0.0f) continue;
-            at_depth(j) =
-                z0 + (z - z0) * static_cast<float>(j - last) / static_cast<float>(gap + 1);
-          }
-        }
-      }
-      last = i;
-    }
-  };
-  const bool all = target.empty();
-  for (int v = 0; v < depth.rows; ++v) {  // rows
-    fill(
-        depth.cols, [&](int u) { return original.at<float>(v, u); },
-        [&](int u) -> float& { return depth.at<float>(v, u); },
-        [&](int u) { return all || target.at<uchar>(v, u) != 0; });
-  }
-  for (int u = 0; u < depth.cols; ++u) {  // columns
-    fill(
-        depth.rows, [&](int v) { return original.at<float>(v, u); },
-        [&](int v) -> float& { return depth.at<float>(v, u); },
-        [&](int v) { return all || target.at<uchar>(v, u) != 0; });
-  }
-  valid = depth > 0.0f;
-}
-
 TargetDepth ValidTargetDepth(const RgbdFrame& frame, const PeerOdometryConfig& config) {
   TargetDepth out;
   out.depth = cv::Mat(frame.depth.size(), CV_32FC1, cv::Scalar(0.0f));
@@ -92,20 +49,6 @@ TargetDepth ValidTargetDepth(const RgbdFrame& frame, const PeerOdometryConfig& c
       sum += BackProject(frame.K, u, v, z[u]);
     }
   }
-  if (config.fill_gaps_px > 0) {
-    FillGaps(out.depth, out.mask, frame.mask, config.fill_gaps_px, config.max_depth_diff_ratio);
-    depths.clear();
-    sum.setZero();
-    for (int v = 0; v < out.depth.rows; ++v) {
-      const float* d = out.depth.ptr<float>(v);
-      for (int u = 0; u < out.depth.cols; ++u) {
-        if (d[u] > 0.0f) {
-          depths.push_back(d[u]);
-          sum += BackProject(frame.K, u, v, d[u]);
-        }
-      }
-    }
-  }
   out.count = static_cast<int>(depths.size());
   if (out.count == 0) return out;
   std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
@@ -118,7 +61,7 @@ TargetDepth ValidTargetDepth(const RgbdFrame& frame, const PeerOdometryConfig& c
 std::string CheckFrame(const RgbdFrame& frame) {
   if (frame.depth.empty() || frame.depth.type() != CV_32FC1) return "depth is not CV_32FC1";
   if (frame.rgb.empty() || (frame.rgb.type() != CV_8UC3 && frame.rgb.type() != CV_8UC1)) {
-    return "rgb is not CV_8UC3";
+    return "rgb is not CV_8UC3 (or CV_8UC1)";
   }
   if (frame.rgb.size() != frame.depth.size()) return "rgb and depth differ in size";
   if (!frame.mask.empty() &&
@@ -172,6 +115,7 @@ std::optional<PeerMethod> ParsePeerMethod(const std::string& name) {
 PeerOdometryConfig DefaultPeerOdometryConfig(PeerMethod method) {
   PeerOdometryConfig config;
   config.method = method;
+  if (method == PeerMethod::kRgbd) config.max_depth_diff_ratio = 0.02;
   return config;
 }
 
@@ -185,7 +129,6 @@ void ValidatePeerOdometryConfig(const PeerOdometryConfig& c) {
   CheckRange("max_depth_diff_ratio", c.max_depth_diff_ratio, 0.0, 10.0, true);
   CheckRange("max_translation_ratio", c.max_translation_ratio, 0.0, 100.0, true);
   CheckRange("max_rotation_deg", c.max_rotation_deg, 0.0, 180.0, true);
-  CheckRange("fill_gaps_px", c.fill_gaps_px, 0, 100, false);
   CheckRange("max_points_part", c.max_points_part, 0.0, 1.0, true);
   // Each level halves the image: 8 levels bring 640x480 to 5x4 pixels.
   if (c.iterations.empty() || c.iterations.size() > 8) {
@@ -320,7 +263,6 @@ PeerResult PeerOdometry::Track(const RgbdFrame& frame) {
     s.initialised = true;
     s.T_cam_srf = SE3(Eigen::Quaterniond::Identity(), target.centroid);
     s.odometry->setCameraMatrix(CameraMatrix(frame.K));
-    if (std::getenv("CACHEALL")) s.odometry->prepareFrameCache(current, rgbd::OdometryFrame::CACHE_ALL);
     make_reference();
     return finish(true, "defines the SRF");
   }
@@ -364,9 +306,9 @@ PeerResult PeerOdometry::Track(const RgbdFrame& frame) {
       why = "too few correspondences";
     } else {
       why = fmt::format(
-          "motion beyond the limits: {:.3g} m (max_translation_ratio: {:.3g} m), {:.3g} deg "
-          "(max_rotation_deg: {:.3g})",
-          shift, max_translation, angle, config_.max_rotation_deg);
+          "motion beyond the limits: {:.3g} m, {:.3g} deg (max_translation_ratio x target depth "
+          "= {:.3g} m, max_rotation_deg = {:.3g})",
+          shift, angle, max_translation, config_.max_rotation_deg);
     }
   }
   make_reference();

@@ -57,23 +57,26 @@ struct PeerOdometryConfig {
   double min_depth_m = 0.1;
   double max_depth_m = 200.0;
   // A corresponding pair's depths may differ by this times the target depth (OpenCV: 0.07 m
-  // flat). The gate must pass the motion of a surface point along its ray between frames before
-  // the coarse levels have found it (a 2 degree turn moves a point 3.5 m off the rotation axis by
-  // 12 cm: 1.2% of 10 m) and the sensor noise (stereo grows with z^2: several cm at 8 m); too
-  // wide lets the points that the pyramid blends across the target's silhouette in.
-  double max_depth_diff_ratio = 0.05;
-  // compute() fails for a larger motion than these (OpenCV: 0.15 m, 15 degrees). A turn of
-  // theta about the target's centre at depth z moves the camera by 2 z sin(theta / 2) (0.52 z
-  // at 30 degrees), so the translation is relative to the target depth.
-  double max_translation_ratio = 0.6;
-  double max_rotation_deg = 30.0;
-  // Runs of at most this many pixels without depth inside the target mask, between two depths
-  // that agree within max_depth_diff_ratio, are filled by linear interpolation along rows and
-  // columns before OpenCV sees the depth; 0: the raw depth. (The scanning lidar measures every
-  // other row; OpenCV's pyramid and normals average the gaps' zeros in.)
-  int fill_gaps_px = 2;
+  // flat). Wide gates let in the points that OpenCV's Gaussian depth pyramid blends across the
+  // target's silhouette (target depth averaged with the empty background: half the depth at the
+  // next level), and those pull the coarse levels off; narrow ones leave the coarse levels too
+  // few correspondences to catch the motion along the rays. 0.01 (8 cm at 8 m, 45 cm at 45 m)
+  // for the ICP methods: exact on the test's synthetic box at 0.5-3 degrees per frame, where
+  // 0.005 sometimes stops 5-10 cm off; on the five presets (seed 1, RgbdICP) mean E_R 20.5 /
+  // 23.7 / 41.6 / 67.7 degrees at 0.005 / 0.01 / 0.02 / 0.05. DefaultPeerOdometryConfig gives
+  // the photometric method 0.02: without a geometric term its depths agree later, and at 0.01 it
+  // fails on some of those synthetic motions by 1-3 degrees.
+  double max_depth_diff_ratio = 0.01;
+  // compute() fails for a larger motion than these (OpenCV: 0.15 m, 15 degrees): bounds against
+  // divergence, not the expected motion. 10 degrees per frame is 300 deg/s at 30 fps (the presets
+  // turn at most 1 degree per frame); a turn of theta about the target's centre at depth z moves
+  // the camera by 2 z sin(theta / 2) (0.17 z at 10 degrees), so the translation is relative to
+  // the target depth.
+  double max_translation_ratio = 0.2;
+  double max_rotation_deg = 10.0;
   // OpenCV's: the part of the pixels used per level (a random subset of the valid ones beyond
-  // it, at least 1000). 0.07 of 640x480 is 21500 points, all of most targets here.
+  // it, at least 1000). 0.07 of 640x480 is 21500 points: all of a small target (the CubeSat,
+  // Hubble at 45 m), a part of one that fills the view (gaofen_partial: 60000 pixels).
   double max_points_part = 0.07;
   // Iterations per pyramid level, finest level first (OpenCV's order and default); the number
   // of entries is the number of levels.
@@ -83,7 +86,7 @@ struct PeerOdometryConfig {
   std::vector<double> min_gradient_magnitudes = {10.0, 10.0, 10.0, 10.0};
 };
 
-// The defaults above with the given method.
+// The defaults above with the given method (and its depth gate, see max_depth_diff_ratio).
 PeerOdometryConfig DefaultPeerOdometryConfig(PeerMethod method);
 
 // Throws std::invalid_argument "PeerOdometryConfig: NAME must be ... (got VALUE)" for the first

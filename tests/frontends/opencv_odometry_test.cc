@@ -99,14 +99,15 @@ class PeerMotionTest : public ::testing::TestWithParam<PeerMethod> {};
 
 // Two exact frames 2 degrees and 0.2 m apart (camera frame: the turn about the box's centre moves
 // the camera origin too). Measured errors: RgbdICP and ICP 0.001 degrees and 0.1 mm (the depth is
-// exact; what is left is convergence), the photometric RgbdOdometry 0.11 degrees and 14 mm (8-bit
-// grey levels, nearest-pixel correspondences). The tolerances are a few times those and far
-// below what a wrong convention gives: identity errs by 2 degrees, the inverse by 4, and
-// composing in the wrong order (T * Rt) puts the SRF 0.28 m off.
+// exact; what is left is convergence), the photometric RgbdOdometry 0.08 degrees and 3 mm (it
+// compares 8-bit grey levels at the nearest pixel; over 0.5-3 degree motions it errs by up to
+// 0.4 degrees and 13 mm). The tolerances are above those and far below what a wrong convention
+// gives: identity errs by 2 degrees and 0.2 m, the inverse by 4 degrees, and composing in the
+// wrong order (T * Rt) puts the SRF 0.28 m off.
 TEST_P(PeerMotionTest, RecoversAKnownMotion) {
   const bool photometric = GetParam() == PeerMethod::kRgbd;
-  const double max_rotation_deg = photometric ? 0.4 : 0.02;
-  const double max_translation_m = photometric ? 0.05 : 0.005;
+  const double max_rotation_deg = photometric ? 0.3 : 0.02;
+  const double max_translation_m = photometric ? 0.02 : 0.005;
   const RgbdFrame a = RenderBox(PoseA());
   const SE3 D = Motion();
   const RgbdFrame b = RenderBox(D * PoseA());
@@ -142,7 +143,9 @@ TEST(PeerOdometry, OpenCvRtMapsSourcePointsToDestination) {
   }
   cv::cvtColor(a.rgb, gray_a, cv::COLOR_BGR2GRAY);
   cv::cvtColor(b.rgb, gray_b, cv::COLOR_BGR2GRAY);
-  const auto odometry = cv::rgbd::RgbdICPOdometry::create(K, 0.1f, 100.0f, 0.4f);
+  // OpenCV's limits are 0.15 m and 15 degrees per frame: the motion's 0.2 m would fail.
+  const auto odometry = cv::rgbd::RgbdICPOdometry::create(K, 0.1f, 100.0f, 0.04f);
+  odometry->setMaxTranslation(1.0);
   ASSERT_TRUE(odometry->compute(gray_a, a.depth, a.mask, gray_b, b.depth, b.mask, Rt));
   Eigen::Matrix4d T;
   for (int r = 0; r < 4; ++r) {
@@ -262,7 +265,8 @@ TEST(PeerOdometry, TheTargetMaskSelectsTheTarget) {
   PeerOdometry unmasked(DefaultPeerOdometryConfig(PeerMethod::kRgbdIcp));
   const PeerResult ua = unmasked.Track(a_all);
   const PeerResult ub = unmasked.Track(b_all);
-  if (ub.ok) EXPECT_GT(RotationErrorDeg(ub.T_cam_srf, D * ua.T_cam_srf), 0.5);
+  ASSERT_TRUE(ub.ok) << ub.note;
+  EXPECT_GT(RotationErrorDeg(ub.T_cam_srf, D * ua.T_cam_srf), 1.0);  // measured 2.0: held still
 }
 
 TEST(PeerOdometry, MethodNamesRoundTrip) {
@@ -288,14 +292,21 @@ TEST(PeerOdometry, InvalidConfigsNameTheParameter) {
       {"max_translation_ratio", [](PeerOdometryConfig& c) { c.max_translation_ratio = -0.1; }},
       {"max_rotation_deg", [](PeerOdometryConfig& c) { c.max_rotation_deg = 0.0; }},
       {"max_rotation_deg", [](PeerOdometryConfig& c) { c.max_rotation_deg = 200.0; }},
-      {"fill_gaps_px", [](PeerOdometryConfig& c) { c.fill_gaps_px = -1; }},
       {"max_points_part", [](PeerOdometryConfig& c) { c.max_points_part = 1.5; }},
       {"iterations", [](PeerOdometryConfig& c) { c.iterations.clear(); }},
-      {"iterations", [](PeerOdometryConfig& c) { c.iterations = {7, -1, 7, 10}; }},
-      {"iterations", [](PeerOdometryConfig& c) { c.iterations = {0, 0, 0, 0}; }},
+      {"iterations",
+       [](PeerOdometryConfig& c) {
+         c.iterations = {7, -1, 7, 10};
+       }},
+      {"iterations",
+       [](PeerOdometryConfig& c) {
+         c.iterations = {0, 0, 0, 0};
+       }},
       {"min_gradient_magnitudes", [](PeerOdometryConfig& c) { c.min_gradient_magnitudes = {10}; }},
       {"min_gradient_magnitudes",
-       [](PeerOdometryConfig& c) { c.min_gradient_magnitudes = {10, 10, -1, 10}; }},
+       [](PeerOdometryConfig& c) {
+         c.min_gradient_magnitudes = {10, 10, -1, 10};
+       }},
   };
   for (const auto& [name, mutate] : cases) {
     PeerOdometryConfig config = DefaultPeerOdometryConfig(PeerMethod::kRgbdIcp);
