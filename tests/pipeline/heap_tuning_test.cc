@@ -19,7 +19,8 @@ double ResidentBytes() {
   return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE));
 }
 
-#if defined(__GLIBC__)
+// (Not under AddressSanitizer, whose allocator replaces glibc's.)
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
 // With large blocks kept in the heap (what `ncslam` does at start), memory freed below a block
 // still in use stays resident; ReleaseFreeHeapMemory hands it back.
 TEST(HeapTuning, ReleasesFreedHeapMemoryThatTheHeapKept) {
