@@ -52,6 +52,11 @@ TrackOptions OptionsFor(const BenchJob& job) {
                                   " has no in-process equivalent");
     }
   }
+  // The rounds run in the tracking thread (as docs/TRACKING.md's table does): with several jobs
+  // on few cores the background thread, at the lowest priority, gets too little time for its
+  // refinements to reach the tracker, and the ablation would measure the machine's load. The
+  // frame rate stays the tracker's own (rounds run outside Tracker::Track).
+  options.config.recon.background = false;
   return options;
 }
 

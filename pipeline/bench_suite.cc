@@ -13,7 +13,7 @@ namespace {
 // The paper's Table III rows and ablations, and the peers (frontends/opencv_odometry.h).
 std::vector<BenchMethod> TableMethods() {
   return {
-      {"full", "ncslam, every module (reconstruction refining keyframe poses)", {"--no-trfe"}},
+      {"full", "ncslam, every module (reconstruction refining keyframe poses, TRFE)", {}},
       {"no-temporal",
        "w/o temporal context: frame to frame, no memory pool",
        {"--no-trfe", "--no-temporal"}},
