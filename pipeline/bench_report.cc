@@ -166,7 +166,14 @@ std::vector<BenchResult> ReadBenchResults(const fs::path& out) {
 }
 
 std::string WriteBenchReport(const fs::path& out, const std::vector<std::string>& expected_jobs) {
-  const std::vector<BenchResult> results = ReadBenchResults(out);
+  // The suite's results only (a directory may hold runs of other seeds or frame counts).
+  std::vector<BenchResult> results;
+  {
+    const std::set<std::string> expected(expected_jobs.begin(), expected_jobs.end());
+    for (BenchResult& r : ReadBenchResults(out)) {
+      if (expected.empty() || expected.count(r.job)) results.push_back(std::move(r));
+    }
+  }
   std::set<std::string> done;
   for (const BenchResult& r : results) done.insert(r.job);
   std::vector<std::string> missing;

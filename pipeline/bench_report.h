@@ -37,8 +37,9 @@ struct BenchResult {
 // be parsed (a job that did not finish has none: it is listed as missing in the report).
 std::vector<BenchResult> ReadBenchResults(const std::filesystem::path& out);
 
-// Writes DIR/report.md and DIR/plots/; `expected_jobs` are the suite's job ids (those without a
-// result are listed as missing). Returns the report's text.
+// Writes DIR/report.md and DIR/plots/ from the results of `expected_jobs`, the suite's job ids
+// (those without a result are listed as missing; results of other jobs in DIR, e.g. other
+// seeds, are left out; an empty list takes every result). Returns the report's text.
 std::string WriteBenchReport(const std::filesystem::path& out,
                              const std::vector<std::string>& expected_jobs);
 

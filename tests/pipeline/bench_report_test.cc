@@ -32,9 +32,12 @@ TEST(BenchReport, AveragesPerTargetAndComparesThePeer) {
   WriteResult(dir.path(), "cubesat_symmetric", "full", 0.004, 0.3, 60, "  chamfer_cm: 0.5\n");
   WriteResult(dir.path(), "hubble_large_motion", "opencv-rgbdicp", 0.03, 1.0, 20);
   WriteResult(dir.path(), "cubesat_symmetric", "opencv-rgbdicp", 0.05, 2.0, 30);
+  WriteResult(dir.path(), "gaofen_specular", "full", 0.9, 50.0, 10);  // not in this suite
+  const std::string seq = "_s1_f300_640x480_g1/";
   const std::string report = WriteBenchReport(
-      dir.path(),
-      {"hubble_large_motion_s1_f300_640x480_g1/full", "gaofen_partial_s1_f300_640x480_g1/full"});
+      dir.path(), {"hubble_large_motion" + seq + "full", "cubesat_symmetric" + seq + "full",
+                   "hubble_large_motion" + seq + "opencv-rgbdicp",
+                   "cubesat_symmetric" + seq + "opencv-rgbdicp", "gaofen_partial" + seq + "full"});
   // Averages over the two sequences: E_P (0.002 + 0.004) / 2, E_R 0.2, E_M 1.0 cm.
   EXPECT_NE(
       report.find(
