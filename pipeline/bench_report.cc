@@ -330,6 +330,8 @@ std::string WriteBenchReport(const fs::path& out, const std::vector<std::string>
   for (const BenchResult& r : results) {
     if (r.method == "timing") timing.push_back(&r);
   }
+  std::sort(timing.begin(), timing.end(),
+            [](const BenchResult* a, const BenchResult* b) { return a->width < b->width; });
   if (timing.empty()) {
     md << "No timing run finished.\n";
   } else {
@@ -358,7 +360,8 @@ std::string WriteBenchReport(const fs::path& out, const std::vector<std::string>
     rounds.insert(rounds.end(), r.recon_round_s.begin(), r.recon_round_s.end());
     if (r.trfe_ms) trfe.push_back(*r.trfe_ms);
   }
-  md << "\nFull method (640x480, reconstruction in the background): median frame rate "
+  md << "\nFull method (640x480; the bench runs the reconstruction rounds in the tracking thread, "
+        "outside the tracker's time, docs/BENCHMARKS.md): median tracking rate "
      << Num(ncslam_hz, "{:.1f}") << " Hz; reconstruction round median "
      << Num(Median(rounds), "{:.2f}") << " s over " << rounds.size()
      << " rounds; TRFE (inference and fusion) median " << Num(Median(trfe), "{:.0f}") << " ms over "
