@@ -77,10 +77,10 @@ std::shared_ptr<recon::KeyframeImage> MakeKeyframeImage(const RgbdFrame& frame,
       const float d = target_depth.at<float>(v, u);
       image->depth[k] = d > 0.0f && std::isfinite(d) ? d : 0.0f;
       const cv::Vec3b bgr = frame.rgb.at<cv::Vec3b>(v, u);
-      image->rgb[k] = Eigen::Vector3f(bgr[2], bgr[1], bgr[0]) / 255.0f;
+      image->rgb[k] = recon::PackedColour(bgr[2], bgr[1], bgr[0]);
       if (has_normals) {
         const cv::Vec3f n = target_normals.at<cv::Vec3f>(v, u);
-        image->normals[k] = Eigen::Vector3f(n[0], n[1], n[2]);
+        image->normals[k] = recon::KeyframeImage::PackNormal(Eigen::Vector3f(n[0], n[1], n[2]));
       }
     }
   }

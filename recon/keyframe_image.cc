@@ -6,6 +6,16 @@
 
 namespace ncslam::recon {
 
+PackedColour KeyframeImage::PackColour(const Eigen::Vector3f& rgb01) {
+  const Eigen::Vector3f c = (255.0f * rgb01.cwiseMax(0.0f).cwiseMin(1.0f)).array().round();
+  return c.cast<std::uint8_t>();
+}
+
+PackedNormal KeyframeImage::PackNormal(const Eigen::Vector3f& n) {
+  const Eigen::Vector3f c = (32767.0f * n.cwiseMax(-1.0f).cwiseMin(1.0f)).array().round();
+  return c.cast<std::int16_t>();
+}
+
 int KeyframeImage::CountValid() const {
   int n = 0;
   for (float d : depth) n += d > 0.0f ? 1 : 0;

@@ -28,8 +28,11 @@ int AllocateAlongRay(const Eigen::Vector3d& p_obj, const Eigen::Vector3d& ray_ob
 }  // namespace
 
 std::vector<Eigen::Vector3f> DepthNormals(const KeyframeImage& image) {
-  if (!image.normals.empty()) return image.normals;
   std::vector<Eigen::Vector3f> normals(image.depth.size(), Eigen::Vector3f::Zero());
+  if (!image.normals.empty()) {
+    for (size_t i = 0; i < normals.size(); ++i) normals[i] = image.Normal(i);
+    return normals;
+  }
   for (int v = 1; v + 1 < image.height; ++v) {
     for (int u = 1; u + 1 < image.width; ++u) {
       const float d = image.Depth(u, v);

@@ -47,7 +47,7 @@ inline recon::KeyframeImage EmptyImage(int frame, int width, int height, double 
   image.height = height;
   image.K << focal, 0, 0.5 * (width - 1), 0, focal, 0.5 * (height - 1), 0, 0, 1;
   image.depth.assign(static_cast<size_t>(width) * height, 0.0f);
-  image.rgb.assign(static_cast<size_t>(width) * height, Eigen::Vector3f::Zero());
+  image.rgb.assign(static_cast<size_t>(width) * height, recon::PackedColour::Zero());
   return image;
 }
 
@@ -68,7 +68,7 @@ inline recon::KeyframeImage RenderSphere(const Sphere& sphere, const SE3& T_cam_
       if (t <= 0) continue;
       const size_t i = static_cast<size_t>(v) * width + u;
       image.depth[i] = static_cast<float>(t);
-      image.rgb[i] = sphere.Colour(T_obj_cam * (t * ray));
+      image.rgb[i] = recon::KeyframeImage::PackColour(sphere.Colour(T_obj_cam * (t * ray)));
     }
   }
   return image;
@@ -110,7 +110,7 @@ inline recon::KeyframeImage RenderBox(const Box& box, const SE3& T_cam_obj, int 
       if (t_near > t_far || t_near <= 0) continue;
       const size_t i = static_cast<size_t>(v) * width + u;
       image.depth[i] = static_cast<float>(t_near);  // z, since ray_cam has z = 1
-      image.rgb[i] = box.Colour(T_obj_cam * (t_near * ray_cam));
+      image.rgb[i] = recon::KeyframeImage::PackColour(box.Colour(T_obj_cam * (t_near * ray_cam)));
     }
   }
   return image;

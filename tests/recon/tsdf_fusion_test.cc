@@ -48,7 +48,7 @@ TEST(TsdfFusion, RejectsInconsistentImages) {
   image.width = 4;
   image.height = 4;
   image.depth.assign(15, 1.0f);
-  image.rgb.assign(16, Eigen::Vector3f::Zero());
+  image.rgb.assign(16, PackedColour::Zero());
   EXPECT_THROW(FuseKeyframe(image, SE3(), field), std::invalid_argument);
   image.depth.assign(16, std::nanf(""));
   EXPECT_THROW(FuseKeyframe(image, SE3(), field), std::invalid_argument);
