@@ -160,6 +160,28 @@ pid_t StartJob(const std::vector<std::string>& argv, const fs::path& log) {
   return pid;
 }
 
+// For --collect: the suite, frames and seeds the directory was run with (its suite.yaml), where
+// the command line does not give them, so that the report expects the jobs that were run.
+void FillFromSuiteYaml(BenchArgs& a) {
+  std::ifstream in(fs::path(a.collect) / "suite.yaml");
+  for (std::string line; std::getline(in, line);) {
+    const auto value = [&](const std::string& key) {
+      return line.rfind(key, 0) == 0 ? line.substr(key.size()) : std::string();
+    };
+    if (const std::string v = value("suite: "); !v.empty()) a.suite = v;
+    if (const std::string v = value("frames: "); !v.empty() && a.frames == 0) {
+      a.frames = std::stoi(v);
+    }
+    if (const std::string v = value("seeds: ["); !v.empty() && a.seeds.empty()) {
+      std::istringstream list(v);
+      for (std::string seed; std::getline(list, seed, ',');) {
+        if (seed.find_first_of("0123456789") != std::string::npos)
+          a.seeds.push_back(std::stoul(seed));
+      }
+    }
+  }
+}
+
 void RunSuite(const BenchArgs& a) {
   const fs::path out = a.out;
   const BenchSuite suite = SuiteOf(a);
@@ -273,6 +295,7 @@ void AddBenchCommand(CLI::App& app) {
     }
     if (!a->collect.empty()) {
       a->out = a->collect;
+      FillFromSuiteYaml(*a);
       WriteBenchReport(a->collect, JobIds(SuiteOf(*a)));
       std::cout << "ncslam bench: report: " << (fs::path(a->collect) / "report.md").string()
                 << "\n";

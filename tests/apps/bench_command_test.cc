@@ -83,8 +83,8 @@ TEST(BenchCommand, EmittedJobsRunAloneAndCollectBuildsTheReport) {
   ASSERT_FALSE(full.empty());
   // One job, as a scheduler would run it: a shell line, from another directory.
   ASSERT_EQ(std::system(("cd / && " + full + " > /dev/null 2>&1").c_str()), 0) << full;
-  const CommandResult collect =
-      RunOnce("bench --suite quick --frames 4 --seed 2 --collect " + out.string());
+  // The suite, frames and seeds come from the directory's suite.yaml.
+  const CommandResult collect = RunOnce("bench --collect " + out.string());
   ASSERT_EQ(collect.exit_code, 0) << collect.output;
   const std::string report = Read(out / "report.md");
   EXPECT_NE(report.find("1 runs finished, **24 missing**"), std::string::npos) << report;
