@@ -31,16 +31,27 @@ void SetRay(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, RTC
   ray->flags = 0;
 }
 
+// One Embree device for the whole process, shared by every scene: a device per scene holds its
+// own resources, and the TRFE training's 1000+ shapes (one scene each) ran out of them
+// (rtcNewDevice failed with RTC_ERROR_UNKNOWN). Embree devices may create scenes from several
+// threads at once.
+RTCDevice SharedDevice() {
+  static const RTCDevice device = rtcNewDevice(nullptr);
+  if (device == nullptr) {
+    throw std::runtime_error("EmbreeScene: cannot create the Embree device (error " +
+                             std::to_string(rtcGetDeviceError(nullptr)) + ")");
+  }
+  return device;
+}
+
 }  // namespace
 
 struct EmbreeScene::Impl {
-  RTCDevice device = nullptr;
   RTCScene scene = nullptr;
   std::vector<TrianglePlane> planes;
 
   ~Impl() {
     if (scene != nullptr) rtcReleaseScene(scene);
-    if (device != nullptr) rtcReleaseDevice(device);
   }
 };
 
@@ -57,11 +68,7 @@ EmbreeScene::EmbreeScene(const io::Mesh& mesh) : impl_(std::make_unique<Impl>())
     }
   }
 
-  RTCDevice device = impl_->device = rtcNewDevice(nullptr);
-  if (device == nullptr) {
-    throw std::runtime_error("EmbreeScene: cannot create the Embree device (error " +
-                             std::to_string(rtcGetDeviceError(nullptr)) + ")");
-  }
+  RTCDevice device = SharedDevice();
   RTCScene scene = impl_->scene = rtcNewScene(device);
   rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
   if (mesh.NumTriangles() > 0) {
