@@ -9,6 +9,7 @@
 #include "apps/commands.h"
 #include "apps/progress_bar.h"
 #include "apps/trfe_table.h"
+#include "ncslam/frontends/trfe/trfe_categories.h"
 #include "ncslam/frontends/trfe/trfe_inference.h"
 #include "ncslam/frontends/trfe/trfe_predictor.h"
 #include "ncslam/frontends/trfe/trfe_weights.h"
@@ -23,7 +24,7 @@ struct TrainArgs {
   trfe::TrfeTrainOptions options;
   bool no_two_stage = false, quaternion = false, no_expanded_space = false, raw_frame = false;
   bool no_direction_head = false, flip_views = false, z_direction = false;
-  bool face_aligned_frame = false;
+  bool face_aligned_frame = false, no_sensor_model = false;
 };
 
 void RunTrain(TrainArgs args) {
@@ -39,6 +40,8 @@ void RunTrain(TrainArgs args) {
   // The flips only exist in the principal-axes frame.
   o.net.flip_views = args.flip_views && !args.raw_frame;
   o.loss.expanded_solution_space = !args.no_expanded_space;
+  o.cloud.sensor.enabled = !args.no_sensor_model;
+  o.net.num_categories = trfe::kNumCategories;  // as the trainer sets it (for the log line)
   o.checkpoint = args.out;
   std::cout << fmt::format(
       "Training TRFE-Net on {} procedural shapes per category ({} + {} epochs, batch {}, seed "
@@ -241,6 +244,10 @@ void AddTrfeCommand(CLI::App& app) {
                   "Variant: turn each training cloud's principal-axes frame by a random one of "
                   "its four sign flips, and combine all four at inference (measured worse than "
                   "the default, docs/TRFE.md)");
+  train->add_flag("--no-sensor-model", train_args->no_sensor_model,
+                  "Ablation: train on clean surface samples only, not on clouds made the way "
+                  "the tracker sees a target (pixel density, lidar rows, range and normal noise, "
+                  "outliers; docs/TRFE.md)");
   train->callback([train_args] { RunTrain(*train_args); });
 
   auto eval_args = std::make_shared<EvalArgs>();

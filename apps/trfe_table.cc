@@ -14,9 +14,9 @@ namespace ncslam::apps {
 void PrintTrfeTable(std::ostream& out, const std::vector<TrfeTableRow>& rows) {
   out << "\nRotation error E_R in degrees, minimised over the accepted answers of the true "
          "category (mean / median)\n";
-  out << fmt::format("{:<28} {:>15} {:>15} {:>15} {:>15} {:>9} {:>9} {:>7} {:>8} {:>9}\n", "method",
-                     "nosym", "twofold", "axial", "all", "<10 deg", ">90 deg", "lines", "class",
-                     "ms/cloud");
+  out << fmt::format("{:<28} {:>15} {:>15} {:>15} {:>15} {:>15} {:>9} {:>9} {:>7} {:>8} {:>9}\n",
+                     "method", "nosym", "twofold", "axial", "square", "all", "<10 deg", ">90 deg",
+                     "lines", "class", "ms/cloud");
   auto cell = [](const trfe::TrfeScore& s) {
     return fmt::format("{:.2f} / {:.2f}", s.mean_error_deg, s.median_error_deg);
   };
@@ -25,10 +25,11 @@ void PrintTrfeTable(std::ostream& out, const std::vector<TrfeTableRow>& rows) {
     std::string method =
         row.method.size() > 28 ? "..." + row.method.substr(row.method.size() - 25) : row.method;
     out << fmt::format(
-        "{:<28} {:>15} {:>15} {:>15} {:>15} {:>8.1f}% {:>8.1f}% {:>7.2f} {:>7.1f}% {:>9.2f}\n",
+        "{:<28} {:>15} {:>15} {:>15} {:>15} {:>15} {:>8.1f}% {:>8.1f}% {:>7.2f} {:>7.1f}% "
+        "{:>9.2f}\n",
         method, cell(s.per_category[0]), cell(s.per_category[1]), cell(s.per_category[2]),
-        cell(s.all), 100 * s.all.within_10deg, 100 * s.all.beyond_90deg, s.all.mean_line_error_deg,
-        100 * s.all.accuracy, s.milliseconds_per_cloud);
+        cell(s.per_category[3]), cell(s.all), 100 * s.all.within_10deg, 100 * s.all.beyond_90deg,
+        s.all.mean_line_error_deg, 100 * s.all.accuracy, s.milliseconds_per_cloud);
   }
   out << "\n";
   for (const TrfeTableRow& row : rows) out << "  " << row.method << ": " << row.description << "\n";
@@ -76,6 +77,9 @@ void PrintTrfePrediction(std::ostream& out, const std::string& source,
       p.direction_confidence);
   if (trfe::IsAxial(p.category)) out << "(axial: any rotation about X is equally valid)\n";
   if (p.category == trfe::kTwoFold) out << "(two-fold: X or -X, Y or -Y are equally valid)\n";
+  if (p.category == trfe::kSquare) {
+    out << "(square prism: X or -X, and Y any of +-Y, +-Z, are equally valid)\n";
+  }
   out << fmt::format("inference   {:.1f} ms\n", p.milliseconds);
 }
 

@@ -20,6 +20,7 @@ set(NCSLAM_GENERATOR_SOURCES
   star_field.cc
   trajectory.cc
   trfe_augment.cc
+  trfe_sensor.cc
   trfe_dataset.cc
   trfe_shape.cc
 )

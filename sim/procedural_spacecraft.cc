@@ -42,8 +42,15 @@ std::string ShapeCategoryName(ShapeCategory category) {
       return "twofold";
     case ShapeCategory::kAxial:
       return "axial";
+    case ShapeCategory::kSquare:
+      return "square";
   }
   return "unknown";
+}
+
+std::vector<ShapeCategory> AllShapeCategories() {
+  return {ShapeCategory::kNoSymmetry, ShapeCategory::kTwoFold, ShapeCategory::kAxial,
+          ShapeCategory::kSquare};
 }
 
 SpacecraftModel MakeCubeSat(const CubeSatSpec& spec) {
@@ -173,6 +180,80 @@ SpacecraftModel MakeRandomSpacecraft(ShapeCategory category, unsigned seed) {
   const int black = b.AddMaterial(Material::Of(SurfaceKind::kBlack));
   const std::string name = "random_" + ShapeCategoryName(category) + "_" + std::to_string(seed);
 
+  if (category == ShapeCategory::kSquare) {
+    // A CubeSat-like square prism along X: rails on the four long edges, the same body-mounted
+    // cells on the four long faces and end plates, so that the eight rotations of the square
+    // prism map it onto itself. Long (2U-4U-like) or, one in five, a flat slab whose X is the
+    // short axis; never near a cube (whose symmetry is larger).
+    const double side = range(0.1, 1.2);
+    const double ratio = u(rng) < 0.8 ? range(1.3, 4.0) : range(0.3, 0.75);
+    const Eigen::Vector3d size(ratio * side, side, side);
+    b.AddBox(SE3(), size, u(rng) < 0.5 ? black : skin);
+    const double rail = range(0.05, 0.1) * side, t = 0.02 * side;
+    const bool body_cells = u(rng) < 0.8;
+    for (int axis : {1, 2}) {
+      for (double sign : {1.0, -1.0}) {
+        if (!body_cells) break;
+        Eigen::Vector3d centre = Eigen::Vector3d::Zero(), plate = size;
+        centre[axis] = sign * (0.5 * size[axis] + 0.5 * t);
+        plate[axis] = t;
+        plate[axis == 1 ? 2 : 1] -= 2 * rail;
+        plate[0] -= 2 * rail;
+        b.AddBox(At(centre), plate, cells);
+      }
+    }
+    for (double sy : {1.0, -1.0}) {
+      for (double sz : {1.0, -1.0}) {
+        b.AddBox(At(Eigen::Vector3d(0, sy * (0.5 * size.y() - 0.4 * rail),
+                                    sz * (0.5 * size.z() - 0.4 * rail))),
+                 Eigen::Vector3d(size.x() + 0.1 * side, rail, rail), metal);
+      }
+    }
+    for (double sx : {1.0, -1.0}) {
+      b.AddBox(At(Eigen::Vector3d(sx * (0.5 * size.x() + 0.01 * side), 0, 0)),
+               Eigen::Vector3d(0.02 * side, size.y() - 2 * rail, size.z() - 2 * rail), metal);
+    }
+    return b.Build(name, SquarePrismSymmetries());
+  }
+
+  if (category == ShapeCategory::kNoSymmetry && seed % 3 == 0) {
+    // A telescope (Hubble-like; a third of the nosym shapes, by seed so that the others keep
+    // their draws): an open tube along X with its aperture at +X, the aperture door hinged at
+    // the +Z rim (what tells +Z, hence Y, apart), an aft shroud, two wings along +-Y (equal or
+    // not) and, sometimes, high-gain antennas on booms along +-Z.
+    const double radius = range(0.5, 2.2), length = range(2.5, 6.0) * radius;
+    const double x0 = -0.5 * length, x1 = 0.5 * length;
+    const double aft = range(0.2, 0.4) * length;
+    b.AddCylinder(At(Eigen::Vector3d(x0, 0, 0)), range(1.0, 1.1) * radius, aft, 48, white);
+    b.AddCylinder(At(Eigen::Vector3d(x0 + aft, 0, 0)), radius, length - aft, 48, skin, false,
+                  false);
+    b.AddCylinder(At(Eigen::Vector3d(x0 + aft + 0.05 * length, 0, 0)), 0.95 * radius,
+                  0.9 * (length - aft), 48, black, true, false);  // baffle
+    const double door = range(60.0, 120.0) * M_PI / 180.0;
+    b.AddCylinder(
+        At(Eigen::Vector3d(x1, 0, radius), kY, -(door)) * At(Eigen::Vector3d(0, 0, -radius)),
+        radius, 0.05 * radius, 48, white);
+    const Eigen::Vector2d panel(range(0.4, 1.2) * aft, range(2.0, 5.0) * radius);
+    const double wing_x = x0 + range(0.3, 0.7) * aft, yoke = range(0.1, 0.4) * radius;
+    const int panels = 1 + static_cast<int>(rng() % 2);
+    AddWing(b, 1.0, radius, yoke, panels, panel, cells, metal, wing_x);
+    const bool equal = u(rng) < 0.7;
+    AddWing(b, -1.0, radius, yoke, equal ? panels : std::max(1, panels - 1),
+            equal ? panel : Eigen::Vector2d(panel.x(), range(0.5, 1.0) * panel.y()), cells, metal,
+            wing_x);
+    if (u(rng) < 0.6) {
+      const double boom = range(0.8, 1.6) * radius, dish = range(0.15, 0.35) * radius;
+      const double ax = range(-0.3, 0.1) * length;
+      for (double sign : {1.0, -1.0}) {
+        b.AddCylinder(At(Eigen::Vector3d(ax, 0, sign * radius), kY, -sign * M_PI / 2),
+                      0.03 * radius, boom, 8, metal);
+        b.AddDish(At(Eigen::Vector3d(ax, 0, sign * (radius + boom))), dish, 0.4 * dish, 24, 3,
+                  white);
+      }
+    }
+    return b.Build(name, {SE3()});
+  }
+
   if (category == ShapeCategory::kAxial) {
     // A cylindrical bus along X; +X told apart from -X by a docking ring or an engine bell.
     const double radius = range(0.5, 1.5), length = range(1.5, 5.0);
@@ -241,7 +322,8 @@ std::vector<std::string> ProceduralModelNames() {
           "gaofen",
           "random_nosym_<seed>",
           "random_twofold_<seed>",
-          "random_axial_<seed>"};
+          "random_axial_<seed>",
+          "random_square_<seed>"};
 }
 
 SpacecraftModel MakeProceduralModel(const std::string& name) {
@@ -251,8 +333,7 @@ SpacecraftModel MakeProceduralModel(const std::string& name) {
   if (name == "cubesat_3u_panels") return MakeCubeSat({3, true});
   if (name == "hubble") return MakeHubbleLike();
   if (name == "gaofen") return MakeGaofenLike();
-  for (ShapeCategory c :
-       {ShapeCategory::kNoSymmetry, ShapeCategory::kTwoFold, ShapeCategory::kAxial}) {
+  for (ShapeCategory c : AllShapeCategories()) {
     const std::string prefix = "random_" + ShapeCategoryName(c) + "_";
     if (name.rfind(prefix, 0) == 0) {
       const std::string digits = name.substr(prefix.size());

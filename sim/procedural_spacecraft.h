@@ -25,9 +25,12 @@ enum class ShapeCategory {
   kNoSymmetry,  // unique X and Y
   kTwoFold,     // X or -X, Y or -Y accepted (symmetries {I, Rx180, Ry180, Rz180})
   kAxial,       // X defined, Y anywhere in the plane orthogonal to X (sampled every degree)
+  kSquare,      // a square prism along X (CubeSats): X or -X, Y any of +-Y, +-Z (8 answers)
 };
 
-std::string ShapeCategoryName(ShapeCategory category);  // "nosym", "twofold", "axial"
+std::string ShapeCategoryName(ShapeCategory category);  // "nosym", "twofold", "axial", "square"
+// Every category, in index order.
+std::vector<ShapeCategory> AllShapeCategories();
 
 struct CubeSatSpec {
   int units = 3;  // 1, 3 or 6

@@ -17,7 +17,8 @@ void Require(bool ok, const std::string& what) {
 bool InRange(double value, double lo, double hi) { return value >= lo && value <= hi; }
 
 // The augmentations of step 5 (see the header), in the body frame.
-void Deform(const TrfeShape& shape, const TrfeCloudOptions& options, std::mt19937_64& rng,
+void Deform(const TrfeShape& shape, const TrfeCloudOptions& options,
+            const std::vector<Eigen::Vector3d>& viewpoints, std::mt19937_64& rng,
             TrfeSamples* samples) {
   if (options.articulation.enabled) {
     const Eigen::Vector2d angles = DrawPanelAngles(shape.symmetries, options.articulation, rng);
@@ -25,6 +26,9 @@ void Deform(const TrfeShape& shape, const TrfeCloudOptions& options, std::mt1993
   }
   if (options.scaling.enabled) {
     ScaleAnisotropic(DrawScaleFactors(shape.symmetries, options.scaling, rng), samples);
+  }
+  if (options.sensor.enabled && TrfeUniform(rng) < options.sensor.probability) {
+    SenseSamples(viewpoints, options.sensor, shape.radius, rng, samples);
   }
   if (options.jitter.enabled) Jitter(options.jitter, shape.radius, rng, samples);
   if (options.translation.enabled) {
@@ -87,6 +91,7 @@ void TrfeCloudOptions::Validate() const {
   Require(jitter.sigma >= 0.0 && std::isfinite(jitter.sigma) && jitter.clip > 0.0 &&
               InRange(jitter.normal_sigma_deg, 0.0, 90.0),
           "jitter needs sigma >= 0, clip > 0 and normal_sigma_deg in [0, 90]");
+  sensor.Validate();
   Require(translation.max_offset >= 0.0 && std::isfinite(translation.max_offset),
           "translation max_offset must be >= 0");
 }
@@ -124,7 +129,7 @@ TrfeCloud MakeTrfeCloud(const TrfeShape& shape, const TrfeCloudOptions& options,
   }
   TrfeSamples samples = shape.samples.Rows(rows);
   // Steps 5-6.
-  if (augment) Deform(shape, options, rng, &samples);
+  if (augment) Deform(shape, options, viewpoints, rng, &samples);
   TrfeCloud cloud;
   cloud.category = shape.category;
   cloud.symmetries = shape.symmetries;

@@ -10,8 +10,9 @@
 //   4. the kept samples are subsampled uniformly to that count, or resampled with repetition
 //      when fewer, up to exactly num_points rows (in random order);
 //   5. deformations of the chosen rows: solar-panel articulation, anisotropic scaling along the
-//      body axes, jitter of points and normals, translation (visibility and crops were decided
-//      on the rigid model, before them);
+//      body axes, the tracker's view of them (pixel density, lidar rows, range and normal noise,
+//      outliers: trfe_sensor.h; a share of the clouds), jitter of points and normals,
+//      translation (visibility and crops were decided on the rigid model, before them);
 //   6. a uniform random rotation R_cloud_trf, then normalisation: the cloud's centroid moved to
 //      the origin and its largest radius scaled to 1:
 //        p_cloud = (R_cloud_trf * p_trf - centroid) / scale.
@@ -33,6 +34,7 @@
 
 #include "ncslam/core/se3.h"
 #include "ncslam/sim/trfe_augment.h"
+#include "ncslam/sim/trfe_sensor.h"
 #include "ncslam/sim/trfe_shape.h"
 
 namespace ncslam::sim {
@@ -64,6 +66,7 @@ struct TrfeCloudOptions {
   TrfeDropoutOptions dropout;
   TrfeArticulationOptions articulation;
   TrfeScalingOptions scaling;
+  TrfeSensorOptions sensor;  // the tracker's view (trfe_sensor.h), after the deformations
   TrfeJitterOptions jitter;
   TrfeTranslationOptions translation;
 

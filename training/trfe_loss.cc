@@ -24,9 +24,14 @@ torch::Tensor RegressionLoss(const torch::Tensor& R_pred, const TrfeTargets& tar
   auto nosym = up_to_sign ? twofold : a_x + a_y;
   if (!expanded_solution_space) return nosym;
   auto axial = (up_to_sign ? line_x : a_x) + (y_hat * targets.x_axis).sum(1).abs();
+  // Square prism: X's line, and Y on the nearer of the lines of Y and Z (its eight answers).
+  auto z_axis = torch::cross(targets.x_axis, targets.y_axis, 1);
+  auto a_z = VectorAngle(y_hat, z_axis);
+  auto square = line_x + torch::minimum(line_y, torch::minimum(a_z, M_PI - a_z));
   auto category = targets.category;
-  return torch::where(category == kTwoFold, twofold,
-                      torch::where(category == kAxial, axial, nosym));
+  return torch::where(
+      category == kTwoFold, twofold,
+      torch::where(category == kAxial, axial, torch::where(category == kSquare, square, nosym)));
 }
 
 torch::Tensor DirectionLoss(const torch::Tensor& R_lines, const torch::Tensor& direction_logits,

@@ -29,7 +29,7 @@ struct TrfeCloudScore {
 };
 
 struct TrfeScores {
-  std::array<TrfeScore, 3> per_category;
+  std::array<TrfeScore, 4> per_category;  // kNumCategories
   TrfeScore all;
   std::vector<TrfeCloudScore> per_cloud;  // in the clouds' order
   double milliseconds_per_cloud = 0.0;

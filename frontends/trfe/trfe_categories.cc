@@ -16,6 +16,8 @@ std::string CategoryName(int category) {
       return "twofold";
     case kAxial:
       return "axial";
+    case kSquare:
+      return "square";
   }
   throw std::out_of_range("TRFE: unknown shape category " + std::to_string(category));
 }
@@ -27,6 +29,18 @@ std::vector<Eigen::Quaterniond> CategorySymmetries(int category) {
     for (const Eigen::Vector3d axis :
          {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()}) {
       out.emplace_back(Eigen::AngleAxisd(M_PI, axis));
+    }
+  }
+  if (category == kSquare) {
+    // The eight rotations of a square prism along X (as sim::SquarePrismSymmetries).
+    out.clear();
+    for (int flip = 0; flip < 2; ++flip) {
+      for (int k = 0; k < 4; ++k) {
+        const Eigen::Quaterniond spin(Eigen::AngleAxisd(M_PI / 2 * k, Eigen::Vector3d::UnitX()));
+        out.push_back(flip ? Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ())) *
+                                 spin
+                           : spin);
+      }
     }
   }
   return out;
@@ -52,6 +66,8 @@ double LineRotationError(const Eigen::Matrix3d& R_pred, const Eigen::Matrix3d& R
     const double e = CategoryRotationError(R_pred, R_true, category);
     return std::min(e, M_PI - e);
   }
+  // A square prism's answers already hold both directions of every axis.
+  if (category == kSquare) return CategoryRotationError(R_pred, R_true, kSquare);
   return CategoryRotationError(R_pred, R_true, kTwoFold);
 }
 

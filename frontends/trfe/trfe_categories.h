@@ -4,6 +4,12 @@
 //   0 nosym    unique X and Y                          accepted: R
 //   1 twofold  X or -X, Y or -Y                        accepted: R * {I, Rx(pi), Ry(pi), Rz(pi)}
 //   2 axial    X defined, Y anywhere in the plane _|_ X accepted: R * Rx(theta), any theta
+//   3 square   a square prism along X (CubeSats): X or -X, Y any of +-Y, +-Z
+//                                                      accepted: R * {Rx(k pi/2), Rz(pi) Rx(k
+//                                                      pi/2)}
+//
+// Networks trained before the square category have three classifier outputs; they never predict
+// it (the category count is read from the weights).
 #pragma once
 
 #include <Eigen/Geometry>
@@ -12,10 +18,10 @@
 
 namespace ncslam::trfe {
 
-inline constexpr int kNumCategories = 3;
-inline constexpr int kNoSymmetry = 0, kTwoFold = 1, kAxial = 2;
+inline constexpr int kNumCategories = 4;
+inline constexpr int kNoSymmetry = 0, kTwoFold = 1, kAxial = 2, kSquare = 3;
 
-// "nosym", "twofold", "axial"; throws std::out_of_range for another index.
+// "nosym", "twofold", "axial", "square"; throws std::out_of_range for another index.
 std::string CategoryName(int category);
 
 // The discrete accepted rotations R_trf_trfsym of a category, identity first ({I} for axial,
@@ -24,8 +30,8 @@ std::vector<Eigen::Quaterniond> CategorySymmetries(int category);
 inline bool IsAxial(int category) { return category == kAxial; }
 
 // Whether the category defines which way body axis `axis` (0: X, 1: Y, 2: Z) points: nosym
-// all, axial X only, twofold none (X or -X, Y or -Y are accepted). The direction head is trained
-// and scored on these axes only.
+// all, axial X only, twofold and square none (X or -X, Y or -Y are accepted). The direction head is
+// trained and scored on these axes only.
 inline bool DefinesDirection(int category, int axis) {
   return category == kNoSymmetry || (category == kAxial && axis == 0);
 }

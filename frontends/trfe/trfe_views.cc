@@ -35,11 +35,27 @@ TrfeCombinedView CombineViews(const std::vector<TrfeView>& views, int category) 
   for (const TrfeView& v : views) open_answers = open_answers && v.R_open.has_value();
   TrfeCombinedView out;
   Eigen::Matrix3d axes;
+  // A square prism's Y may come as any of the first view's Y and Z lines: each view's Y is taken
+  // as whichever of its own Y and Z lies nearer the first view's Y before the lines are averaged.
+  std::vector<TrfeView> snapped;
+  if (category == kSquare) {
+    snapped = views;
+    const Eigen::Vector3d y0 = views.front().R_cloud_trf.col(1);
+    for (TrfeView& v : snapped) {
+      Eigen::Matrix3d& R = v.R_cloud_trf;
+      if (std::abs(R.col(2).dot(y0)) > std::abs(R.col(1).dot(y0))) {
+        const Eigen::Vector3d y = R.col(1);
+        R.col(1) = R.col(2);
+        R.col(2) = -y;  // a quarter turn about X: still a rotation
+      }
+    }
+  }
+  const std::vector<TrfeView>& used = category == kSquare ? snapped : views;
   for (int axis = 0; axis < 2; ++axis) {
     // An axial category leaves Y's line open too.
     const bool open_line = open_answers && axis == 1 && IsAxial(category);
     Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-    for (const TrfeView& v : views) {
+    for (const TrfeView& v : used) {
       const Eigen::Vector3d a = (open_line ? *v.R_open : v.R_cloud_trf).col(axis);
       scatter += a * a.transpose();
     }
@@ -53,15 +69,14 @@ TrfeCombinedView CombineViews(const std::vector<TrfeView>& views, int category) 
       // Every Y along X (degenerate answers): any line orthogonal to X.
       line = line.norm() > 1e-9 ? line.normalized() : Eigen::Vector3d(axes.col(0).unitOrthogonal());
     }
-    const double vote = Vote(views, axis, line, false);
+    const double vote = Vote(used, axis, line, false);
     const bool defined = DefinesDirection(category, axis);
-    const double open_vote = !defined && open_answers ? Vote(views, axis, line, true) : 0.0;
-    double side = views.front().R_cloud_trf.col(axis).dot(line) < 0 ? -1.0 : 1.0;
+    const double open_vote = !defined && open_answers ? Vote(used, axis, line, true) : 0.0;
+    double side = used.front().R_cloud_trf.col(axis).dot(line) < 0 ? -1.0 : 1.0;
     if (defined && vote != 0.0) side = vote < 0 ? -1.0 : 1.0;
     if (!defined && open_vote != 0.0) side = open_vote < 0 ? -1.0 : 1.0;
     axes.col(axis) = side * line;
-    out.direction_probability[axis] =
-        1.0 / (1.0 + std::exp(-std::abs(vote) / double(views.size())));
+    out.direction_probability[axis] = 1.0 / (1.0 + std::exp(-std::abs(vote) / double(used.size())));
   }
   axes.col(2) = axes.col(0).cross(axes.col(1));
   out.R_cloud_trf = axes;

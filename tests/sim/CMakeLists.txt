@@ -10,6 +10,7 @@ ncslam_add_test_suite(ncslam_sim_tests
     trajectory_test.cc
     trfe_augment_test.cc
     trfe_dataset_test.cc
+    trfe_sensor_test.cc
     trfe_shape_test.cc
   LIBS ncslam_sim ncslam_eval opencv_core opencv_imgcodecs
 )

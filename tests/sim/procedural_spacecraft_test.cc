@@ -44,7 +44,30 @@ TEST_P(ProceduralModelTest, ValidCentredAndItsSymmetriesHold) {
 INSTANTIATE_TEST_SUITE_P(Library, ProceduralModelTest,
                          ::testing::Values("cubesat_1u", "cubesat_3u", "cubesat_6u",
                                            "cubesat_3u_panels", "hubble", "gaofen",
-                                           "random_nosym_3", "random_twofold_4", "random_axial_5"));
+                                           "random_nosym_3", "random_twofold_4", "random_axial_5",
+                                           "random_nosym_6", "random_nosym_9", "random_square_3",
+                                           "random_square_8"));
+
+// Every third nosym seed is a telescope whose aperture door (hinged at the +Z rim) breaks the
+// half turn about X that its tube and equal wings would have: a small part of the surface, so the
+// defect is above a symmetry's (< 0.7, above) by less than a large part's; square prisms are not
+// cubes.
+TEST(ProceduralSpacecraft, TelescopesAndSquarePrismsHaveNoExtraSymmetry) {
+  for (unsigned seed : {3u, 6u, 9u, 12u}) {
+    const SpacecraftModel telescope = MakeRandomSpacecraft(ShapeCategory::kNoSymmetry, seed);
+    EXPECT_GT(SymmetryDefect(telescope, RotationAbout(Eigen::Vector3d::UnitX(), M_PI),
+                             Spacing(telescope)),
+              1.0)
+        << seed;
+  }
+  for (unsigned seed = 1; seed <= 12; ++seed) {
+    const SpacecraftModel prism = MakeRandomSpacecraft(ShapeCategory::kSquare, seed);
+    EXPECT_GT(
+        SymmetryDefect(prism, RotationAbout(Eigen::Vector3d::UnitY(), M_PI / 2), Spacing(prism)),
+        2.0)
+        << seed;
+  }
+}
 
 // A rotation that is not a symmetry must show: the half turn about X for the one-wing Gaofen and
 // the door-open Hubble, a quarter turn about Y for the long CubeSat.

@@ -134,7 +134,9 @@ TEST(EvaluatePcaBaseline, IsNearZeroWhereTheSignHeuristicIsRight) {
   EXPECT_NEAR(s.per_category[kTwoFold].within_10deg, 1.0, 1e-12);
   EXPECT_NEAR(s.per_category[kAxial].mean_error_deg, 90.0, tolerance_deg);
   EXPECT_NEAR(s.per_category[kAxial].within_10deg, 0.5, 1e-12);
-  for (const TrfeScore& score : s.per_category) EXPECT_EQ(score.accuracy, 1.0);
+  for (const TrfeScore& score : s.per_category) {
+    if (score.count > 0) EXPECT_EQ(score.accuracy, 1.0);
+  }
   EXPECT_EQ(s.all.count, 6);
 
   // The right ones one by one.
@@ -193,7 +195,7 @@ TEST(MakeTrfeClouds, OrdersCategoryThenShapeThenCloud) {
   sim::TrfeCloudOptions options;
   options.num_points = 128;
   const auto clouds = MakeTrfeClouds(sim::TrfeSplit::kTest, 2, 2, options, 4);
-  ASSERT_EQ(clouds.size(), 12u);
+  ASSERT_EQ(clouds.size(), 4u * kNumCategories);
   for (size_t i = 0; i < clouds.size(); ++i) {
     EXPECT_EQ(static_cast<int>(clouds[i].category), static_cast<int>(i / 4)) << i;
     EXPECT_EQ(clouds[i].points_normals.rows(), 128);

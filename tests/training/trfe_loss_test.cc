@@ -59,7 +59,7 @@ constexpr double kZero = 1e-5;
 TEST(RegressionLoss, IsZeroAtTheTruthForEveryCategoryAndMode) {
   const auto R = RandomRotations(8, 1);
   const std::vector<Eigen::Matrix3d> none(8, Eigen::Matrix3d::Identity());
-  for (int category : {kNoSymmetry, kTwoFold, kAxial}) {
+  for (int category : {kNoSymmetry, kTwoFold, kAxial, kSquare}) {
     for (bool expanded : {true, false}) {
       for (double l : Loss(R, none, category, expanded)) EXPECT_NEAR(l, 0.0, kZero);
     }
@@ -75,6 +75,25 @@ TEST(RegressionLoss, TwofoldAcceptsEveryFlipOfXAndYButNosymDoesNot) {
     for (double l : Loss(R, offset, kTwoFold)) EXPECT_NEAR(l, 0.0, kZero) << "flip " << f;
     for (double l : Loss(R, offset, kNoSymmetry)) EXPECT_NEAR(l, nosym_cost[f], kZero) << f;
   }
+}
+
+// The square category accepts its eight answers (quarter turns about X, with or without a half
+// turn about Z) and charges a quarter turn about Y (X put on Z) its full angle.
+TEST(RegressionLoss, SquareAcceptsTheEightSquarePrismAnswers) {
+  const auto R = RandomRotations(4, 5);
+  for (int flip = 0; flip < 2; ++flip) {
+    for (int k = 0; k < 4; ++k) {
+      Eigen::Matrix3d S = test::AngleAxis(M_PI / 2 * k, kX);
+      if (flip) S = test::AngleAxis(M_PI, kZ) * S;
+      const std::vector<Eigen::Matrix3d> offset(4, S);
+      for (double l : Loss(R, offset, kSquare)) EXPECT_NEAR(l, 0.0, kZero) << flip << " " << k;
+    }
+  }
+  const std::vector<Eigen::Matrix3d> off_axis(4, test::AngleAxis(M_PI / 2, kY));
+  for (double l : Loss(R, off_axis, kSquare)) EXPECT_GT(l, 1.5);
+  // Not accepted by the nosym category.
+  const std::vector<Eigen::Matrix3d> quarter(4, test::AngleAxis(M_PI / 2, kX));
+  for (double l : Loss(R, quarter, kNoSymmetry)) EXPECT_GT(l, 1.5);
 }
 
 TEST(RegressionLoss, WithoutTheExpandedSolutionSpaceATwofoldFlipCostsTwoPi) {

@@ -20,18 +20,43 @@ double Geodesic(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
 }
 
 TEST(TrfeCategories, NamesAndIndicesMatchTheGenerator) {
-  for (auto c : {sim::ShapeCategory::kNoSymmetry, sim::ShapeCategory::kTwoFold,
-                 sim::ShapeCategory::kAxial}) {
+  ASSERT_EQ(sim::AllShapeCategories().size(), static_cast<size_t>(kNumCategories));
+  for (auto c : sim::AllShapeCategories()) {
     EXPECT_EQ(CategoryName(static_cast<int>(c)), sim::ShapeCategoryName(c));
   }
+  EXPECT_EQ(CategoryName(kSquare), "square");
   EXPECT_EQ(CategoryName(kNoSymmetry), "nosym");
   EXPECT_EQ(CategoryName(kTwoFold), "twofold");
   EXPECT_EQ(CategoryName(kAxial), "axial");
-  EXPECT_THROW(CategoryName(3), std::out_of_range);
+  EXPECT_THROW(CategoryName(4), std::out_of_range);
   EXPECT_THROW(CategoryName(-1), std::out_of_range);
   EXPECT_THROW(CategorySymmetries(kNumCategories), std::out_of_range);
   EXPECT_TRUE(IsAxial(kAxial));
   EXPECT_FALSE(IsAxial(kTwoFold));
+}
+
+// The square category accepts exactly the generator's eight square-prism rotations.
+TEST(CategorySymmetries, OfTheSquareCategoryAreTheGeneratorsSquarePrismRotations) {
+  const auto square = CategorySymmetries(kSquare);
+  const std::vector<SE3> generator =
+      sim::MakeRandomSpacecraft(sim::ShapeCategory::kSquare, 3).symmetries;
+  ASSERT_EQ(square.size(), 8u);
+  ASSERT_EQ(generator.size(), 8u);
+  EXPECT_TRUE(square.front().toRotationMatrix().isIdentity(1e-12));
+  for (const SE3& S : generator) {
+    double nearest = M_PI;
+    for (const auto& q : square) {
+      nearest = std::min(nearest, Geodesic(q.toRotationMatrix(), S.rotation().toRotationMatrix()));
+    }
+    EXPECT_LT(nearest, 1e-9);
+  }
+  // Each answer scores zero, a quarter turn about Y (X onto Z) does not.
+  const Eigen::Matrix3d R = test::AngleAxis(0.7, Eigen::Vector3d(1, 2, 3).normalized());
+  for (const auto& q : square) {
+    EXPECT_NEAR(CategoryRotationError(R * q.toRotationMatrix(), R, kSquare), 0.0, 1e-9);
+  }
+  EXPECT_NEAR(CategoryRotationError(R * test::AngleAxis(M_PI / 2, kY), R, kSquare), M_PI / 2, 1e-9);
+  EXPECT_NEAR(LineRotationError(R * test::AngleAxis(M_PI / 2, kX), R, kSquare), 0.0, 1e-9);
 }
 
 TEST(CategorySymmetries, AreIdentityFirstThenTheHalfTurnsOfTwofold) {
