@@ -80,10 +80,13 @@ void PrintSummary(const TrackSummary& s, const std::string& out, bool plot) {
   if (s.trf) {
     const TrfEstimate& e = *s.trf;
     std::cout << fmt::format(
-        "TRFE: body frame estimated after frame {} ({}: view coverage {:.0f}%, {} keyframes, "
-        "{} points): {} (confidence {:.2f}), {:.0f} ms; poses are T_cam_trf from here on\n",
-        e.frame_index, e.trigger, 100 * e.coverage, e.keyframes, e.cloud_points,
-        e.prediction.category_name, e.prediction.confidence, e.prediction.milliseconds);
+        "TRFE: body frame fused from {} prediction(s), the last after frame {} ({}: view "
+        "coverage {:.0f}%, {} keyframes, {} points): {} (confidence {:.2f}), {:.0f} ms; {} of "
+        "them agree (support {:.2f} of {:.2f}): {}; poses are T_cam_trf\n",
+        e.predictions.size(), e.frame_index, e.trigger, 100 * e.coverage, e.keyframes,
+        e.cloud_points, e.prediction.category_name, e.prediction.confidence,
+        e.prediction.milliseconds, e.supporting, e.support, e.total_weight,
+        e.confident ? "confident" : "NOT confident (a guess)");
   } else {
     std::cout << "TRFE: not run (" << s.trfe_note << "); poses are T_cam_srf\n";
   }

@@ -209,15 +209,25 @@ void VisitTrackerConfig(TrackerConfig& c, Visitor&& visit) {
   auto& trfe = c.trfe;
   visit("trfe.enabled", trfe.enabled,
         "estimate the body frame (TRF) once the pool covers the target");
-  visit("trfe.min_coverage", trfe.min_coverage, "view coverage of the pool that triggers TRFE");
+  visit("trfe.min_coverage", trfe.min_coverage,
+        "view coverage of the pool for the first prediction");
   visit("trfe.min_keyframes", trfe.min_keyframes, "keyframes needed as well");
   visit("trfe.coverage_angle_deg", trfe.coverage_angle_deg,
         "a keyframe covers the view directions within this angle");
-  visit("trfe.run_at_end", trfe.run_at_end,
-        "not triggered by the last frame: run on the pool then");
-  visit("trfe.sigma_rotation_deg", trfe.sigma_rotation_deg, "TRF alignment prior, rotation");
+  visit("trfe.rerun_keyframes", trfe.rerun_keyframes,
+        "predict again after this many new keyframes ...");
+  visit("trfe.rerun_coverage", trfe.rerun_coverage, "... or this much more view coverage");
+  visit("trfe.max_predictions", trfe.max_predictions, "predictions fused at most");
+  visit("trfe.run_at_end", trfe.run_at_end, "predict once more on the whole pool at the end");
+  visit("trfe.sigma_rotation_deg", trfe.sigma_rotation_deg,
+        "TRF alignment factor, rotation sigma of a prediction of weight 1");
+  visit("trfe.kernel_width", trfe.kernel_width,
+        "Cauchy kernel width on the whitened rotation residual");
+  visit("trfe.agree_deg", trfe.agree_deg, "predictions this close support each other");
+  visit("trfe.min_support", trfe.min_support,
+        "confident when supporting predictions' weights sum to this");
   visit("trfe.sigma_translation_ratio", trfe.sigma_translation_ratio,
-        "TRF alignment prior, translation / cloud radius");
+        "TRF origin prior, sigma / cloud radius");
   auto& rc = c.recon;
   visit("recon.enabled", rc.enabled, "build the model (model.ply) in a background thread");
   visit("recon.pose_optimisation", rc.pose_optimisation,

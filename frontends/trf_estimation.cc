@@ -1,8 +1,11 @@
 #include "ncslam/frontends/trf_estimation.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "ncslam/backends/ceres_backend.h"
 #include "ncslam/core/factor_graph.h"
@@ -15,6 +18,9 @@ namespace ncslam {
 namespace {
 
 // Evenly spread unit directions (Fibonacci sphere).
+// A sigma that leaves a residual row free (its whitened value is ~0).
+constexpr double kFreeSigma = 1e6;
+
 const std::vector<Eigen::Vector3d>& CoverageDirections() {
   static const std::vector<Eigen::Vector3d> directions = [] {
     std::vector<Eigen::Vector3d> d;
@@ -66,49 +72,182 @@ trfe::CloudMatrix6f MergeKeyframeClouds(const MemoryPool& pool) {
   return cloud;
 }
 
-TrfEstimate EstimateTrf(const MemoryPool& pool, const trfe::TrfePredictor& predictor,
-                        const TrfeConfig& config, int frame_index, const std::string& trigger,
-                        FactorGraph& graph) {
-  TrfEstimate estimate;
-  estimate.frame_index = frame_index;
-  estimate.trigger = trigger;
-  estimate.coverage = ViewCoverage(pool, config.coverage_angle_deg);
-  estimate.keyframes = pool.size();
+Eigen::Vector3d AreaUniformCentroid(const trfe::CloudMatrix6f& cloud, double voxel) {
+  if (cloud.rows() == 0) throw std::invalid_argument("AreaUniformCentroid: empty cloud");
+  if (!(voxel > 0.0) || !std::isfinite(voxel)) {
+    throw std::invalid_argument("AreaUniformCentroid: the voxel must be positive");
+  }
+  // Hand-written (a hash of voxel indices) rather than PCL's VoxelGrid: the frontends library
+  // does not link PCL, and this is a few lines.
+  struct Cell {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int count = 0;
+  };
+  std::unordered_map<std::uint64_t, Cell> cells;
+  for (Eigen::Index r = 0; r < cloud.rows(); ++r) {
+    const Eigen::Vector3d p = cloud.block<1, 3>(r, 0).transpose().cast<double>();
+    const Eigen::Vector3d q = (p / voxel).array().floor();
+    const auto key =
+        (static_cast<std::uint64_t>(static_cast<std::int64_t>(q.x()) & 0x1fffff) << 42) |
+        (static_cast<std::uint64_t>(static_cast<std::int64_t>(q.y()) & 0x1fffff) << 21) |
+        (static_cast<std::uint64_t>(static_cast<std::int64_t>(q.z()) & 0x1fffff));
+    Cell& cell = cells[key];
+    cell.sum += p;
+    ++cell.count;
+  }
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const auto& [key, cell] : cells) sum += cell.sum / cell.count;
+  return sum / static_cast<double>(cells.size());
+}
+
+TrfFusion::TrfFusion(const TrfeConfig& config, FactorGraph& graph)
+    : config_(config), graph_(graph) {}
+
+bool TrfFusion::HasNewKeyframes(const MemoryPool& pool) const {
+  return !pool.empty() && pool.keyframes().back()->frame_index > last_keyframe_frame_;
+}
+
+bool TrfFusion::Due(const MemoryPool& pool) const {
+  if (pool.size() < config_.min_keyframes) return false;
+  const int made = static_cast<int>(estimate_.predictions.size());
+  // One place is kept for the end-of-sequence prediction.
+  if (made >= std::max(1, config_.max_predictions - (config_.run_at_end ? 1 : 0))) return false;
+  const double coverage = ViewCoverage(pool, config_.coverage_angle_deg);
+  if (made == 0) return coverage >= config_.min_coverage;
+  int new_keyframes = 0;
+  for (const auto& keyframe : pool.keyframes()) {
+    new_keyframes += keyframe->frame_index > last_keyframe_frame_ ? 1 : 0;
+  }
+  return new_keyframes >= config_.rerun_keyframes ||
+         coverage >= estimate_.predictions.back().coverage + config_.rerun_coverage;
+}
+
+const TrfEstimate& TrfFusion::Predict(const MemoryPool& pool, const trfe::TrfePredictor& predictor,
+                                      int frame_index, const std::string& trigger) {
+  TrfPrediction record;
+  record.frame_index = frame_index;
+  record.trigger = trigger;
+  record.coverage = ViewCoverage(pool, config_.coverage_angle_deg);
+  record.keyframes = pool.size();
   const trfe::CloudMatrix6f cloud = MergeKeyframeClouds(pool);
-  estimate.cloud_points = static_cast<int>(cloud.rows());
+  record.cloud_points = static_cast<int>(cloud.rows());
   if (cloud.rows() < 64) {
     throw std::runtime_error("TRFE: the memory pool holds only " + std::to_string(cloud.rows()) +
                              " target points (64 needed)");
   }
-  estimate.prediction = predictor.Predict(cloud);
+  record.prediction = predictor.Predict(cloud);
+  record.origin = AreaUniformCentroid(cloud, std::max(1e-6, record.prediction.scale / 20.0));
+  last_keyframe_frame_ = pool.keyframes().back()->frame_index;
+  return Add(std::move(record));
+}
 
-  const auto start = std::chrono::steady_clock::now();
-  const Eigen::Vector3d& centroid = estimate.prediction.centroid;
-  const double radius = estimate.prediction.scale;
-  const Eigen::Quaterniond q_srf_trf(estimate.prediction.R_cloud_trf);
-  TrfAlignmentOptions options;
-  options.symmetries = trfe::CategorySymmetries(estimate.prediction.category);
-  options.axial = trfe::IsAxial(estimate.prediction.category);
-  options.sigma_rotation = config.sigma_rotation_deg * M_PI / 180.0;
-  options.sigma_translation = std::max(1e-6, config.sigma_translation_ratio * radius);
-
-  // The TRF variable of the keyframe graph, created at the first prediction; each prediction
-  // is one more alignment factor on it. The tracker's factors are relative poses in the SRF and
-  // do not constrain T_srf_trf, so its window holds the alignment factors alone.
+const TrfEstimate& TrfFusion::Add(TrfPrediction record) {
+  const trfe::TrfePrediction& p = record.prediction;
+  record.weight = std::clamp(p.confidence * p.direction_confidence, 0.0, 1.0);
+  const Eigen::Quaterniond q(p.R_cloud_trf);
   const Key key = kTrfFrameKey;
-  if (!graph.HasVariable(key)) {
-    graph.AddVariable(key, std::make_unique<PoseVariable>(SE3(q_srf_trf, centroid)));
+  if (!graph_.HasVariable(key)) {
+    graph_.AddVariable(key, std::make_unique<PoseVariable>(SE3(q, record.origin)));
   }
-  graph.AddFactor(std::make_unique<TrfAlignmentFactor>(key, q_srf_trf, centroid, options));
-  const SolveReport report = CeresBackend().Solve(graph, GraphWindow{key});
-  if (!report.usable) {
+  // Rotation only: the translation rows are left free (the origin has its own factor). A
+  // prediction's rotation sigma grows as its weight falls.
+  TrfAlignmentOptions options;
+  options.symmetries = trfe::CategorySymmetries(p.category);
+  options.axial = trfe::IsAxial(p.category);
+  options.sigma_rotation =
+      config_.sigma_rotation_deg * M_PI / 180.0 / std::sqrt(std::max(record.weight, 0.01));
+  options.sigma_translation = kFreeSigma;
+  options.kernel = RobustKernel::Cauchy(config_.kernel_width);
+  rotation_factors_.push_back(
+      graph_.AddFactor(std::make_unique<TrfAlignmentFactor>(key, q, record.origin, options)));
+  estimate_.frame_index = record.frame_index;
+  estimate_.trigger = record.trigger;
+  estimate_.coverage = record.coverage;
+  estimate_.keyframes = record.keyframes;
+  estimate_.cloud_points = record.cloud_points;
+  estimate_.prediction = p;
+  estimate_.predictions.push_back(std::move(record));
+  if (!origin_set_) {
+    const TrfPrediction& latest = estimate_.predictions.back();
+    ReplaceOriginFactor(latest.origin,
+                        std::max(1e-6, config_.sigma_translation_ratio * latest.prediction.scale));
+    estimate_.origin_source = "area-uniform centroid of the merged keyframe cloud";
+  }
+  Solve();
+  return estimate_;
+}
+
+const TrfEstimate& TrfFusion::SetOrigin(const Eigen::Vector3d& p_srf, double sigma,
+                                        const std::string& source) {
+  if (!has_estimate()) throw std::logic_error("TrfFusion::SetOrigin before any prediction");
+  if (!p_srf.allFinite() || !(sigma > 0.0)) {
+    throw std::invalid_argument("TrfFusion::SetOrigin: the origin must be finite, sigma positive");
+  }
+  origin_set_ = true;
+  ReplaceOriginFactor(p_srf, sigma);
+  estimate_.origin_source = source;
+  Solve();
+  return estimate_;
+}
+
+void TrfFusion::ReplaceOriginFactor(const Eigen::Vector3d& p_srf, double sigma) {
+  if (has_origin_factor_) graph_.RemoveFactor(origin_factor_);
+  TrfAlignmentOptions options;  // translation only
+  options.sigma_translation = sigma;
+  options.sigma_rotation = kFreeSigma;
+  const Eigen::Quaterniond q = graph_.PoseValue(kTrfFrameKey).rotation();
+  origin_factor_ =
+      graph_.AddFactor(std::make_unique<TrfAlignmentFactor>(kTrfFrameKey, q, p_srf, options));
+  has_origin_factor_ = true;
+}
+
+void TrfFusion::Solve() {
+  const auto start = std::chrono::steady_clock::now();
+  const Key key = kTrfFrameKey;
+  std::vector<const TrfAlignmentFactor*> factors;
+  for (FactorId id : rotation_factors_) {
+    factors.push_back(dynamic_cast<const TrfAlignmentFactor*>(&graph_.factor(id)));
+  }
+  const double agree = config_.agree_deg * M_PI / 180.0;
+  // Support of a rotation: the weights of the predictions with an accepted answer near it.
+  auto support = [&](const Eigen::Quaterniond& q, std::vector<double>* angles) {
+    double sum = 0.0;
+    for (size_t j = 0; j < factors.size(); ++j) {
+      const double angle = factors[j]->NearestAnswer(q).angle;
+      if (angles) angles->push_back(angle);
+      if (angle <= agree) sum += estimate_.predictions[j].weight;
+    }
+    return sum;
+  };
+  // Start at the best-supported prediction (ties: the later one, made on a larger pool).
+  size_t best = 0;
+  double best_support = -1.0;
+  for (size_t i = 0; i < factors.size(); ++i) {
+    const double s = support(factors[i]->measured_rotation(), nullptr);
+    if (s >= best_support) best = i, best_support = s;
+  }
+  const SE3 current = graph_.PoseValue(key);
+  graph_.SetPoseValue(key, SE3(factors[best]->measured_rotation(), current.translation()));
+  const SolveReport report = CeresBackend().Solve(graph_, GraphWindow{key});
+  if (!report.usable)
     throw std::runtime_error("TRFE: the T_srf_trf solve failed: " + report.message);
+  estimate_.T_srf_trf = graph_.PoseValue(key);
+  std::vector<double> angles;
+  estimate_.support = support(estimate_.T_srf_trf.rotation(), &angles);
+  estimate_.total_weight = 0.0;
+  estimate_.supporting = 0;
+  for (size_t j = 0; j < factors.size(); ++j) {
+    TrfPrediction& record = estimate_.predictions[j];
+    record.angle_deg = angles[j] * 180.0 / M_PI;
+    record.supports = angles[j] <= agree;
+    estimate_.total_weight += record.weight;
+    estimate_.supporting += record.supports ? 1 : 0;
   }
-  estimate.T_srf_trf = graph.PoseValue(key);
-  estimate.alignment_factors = static_cast<int>(graph.FactorsOf(key).size());
-  estimate.solve_ms =
+  estimate_.confident = estimate_.supporting >= 2 && estimate_.support >= config_.min_support &&
+                        estimate_.support >= 0.5 * estimate_.total_weight;
+  estimate_.alignment_factors = static_cast<int>(graph_.FactorsOf(key).size());
+  estimate_.solve_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  return estimate;
 }
 
 }  // namespace ncslam

@@ -1,18 +1,37 @@
 // Target reference frame estimation in the pipeline (paper section III-C, docs/ARCHITECTURE.md
-// 1.3): once the memory pool covers the target well enough, the keyframes' target points are
-// merged in the SRF, TRFE-Net predicts the body axes, and a TrfAlignmentFactor (the predicted
-// rotation, nearest accepted answer, and the merged cloud's centroid) joins the one T_srf_trf
-// variable of the keyframe graph (key kTrfFrameKey); the window of that variable is solved, so
-// every prediction made so far is fused. From then on poses are reported as
-// T_cam_trf = T_cam_srf * T_srf_trf.
+// 1.3), fused over time: as the memory pool grows, the keyframes' target points are merged in
+// the SRF and TRFE-Net predicts the body axes again; each prediction is one TrfAlignmentFactor
+// (rotation only, under a Cauchy kernel, its symmetry-aware residual taking the answer nearest
+// the current estimate) on the one T_srf_trf variable of the keyframe graph (key
+// kTrfFrameKey), and the origin one more factor (translation only). Solving that variable's
+// window fuses every prediction made so far: a single bad prediction cannot flip the frame, and
+// agreeing ones tighten it. Poses are reported as T_cam_trf = T_cam_srf * T_srf_trf.
+//
+// Schedule: the first prediction once the pool holds min_keyframes keyframes and covers
+// min_coverage of the view sphere; again after rerun_keyframes new keyframes or rerun_coverage
+// more coverage (at most max_predictions in all); the pipeline adds one at the end of the
+// sequence on the whole pool.
+//
+// Fusion, per solve: the variable is started at the prediction with the largest support (the
+// summed weights of the predictions within agree_deg of it, each up to its own category's
+// accepted answers), then solved. A prediction's weight is its classifier confidence times its
+// direction confidence. Confidence rule: the fused estimate is confident when at least two
+// predictions lie within agree_deg of it and their weights sum to min_support or more and to at
+// least half of all weights.
+//
+// Origin: the surface centroid of the target. While the run goes on, the centroid of the merged
+// cloud taken area-uniformly (one point per occupied voxel of 1/20 of the cloud's radius, so
+// that parts seen by many keyframes or from near do not weigh more); once the reconstruction's
+// mesh exists, its area-weighted surface centroid (SetOrigin).
 //
 // Coverage: the fraction of kCoverageDirections directions, spread evenly over the sphere
 // around the target (SRF), that lie within coverage_angle_deg of the direction from the SRF
 // origin to some keyframe's camera. One view covers (1 - cos a) / 2 of the sphere (15% for
-// a = 45 deg); the default threshold asks for roughly two distinct sides seen.
+// a = 45 deg).
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "ncslam/core/factor_graph.h"
 #include "ncslam/core/se3.h"
@@ -22,13 +41,19 @@
 namespace ncslam {
 
 struct TrfeConfig {
-  bool enabled = true;        // needs weights (models/trfe_net.pt, or --trfe-weights)
-  double min_coverage = 0.3;  // trigger when the pool's view coverage reaches this ...
-  int min_keyframes = 6;      // ... with at least this many keyframes
+  bool enabled = true;         // needs weights (models/trfe_net.pt, or --trfe-weights)
+  double min_coverage = 0.15;  // first prediction when the pool's view coverage reaches this ...
+  int min_keyframes = 6;       // ... with at least this many keyframes
   double coverage_angle_deg = 45.0;
-  bool run_at_end = true;                 // not covered by the last frame: run on what the pool has
-  double sigma_rotation_deg = 5.0;        // TrfAlignmentFactor: rotation prior
-  double sigma_translation_ratio = 0.02;  // translation prior, times the cloud's radius
+  int rerun_keyframes = 8;          // predict again after this many new keyframes ...
+  double rerun_coverage = 0.05;     // ... or this much more coverage
+  int max_predictions = 16;         // predictions fused at most (the end-of-sequence one included)
+  bool run_at_end = true;           // predict on the whole pool after the last frame
+  double sigma_rotation_deg = 5.0;  // TrfAlignmentFactor: rotation prior (weight 1)
+  double kernel_width = 1.0;        // Cauchy kernel on the whitened rotation residual
+  double agree_deg = 10.0;          // predictions this close support each other
+  double min_support = 1.0;         // confident: supporting weights sum to this
+  double sigma_translation_ratio = 0.02;  // origin prior, times the cloud's radius
 };
 
 inline constexpr int kCoverageDirections = 100;
@@ -39,23 +64,81 @@ double ViewCoverage(const MemoryPool& pool, double coverage_angle_deg);
 // Every keyframe's target points and normals, in the SRF.
 trfe::CloudMatrix6f MergeKeyframeClouds(const MemoryPool& pool);
 
-struct TrfEstimate {
-  int frame_index = -1;  // the last frame tracked when TRFE ran
-  std::string trigger;   // "coverage" or "end of sequence"
+// The centroid of the cloud's points taken one per occupied voxel of edge `voxel` (the mean of
+// the points in it): the centroid of the surface seen, whatever its sampling density. Throws
+// std::invalid_argument for an empty cloud or a voxel that is not positive.
+Eigen::Vector3d AreaUniformCentroid(const trfe::CloudMatrix6f& cloud, double voxel);
+
+// One prediction and how it stands against the fused estimate.
+struct TrfPrediction {
+  int frame_index = -1;  // the last frame tracked when it was made
+  std::string trigger;   // "coverage", "new keyframes", "end of sequence"
   double coverage = 0.0;
   int keyframes = 0;
   int cloud_points = 0;             // merged points (before resampling to the network's size)
   trfe::TrfePrediction prediction;  // in the SRF (R_cloud_trf = R_srf_trf as predicted)
-  SE3 T_srf_trf;                    // after the factor-graph solve
-  int alignment_factors = 0;        // TRF alignment factors in the graph (predictions fused)
-  double solve_ms = 0.0;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // area-uniform centroid of its cloud, SRF
+  double weight = 0.0;                               // confidence x direction confidence
+  double angle_deg = 0.0;  // to the fused estimate (nearest accepted answer)
+  bool supports = false;   // angle_deg <= agree_deg
 };
 
-// Adds the prediction to `graph` (the keyframe graph; T_srf_trf is created at the first
-// prediction) and solves T_srf_trf's window. Throws std::runtime_error when the pool has too few
-// points for the network.
-TrfEstimate EstimateTrf(const MemoryPool& pool, const trfe::TrfePredictor& predictor,
-                        const TrfeConfig& config, int frame_index, const std::string& trigger,
-                        FactorGraph& graph);
+struct TrfEstimate {
+  // The latest prediction's context (as when TRFE ran once).
+  int frame_index = -1;
+  std::string trigger;
+  double coverage = 0.0;
+  int keyframes = 0;
+  int cloud_points = 0;
+  trfe::TrfePrediction prediction;  // the latest
+  // The fusion.
+  std::vector<TrfPrediction> predictions;  // in the order made
+  SE3 T_srf_trf;                           // after the last solve
+  double support = 0.0;                    // summed weights of the supporting predictions
+  double total_weight = 0.0;
+  int supporting = 0;
+  bool confident = false;  // the rule above
+  std::string origin_source;
+  int alignment_factors = 0;  // factors on T_srf_trf (predictions + the origin)
+  double solve_ms = 0.0;      // the last solve
+};
+
+class TrfFusion {
+ public:
+  // `graph`: the keyframe graph that holds (and will hold) the T_srf_trf variable.
+  TrfFusion(const TrfeConfig& config, FactorGraph& graph);
+
+  // Whether a prediction is due for this pool (the schedule above).
+  bool Due(const MemoryPool& pool) const;
+  // Whether the pool has keyframes newer than the last prediction's (or no prediction yet).
+  bool HasNewKeyframes(const MemoryPool& pool) const;
+  // Predicts from the pool, adds the factor, re-solves. Throws std::runtime_error when the pool
+  // has too few points for the network or the solve fails.
+  const TrfEstimate& Predict(const MemoryPool& pool, const trfe::TrfePredictor& predictor,
+                             int frame_index, const std::string& trigger);
+  // Fuses a prediction made elsewhere (`record.prediction`, `record.origin` and the context
+  // filled in; `weight` is computed). The origin follows the record unless SetOrigin was called.
+  const TrfEstimate& Add(TrfPrediction record);
+  // The TRF origin from a better source (the model mesh's surface centroid), re-solved.
+  // `sigma`: metres.
+  const TrfEstimate& SetOrigin(const Eigen::Vector3d& p_srf, double sigma,
+                               const std::string& source);
+
+  bool has_estimate() const { return !estimate_.predictions.empty(); }
+  const TrfEstimate& estimate() const { return estimate_; }
+
+ private:
+  void Solve();
+  void ReplaceOriginFactor(const Eigen::Vector3d& p_srf, double sigma);
+
+  TrfeConfig config_;
+  FactorGraph& graph_;
+  TrfEstimate estimate_;
+  std::vector<FactorId> rotation_factors_;  // one per prediction, in order
+  FactorId origin_factor_ = 0;
+  bool has_origin_factor_ = false;
+  bool origin_set_ = false;  // by SetOrigin
+  int last_keyframe_frame_ = -1;
+};
 
 }  // namespace ncslam

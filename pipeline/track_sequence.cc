@@ -73,6 +73,8 @@ StageTimings MedianTimings(const std::vector<FrameResult>& results) {
   return m;
 }
 
+std::string YamlQuoted(const std::string& text);
+
 void WriteTrfeYaml(std::ostream& out, const TrackSummary& s) {
   out << "trfe:\n";
   if (!s.trf) {
@@ -98,6 +100,21 @@ void WriteTrfeYaml(std::ostream& out, const TrackSummary& s) {
     out << "    - [" << R(i, 0) << ", " << R(i, 1) << ", " << R(i, 2) << ", " << t(i) << "]\n";
   }
   out << "    - [0, 0, 0, 1]\n";
+  out << "  origin: " << YamlQuoted(e.origin_source) << "\n  predictions: " << e.predictions.size()
+      << "\n  confident: " << (e.confident ? "true" : "false")
+      << "  # >= 2 predictions within trfe.agree_deg of the fused frame, their weights >= "
+         "trfe.min_support and >= half of all\n  support: "
+      << e.support << "\n  total_weight: " << e.total_weight
+      << "\n  supporting_predictions: " << e.supporting << "\n  history:\n";
+  for (const TrfPrediction& r : e.predictions) {
+    out << "    - {after_frame: " << r.frame_index << ", trigger: " << YamlQuoted(r.trigger)
+        << ", coverage: " << r.coverage << ", keyframes: " << r.keyframes
+        << ", category: " << r.prediction.category_name
+        << ", confidence: " << r.prediction.confidence
+        << ", direction_confidence: " << r.prediction.direction_confidence
+        << ", weight: " << r.weight << ", angle_to_fused_deg: " << r.angle_deg
+        << ", supports: " << (r.supports ? "true" : "false") << "}\n";
+  }
 }
 
 // A double-quoted YAML scalar (notes hold file names and error messages).
@@ -338,16 +355,26 @@ TrackSummary TrackSequence(const TrackOptions& options) {
   const TrfeConfig& trfe_config = options.config.trfe;
   const fs::path pose_dir = options.out / io::kPoseDir;
   io::PoseMap estimates;  // T_cam_srf of every frame with a pose
-  // Runs TRFE once; on success the poses written so far are rewritten in the TRF.
+  // TRFE, fused over the run (frontends/trf_estimation.h). The poses are written in the SRF
+  // until the fused estimate is confident, then in the TRF; whenever the estimate moves, the
+  // files already written are rewritten in it, so that the run is in one frame throughout.
+  TrfFusion fusion(trfe_config, tracker.graph().graph());
+  SE3 T_srf_out;  // the frame the pose files are in
+  bool in_trf = false;
+  auto use_frame = [&](const SE3& T_srf_trf) {
+    if (in_trf && (T_srf_trf.Matrix() - T_srf_out.Matrix()).cwiseAbs().maxCoeff() < 1e-12) return;
+    T_srf_out = T_srf_trf;
+    in_trf = true;
+    RewritePoses(pose_dir, estimates, T_srf_out);
+  };
   auto run_trfe = [&](int frame_index, const std::string& trigger) {
     try {
-      summary.trf = EstimateTrf(tracker.pool(), *predictor, trfe_config, frame_index, trigger,
-                                tracker.graph().graph());
+      fusion.Predict(tracker.pool(), *predictor, frame_index, trigger);
     } catch (const std::exception& e) {
       summary.trfe_note = std::string("failed: ") + e.what();
       return;
     }
-    RewritePoses(pose_dir, estimates, summary.trf->T_srf_trf);
+    if (fusion.estimate().confident) use_frame(fusion.estimate().T_srf_trf);
   };
   const fs::path overlay_dir = options.out / "overlay";
   for (const fs::path& dir : {pose_dir, overlay_dir}) {
@@ -366,6 +393,7 @@ TrackSummary TrackSequence(const TrackOptions& options) {
   if (options.max_frames) total = std::min(total, *options.max_frames);
   std::vector<FrameResult> results;
   std::unique_ptr<recon::Reconstructor> reconstructor;
+  io::Mesh mesh_srf;  // the model, in the SRF
   std::unique_ptr<PeerOdometry> peer;
   if (options.peer) {
     peer = std::make_unique<PeerOdometry>(DefaultPeerOdometryConfig(*options.peer));
@@ -411,12 +439,9 @@ TrackSummary TrackSequence(const TrackOptions& options) {
                                      ChooseImageStride(depth, frame.K, options.config.recon));
       if (image->width > 0) reconstructor->AddKeyframe(std::move(image));
     }
-    if (predictor && !summary.trf && summary.trfe_note.empty() &&
-        tracker.pool().size() >= trfe_config.min_keyframes &&
-        ViewCoverage(tracker.pool(), trfe_config.coverage_angle_deg) >= trfe_config.min_coverage) {
-      run_trfe(result.frame_index, "coverage");
+    if (predictor && summary.trfe_note.empty() && result.keyframe && fusion.Due(tracker.pool())) {
+      run_trfe(result.frame_index, fusion.has_estimate() ? "new keyframes" : "coverage");
     }
-    const SE3 T_srf_out = summary.trf ? summary.trf->T_srf_trf : SE3();
     if (tracked) {
       io::WritePoseFile(pose_dir / io::PoseFileName(result.frame_index),
                         result.T_cam_srf * T_srf_out);
@@ -432,10 +457,10 @@ TrackSummary TrackSequence(const TrackOptions& options) {
     results.push_back(result);
     if (options.progress) options.progress(k + 1, total, result);
   }
-  if (predictor && !summary.trf && summary.trfe_note.empty()) {
-    if (trfe_config.run_at_end && !tracker.pool().empty()) {
+  if (predictor && summary.trfe_note.empty()) {
+    if (trfe_config.run_at_end && fusion.HasNewKeyframes(tracker.pool())) {
       run_trfe(total - 1, "end of sequence");
-    } else {
+    } else if (!fusion.has_estimate()) {
       summary.trfe_note = trfe_config.run_at_end
                               ? "no keyframe: the target was never initialised"
                               : "the pool never reached the coverage (trfe.run_at_end: false)";
@@ -445,7 +470,26 @@ TrackSummary TrackSequence(const TrackOptions& options) {
     if (options.progress) options.progress(total, total, FrameResult());
     reconstructor->Finish();
     summary.recon = reconstructor->Summary();
-    const io::Mesh mesh_srf = reconstructor->Mesh();
+    mesh_srf = reconstructor->Mesh();
+    // The TRF origin: the model's surface centroid (area-weighted), better than any centroid of
+    // points seen from one side.
+    if (fusion.has_estimate() && mesh_srf.NumTriangles() > 0) {
+      try {
+        fusion.SetOrigin(io::SurfaceCentroid(mesh_srf), 0.01 * fusion.estimate().prediction.scale,
+                         "surface centroid of the model mesh");
+      } catch (const std::exception& e) {
+        summary.trfe_note = std::string("the origin from the model failed: ") + e.what();
+      }
+    }
+  }
+  // After the last frame the run is put in the fused estimate's frame whatever its confidence
+  // (run.yaml says how confident it is): a body frame with a stated confidence serves a user
+  // better than the scene frame. --no-trfe keeps the SRF.
+  if (fusion.has_estimate()) {
+    summary.trf = fusion.estimate();
+    use_frame(summary.trf->T_srf_trf);
+  }
+  if (reconstructor) {
     if (mesh_srf.NumTriangles() > 0) {
       // In the output frame: p_trf = T_srf_trf^-1 p_srf once TRFE ran.
       const SE3 T_out_srf = summary.trf ? summary.trf->T_srf_trf.Inverse() : SE3();

@@ -115,8 +115,8 @@ TEST_F(TrfeCommandTest, EvalPrintsTheTableWithThePcaBaseline) {
   ASSERT_EQ(train_->exit_code, 0) << train_->output;
   const CommandResult r = RunNcslam("trfe eval --shapes 2 --clouds 1 --weights " + Weights());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const char* text : {"nosym", "twofold", "axial", "lines", "PCA baseline", "w.pt",
-                           "6 test clouds", "; 1 view"}) {
+  for (const char* text : {"nosym", "twofold", "axial", "square", "lines", "PCA baseline", "w.pt",
+                           "8 test clouds", "; 1 view"}) {
     EXPECT_TRUE(Contains(r.stdout_only, text)) << text << "\n" << r.stdout_only;
   }
   // Each row has its own scores: the network's row is not the baseline's.
@@ -139,11 +139,11 @@ TEST_F(TrfeCommandTest, EvalPrintsTheTableWithThePcaBaseline) {
   std::ifstream in(csv);
   std::vector<std::string> csv_lines;
   for (std::string line; std::getline(in, line);) csv_lines.push_back(line);
-  ASSERT_EQ(csv_lines.size(), 1u + 2 * 6) << listed.output;  // header, network's, baseline's
+  ASSERT_EQ(csv_lines.size(), 1u + 2 * 8) << listed.output;  // header, network's, baseline's
   EXPECT_TRUE(Contains(csv_lines[0], "shape,category,correct_category,error_deg")) << csv_lines[0];
   EXPECT_TRUE(Contains(csv_lines[1], "w.pt\",random_nosym_")) << csv_lines[1];
-  EXPECT_TRUE(Contains(csv_lines[12], "\"PCA baseline\",random_axial_")) << csv_lines[12];
-  EXPECT_TRUE(Contains(csv_lines[12], ",-1.0000,-1.0000")) << csv_lines[12];
+  EXPECT_TRUE(Contains(csv_lines[16], "\"PCA baseline\",random_square_")) << csv_lines[16];
+  EXPECT_TRUE(Contains(csv_lines[16], ",-1.0000,-1.0000")) << csv_lines[16];
   const CommandResult unwritable = RunNcslam(
       "trfe eval --shapes 1 --clouds 1 --per-cloud /nonexistent/dir/c.csv --weights " + Weights());
   EXPECT_NE(unwritable.exit_code, 0);
@@ -231,12 +231,16 @@ TEST_F(TrfeCommandTest, TrackingReportsTheBodyFrame) {
   r = RunNcslam("track --no-plot --trfe-weights " + Weights() + " --data " +
                 (tmp / "seq").string() + " --out " + (tmp / "run").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_TRUE(Contains(r.stdout_only, "TRFE: body frame estimated")) << r.stdout_only;
+  EXPECT_TRUE(Contains(r.stdout_only, "TRFE: body frame fused from")) << r.stdout_only;
   std::string yaml = test::ReadFile(tmp / "run" / "run.yaml");
   EXPECT_TRUE(Contains(yaml, "pose_frame: trf")) << yaml;
   EXPECT_TRUE(Contains(yaml, "trfe:\n  state: done")) << yaml;
   EXPECT_TRUE(Contains(yaml, "T_srf_trf:")) << yaml;
   EXPECT_TRUE(Contains(yaml, "direction_confidence: ")) << yaml;
+  // The fusion's record: its confidence, the origin's source, every prediction made.
+  for (const char* key : {"  confident: ", "  support: ", "  origin: ", "  history:\n    - {"}) {
+    EXPECT_TRUE(Contains(yaml, key)) << key << "\n" << yaml;
+  }
   EXPECT_TRUE(Contains(test::ReadFile(tmp / "run" / "report.txt"), "trf (estimate scored"));
   // model.ply is in the poses' frame (the TRF): moved to the true object frame by the same
   // alignment as the poses it lies on the true model (a model left in the SRF would be off by

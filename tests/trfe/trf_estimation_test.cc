@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 
 #include "ncslam/frontends/trfe/trfe_categories.h"
 #include "ncslam/frontends/trfe/trfe_weights.h"
@@ -106,54 +107,153 @@ trfe::TrfePredictor SmallPredictor() {
   return trfe::TrfePredictor(dir.path() / "w.pt");
 }
 
-TEST(EstimateTrf, SolvesTheAlignmentFactorAtThePredictionAndTheCentroid) {
+TEST(TrfFusion, OnePredictionGivesItsRotationAndTheAreaUniformCentroid) {
   const trfe::TrfePredictor predictor = SmallPredictor();
   const MemoryPool pool = BoxPool();
   FactorGraph graph;
-  const TrfEstimate e = EstimateTrf(pool, predictor, TrfeConfig{}, 41, "coverage", graph);
+  TrfFusion fusion(TrfeConfig{}, graph);
+  EXPECT_TRUE(fusion.Due(pool) == (pool.size() >= TrfeConfig{}.min_keyframes));
+  const TrfEstimate e = fusion.Predict(pool, predictor, 41, "coverage");
   EXPECT_EQ(e.frame_index, 41);
   EXPECT_EQ(e.trigger, "coverage");
   EXPECT_EQ(e.keyframes, 3);
   EXPECT_EQ(e.cloud_points, 3 * 2400);
   EXPECT_GT(e.coverage, 0.3);
-  // One factor only: the solution is the predicted rotation (up to the category's accepted
-  // answers) and the merged cloud's centroid.
+  ASSERT_EQ(e.predictions.size(), 1u);
+  // One prediction: the solution is its rotation (up to the category's accepted answers) and
+  // the cloud's area-uniform centroid, which for this box is its centre.
   const Eigen::Matrix3d R = e.T_srf_trf.rotation().toRotationMatrix();
   EXPECT_LT(trfe::CategoryRotationError(R, e.prediction.R_cloud_trf, e.prediction.category), 1e-4);
-  const Eigen::Vector3d centroid =
-      MergeKeyframeClouds(pool).leftCols<3>().cast<double>().colwise().mean();
-  EXPECT_LT((e.T_srf_trf.translation() - centroid).norm(), 1e-5);
-  // The estimate is the keyframe graph's T_srf_trf variable, held by one alignment factor.
-  EXPECT_EQ(e.alignment_factors, 1);
+  EXPECT_LT(e.T_srf_trf.translation().norm(), 0.05);
+  // Alone it is not confident (the rule asks for two agreeing predictions).
+  EXPECT_FALSE(e.confident);
+  EXPECT_EQ(e.supporting, 1);
+  // The estimate is the keyframe graph's T_srf_trf variable: one rotation factor and the origin.
+  EXPECT_EQ(e.alignment_factors, 2);
   EXPECT_TRUE(graph.PoseValue(kTrfFrameKey).Matrix().isApprox(e.T_srf_trf.Matrix()));
+  EXPECT_FALSE(fusion.HasNewKeyframes(pool));
 }
 
-// Each run adds one alignment factor to the same T_srf_trf: a second prediction is fused with
-// the first (here the same cloud, so the estimate stays), not started afresh, and the frame
-// variable is not re-created.
-TEST(EstimateTrf, EveryPredictionJoinsTheOneTrfVariable) {
-  const trfe::TrfePredictor predictor = SmallPredictor();
-  const MemoryPool pool = BoxPool();
+// A known answer from predictions with an outlier: three predictions near R_true (a few degrees
+// of noise), one of them reported as a symmetric (two-fold) answer, and two flipped ones (X
+// reversed). The fused rotation is the majority's, the flipped ones do not support it, and the
+// estimate is confident; the first prediction made being a flipped one changes nothing.
+TrfPrediction Record(const Eigen::Matrix3d& R, int category, double confidence, int frame) {
+  TrfPrediction r;
+  r.frame_index = frame;
+  r.trigger = "test";
+  r.prediction.R_cloud_trf = R;
+  r.prediction.category = category;
+  r.prediction.category_name = trfe::CategoryName(category);
+  r.prediction.confidence = confidence;
+  r.prediction.direction_confidence = 1.0;
+  r.prediction.scale = 2.0;
+  r.origin = Eigen::Vector3d(1, 2, 3);
+  return r;
+}
+
+TEST(TrfFusion, TheMajorityWinsOverFlippedPredictionsWhicheverComesFirst) {
+  const Eigen::Matrix3d R_true = test::AngleAxis(0.8, Eigen::Vector3d(1, -2, 0.5).normalized());
+  const Eigen::Matrix3d flip = test::AngleAxis(M_PI, Eigen::Vector3d::UnitZ());  // X reversed
+  auto noisy = [&](double deg, const Eigen::Vector3d& axis) -> Eigen::Matrix3d {
+    return R_true * test::AngleAxis(deg * kDeg, axis.normalized());
+  };
+  for (bool flipped_first : {false, true}) {
+    FactorGraph graph;
+    TrfFusion fusion(TrfeConfig{}, graph);
+    if (flipped_first) fusion.Add(Record(R_true * flip, trfe::kNoSymmetry, 0.9, 10));
+    fusion.Add(Record(noisy(3, {1, 0, 0}), trfe::kNoSymmetry, 0.9, 20));
+    fusion.Add(Record(noisy(2, {0, 1, 1}) * test::AngleAxis(M_PI, Eigen::Vector3d::UnitX()),
+                      trfe::kTwoFold, 0.8, 30));
+    if (!flipped_first) fusion.Add(Record(R_true * flip, trfe::kNoSymmetry, 0.9, 40));
+    fusion.Add(Record(noisy(4, {0, 0, 1}), trfe::kNoSymmetry, 0.9, 50));
+    const TrfEstimate& e =
+        fusion.Add(Record(R_true * flip * test::AngleAxis(0.05, Eigen::Vector3d::UnitY()),
+                          trfe::kNoSymmetry, 0.7, 60));
+    EXPECT_LT(RotationGeodesicDistance(e.T_srf_trf.rotation(), Eigen::Quaterniond(R_true)),
+              4.0 * kDeg)
+        << "flipped first: " << flipped_first;
+    EXPECT_EQ(e.supporting, 3);
+    EXPECT_TRUE(e.confident);
+    for (const TrfPrediction& r : e.predictions) {
+      EXPECT_EQ(r.supports, r.angle_deg <= TrfeConfig{}.agree_deg);
+    }
+    EXPECT_NEAR(e.T_srf_trf.translation().x(), 1.0, 1e-3);
+    EXPECT_EQ(e.alignment_factors, 6);
+  }
+}
+
+// Predictions that disagree everywhere are fused but never confident.
+TEST(TrfFusion, DisagreeingPredictionsAreNotConfident) {
   FactorGraph graph;
-  graph.AddPose(PoseKey(0), SE3());  // a keyframe: untouched by the TRF's window
-  const TrfEstimate first = EstimateTrf(pool, predictor, TrfeConfig{}, 41, "coverage", graph);
-  const TrfEstimate second = EstimateTrf(pool, predictor, TrfeConfig{}, 60, "coverage", graph);
-  EXPECT_EQ(second.alignment_factors, 2);
-  EXPECT_EQ(graph.NumVariables(), 2u);
-  EXPECT_EQ(graph.FactorsOf(kTrfFrameKey).size(), 2u);
-  EXPECT_LT(RotationGeodesicDistance(first.T_srf_trf.rotation(), second.T_srf_trf.rotation()),
-            1e-6);
-  EXPECT_LT((first.T_srf_trf.translation() - second.T_srf_trf.translation()).norm(), 1e-6);
-  EXPECT_EQ(graph.PoseValue(PoseKey(0)).Matrix(), SE3().Matrix());
+  TrfFusion fusion(TrfeConfig{}, graph);
+  const TrfEstimate* e = nullptr;
+  for (int k = 0; k < 4; ++k) {
+    e = &fusion.Add(Record(test::AngleAxis(0.7 * k, Eigen::Vector3d(1, 1, k).normalized()),
+                           trfe::kNoSymmetry, 0.9, k));
+  }
+  EXPECT_FALSE(e->confident);
+  EXPECT_LE(e->supporting, 1);
 }
 
-TEST(EstimateTrf, AnEmptyPoolIsAClearError) {
+// The origin from the model replaces the cloud's centroid; the rotation stays.
+TEST(TrfFusion, SetOriginMovesOnlyTheTranslation) {
+  FactorGraph graph;
+  TrfFusion fusion(TrfeConfig{}, graph);
+  EXPECT_THROW(fusion.SetOrigin(Eigen::Vector3d::Zero(), 0.01, "mesh"), std::logic_error);
+  const Eigen::Matrix3d R = test::AngleAxis(0.3, Eigen::Vector3d::UnitY());
+  const TrfEstimate before = fusion.Add(Record(R, trfe::kNoSymmetry, 0.9, 1));
+  const TrfEstimate& after = fusion.SetOrigin(Eigen::Vector3d(-1, 0.5, 4), 0.01, "mesh");
+  EXPECT_LT((after.T_srf_trf.translation() - Eigen::Vector3d(-1, 0.5, 4)).norm(), 1e-6);
+  EXPECT_LT(RotationGeodesicDistance(after.T_srf_trf.rotation(), before.T_srf_trf.rotation()),
+            1e-6);
+  EXPECT_EQ(after.origin_source, "mesh");
+  EXPECT_EQ(after.alignment_factors, 2);  // the origin factor was replaced, not added
+  // Later predictions keep the mesh's origin.
+  const TrfEstimate& later = fusion.Add(Record(R, trfe::kNoSymmetry, 0.9, 2));
+  EXPECT_LT((later.T_srf_trf.translation() - Eigen::Vector3d(-1, 0.5, 4)).norm(), 1e-6);
+  EXPECT_THROW(fusion.SetOrigin(Eigen::Vector3d(NAN, 0, 0), 0.01, "mesh"), std::invalid_argument);
+}
+
+TEST(AreaUniformCentroid, CountsEachOccupiedVoxelOnce) {
+  // 1000 points piled at x = 0 and one at x = 1: per voxel, the centroid is halfway.
+  trfe::CloudMatrix6f cloud = trfe::CloudMatrix6f::Zero(1001, 6);
+  cloud(1000, 0) = 1.0f;
+  EXPECT_NEAR(AreaUniformCentroid(cloud, 0.1).x(), 0.5, 1e-6);
+  EXPECT_THROW(AreaUniformCentroid(cloud, 0.0), std::invalid_argument);
+  EXPECT_THROW(AreaUniformCentroid(trfe::CloudMatrix6f(0, 6), 0.1), std::invalid_argument);
+}
+
+// The schedule: the first prediction needs min_keyframes and min_coverage; the next one
+// rerun_keyframes new keyframes.
+TEST(TrfFusion, PredictsAgainAfterNewKeyframes) {
+  const trfe::TrfePredictor predictor = SmallPredictor();
+  MemoryPool pool = BoxPool();
+  TrfeConfig config;
+  config.min_keyframes = 3;
+  config.rerun_keyframes = 2;
+  config.rerun_coverage = 1.0;  // only new keyframes count here
+  FactorGraph graph;
+  TrfFusion fusion(config, graph);
+  ASSERT_TRUE(fusion.Due(pool));
+  fusion.Predict(pool, predictor, 10, "coverage");
+  EXPECT_FALSE(fusion.Due(pool));
+  const Keyframe& any = *pool.keyframes().front();
+  pool.Insert(KeyframeAt(100, LookingAt(Eigen::Vector3d(1, 1, 1.1), 12.0), {}, {}));
+  EXPECT_TRUE(fusion.HasNewKeyframes(pool));
+  EXPECT_FALSE(fusion.Due(pool));
+  pool.Insert(KeyframeAt(101, LookingAt(Eigen::Vector3d(1, 1.1, 1), 12.0), {}, {}));
+  EXPECT_TRUE(fusion.Due(pool));
+  (void)any;
+}
+
+TEST(TrfFusion, AnEmptyPoolIsAClearError) {
   const trfe::TrfePredictor predictor = SmallPredictor();
   MemoryPool pool(MemoryPoolConfig{});
   pool.Insert(KeyframeAt(0, LookingAt(Eigen::Vector3d::UnitZ(), 5.0), {{0, 0, 0}}, {{0, 0, 1}}));
   try {
     FactorGraph graph;
-    EstimateTrf(pool, predictor, TrfeConfig{}, 0, "end of sequence", graph);
+    TrfFusion(TrfeConfig{}, graph).Predict(pool, predictor, 0, "end of sequence");
     FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("target points"), std::string::npos) << e.what();
