@@ -22,6 +22,7 @@ struct GenerateArgs {
   unsigned seed = 1;
   std::string mesh;
   double mesh_scale = 1.0;
+  std::string mesh_axes;
   std::string sensor;
   bool anti_aliasing = false;
   bool list_presets = false;
@@ -53,6 +54,7 @@ void Run(const GenerateArgs& args) {
   options.seed = args.seed;
   if (!args.mesh.empty()) options.mesh = args.mesh;
   options.mesh_scale = args.mesh_scale;
+  options.mesh_axes = args.mesh_axes;
   if (!args.sensor.empty()) options.sensor = sim::ParseSensorKind(args.sensor);
   options.samples_per_pixel = args.anti_aliasing ? 4 : 1;
   ProgressBar bar("generate " + args.preset);
@@ -97,6 +99,10 @@ void AddGenerateCommand(CLI::App& app) {
   cmd->add_option("--mesh-scale", args->mesh_scale,
                   "Multiply the mesh's coordinates by this (for files not in metres)")
       ->capture_default_str();
+  cmd->add_option("--mesh-axes", args->mesh_axes,
+                  "The mesh file's signed axes that are the body X (payload or boresight) and Y "
+                  "(solar-wing axis), e.g. +z,-x: the ground truth is then in that body frame "
+                  "(TRF), so that `eval --align trf` scores TRFE (default: the file's axes)");
   cmd->add_option("--sensor", args->sensor,
                   "Depth sensor model: auto (stereo under 10 m, lidar beyond; default), "
                   "stereo, lidar or ideal")

@@ -46,7 +46,11 @@ void CreateDirectory(const fs::path& dir) {
 }
 
 SpacecraftModel LoadModel(const GenerateOptions& options, const Preset& preset) {
-  if (options.mesh) return LoadMeshModel(*options.mesh, options.mesh_scale);
+  if (options.mesh) {
+    return LoadMeshModel(
+        *options.mesh, options.mesh_scale,
+        options.mesh_axes.empty() ? Eigen::Matrix3d::Identity() : ParseMeshAxes(options.mesh_axes));
+  }
   return MakeProceduralModel(preset.model);
 }
 

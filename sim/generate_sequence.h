@@ -27,6 +27,7 @@ struct GenerateOptions {
   unsigned seed = 1;
   std::optional<std::filesystem::path> mesh;  // instead of the preset's procedural model
   double mesh_scale = 1.0;
+  std::string mesh_axes;  // "X,Y": the file axes that are the body X and Y (ParseMeshAxes)
   std::optional<SensorKind> sensor;  // the preset's (auto) when unset
   int samples_per_pixel = 1;         // 4: 2x2 anti-aliasing of the colour images
   DepthSensorParams sensor_params;

@@ -1,5 +1,6 @@
 #include "ncslam/sim/mesh_model_loader.h"
 
+#include <cctype>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -12,7 +13,30 @@ void RecentreOnSurfaceCentroid(io::Mesh& mesh) {
   mesh.vertices.rowwise() -= io::SurfaceCentroid(mesh).transpose();
 }
 
-SpacecraftModel LoadMeshModel(const std::filesystem::path& path, double scale) {
+Eigen::Matrix3d ParseMeshAxes(const std::string& label) {
+  auto bad = [&](const std::string& why) {
+    return std::invalid_argument("--mesh-axes '" + label + "': " + why +
+                                 " (expected the signed file axes of body X and Y, e.g. +z,-x)");
+  };
+  const size_t comma = label.find(',');
+  if (comma == std::string::npos) throw bad("no comma");
+  auto axis = [&](std::string text) -> Eigen::Vector3d {
+    if (text.size() != 2 || (text[0] != '+' && text[0] != '-')) throw bad("'" + text + "'");
+    const char c = static_cast<char>(std::tolower(static_cast<unsigned char>(text[1])));
+    if (c < 'x' || c > 'z') throw bad("'" + text + "' is not x, y or z");
+    return (text[0] == '-' ? -1.0 : 1.0) * Eigen::Vector3d::Unit(c - 'x');
+  };
+  const Eigen::Vector3d x = axis(label.substr(0, comma)), y = axis(label.substr(comma + 1));
+  if (std::abs(x.dot(y)) > 0.5) throw bad("X and Y must be different axes");
+  Eigen::Matrix3d R;  // rows: the body axes in file coordinates
+  R.row(0) = x.transpose();
+  R.row(1) = y.transpose();
+  R.row(2) = x.cross(y).transpose();
+  return R;
+}
+
+SpacecraftModel LoadMeshModel(const std::filesystem::path& path, double scale,
+                              const Eigen::Matrix3d& R_trf_file) {
   if (!(scale > 0.0) || !std::isfinite(scale)) {
     throw std::invalid_argument("--mesh-scale must be a positive number");
   }
@@ -23,7 +47,10 @@ SpacecraftModel LoadMeshModel(const std::filesystem::path& path, double scale) {
     throw std::runtime_error(path.string() +
                              ": has no triangles (a point cloud cannot be rendered)");
   }
-  model.mesh.vertices *= scale;
+  model.mesh.vertices = (scale * model.mesh.vertices) * R_trf_file.transpose();
+  if (model.mesh.normals.rows() == model.mesh.vertices.rows()) {
+    model.mesh.normals = model.mesh.normals * R_trf_file.transpose();
+  }
   RecentreOnSurfaceCentroid(model.mesh);
 
   std::map<int, int> material_of_colour;  // quantised RGB -> material index

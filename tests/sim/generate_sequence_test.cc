@@ -9,6 +9,7 @@
 #include "ncslam/io/pose_io.h"
 #include "ncslam/io/sequence_meta.h"
 #include "ncslam/io/symmetry_io.h"
+#include "ncslam/sim/mesh_model_loader.h"
 #include "ncslam/sim/presets.h"
 #include "tests/file_test_util.h"
 
@@ -142,6 +143,30 @@ TEST(GenerateSequence, RendersAMeshFile) {
   EXPECT_EQ(s.model, "box");
   const io::Mesh written = io::ReadMesh(dir / "seq" / "model" / "mesh.ply");
   EXPECT_NEAR(written.vertices.col(0).maxCoeff(), 0.5, 1e-6);  // scaled and centred
+}
+
+// --mesh-axes puts the file's axes into the body frame: a box long along file z, labelled
+// "+z,-x", is long along body X; its ground truth is then in that frame.
+TEST(GenerateSequence, MeshAxesTurnTheFileIntoTheBodyFrame) {
+  test::TempDir dir;
+  test::WriteFile(dir / "long.obj",
+                  "v -1 -1 -3\nv 1 -1 -3\nv 1 1 -3\nv -1 1 -3\nv -1 -1 3\nv 1 -1 3\nv 1 1 3\n"
+                  "v -1 1 3\nf 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\n"
+                  "f 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n");
+  GenerateOptions options = SmallDemo(dir / "seq", 1);
+  options.mesh = dir / "long.obj";
+  options.mesh_axes = "+z,-x";
+  options.frames = 1;
+  GenerateSequence(options);
+  const io::Mesh written = io::ReadMesh(dir / "seq" / "model" / "mesh.ply");
+  EXPECT_NEAR(written.vertices.col(0).maxCoeff(), 3.0, 1e-6);
+  EXPECT_NEAR(written.vertices.col(1).maxCoeff(), 1.0, 1e-6);
+  const Eigen::Matrix3d R = ParseMeshAxes("+z,-x");
+  EXPECT_TRUE(R.isApprox((Eigen::Matrix3d() << 0, 0, 1, -1, 0, 0, 0, -1, 0).finished()));
+  EXPECT_NEAR(R.determinant(), 1.0, 1e-12);
+  for (const std::string bad : {"+z", "+z,+z", "z,x", "+z,-w", "+z,-x,+y"}) {
+    EXPECT_THROW(ParseMeshAxes(bad), std::invalid_argument) << bad;
+  }
 }
 
 TEST(GenerateSequence, BadInputsAreClearErrors) {
