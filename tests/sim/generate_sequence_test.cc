@@ -128,13 +128,23 @@ TEST(GenerateSequence, DepthScaleFitsTheRange) {
   EXPECT_GE(65535.0 * ChooseDepthScale(100.0), 100.0);
 }
 
+// A box of half extents (x, y, z) as a Wavefront OBJ.
+std::string BoxObj(double x, double y, double z) {
+  std::string obj;
+  for (int i = 0; i < 8; ++i) {
+    const int sx = (i == 1 || i == 2 || i == 5 || i == 6) ? 1 : -1;
+    const int sy = (i == 2 || i == 3 || i == 6 || i == 7) ? 1 : -1;
+    obj += "v " + std::to_string(sx * x) + " " + std::to_string(sy * y) + " " +
+           std::to_string(i < 4 ? -z : z) + "\n";
+  }
+  return obj +
+         "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\n"
+         "f 3 8 7\nf 4 1 5\nf 4 5 8\n";
+}
+
 TEST(GenerateSequence, RendersAMeshFile) {
   test::TempDir dir;
-  // A 2 m box as a Wavefront OBJ.
-  test::WriteFile(dir / "box.obj",
-                  "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\n"
-                  "v -1 1 1\nf 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\n"
-                  "f 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n");
+  test::WriteFile(dir / "box.obj", BoxObj(1, 1, 1));  // a 2 m box
   GenerateOptions options = SmallDemo(dir / "seq", 1);
   options.mesh = dir / "box.obj";
   options.mesh_scale = 0.5;
@@ -149,11 +159,7 @@ TEST(GenerateSequence, RendersAMeshFile) {
 // "+z,-x", is long along body X; its ground truth is then in that frame.
 TEST(GenerateSequence, MeshAxesTurnTheFileIntoTheBodyFrame) {
   test::TempDir dir;
-  test::WriteFile(dir / "long.obj",
-                  "v -1 -1 -3\nv 1 -1 -3\nv 1 1 -3\nv -1 1 -3\nv -1 -1 3\nv 1 -1 3\nv 1 1 3\n"
-                  "v -1 1 3\nf 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\n"
-                  "f 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n");
-  GenerateOptions options = SmallDemo(dir / "seq", 1);
+  test::WriteFile(dir / "long.obj", BoxObj(1, 1, 3));
   options.mesh = dir / "long.obj";
   options.mesh_axes = "+z,-x";
   options.frames = 1;
