@@ -160,6 +160,7 @@ TEST(GenerateSequence, RendersAMeshFile) {
 TEST(GenerateSequence, MeshAxesTurnTheFileIntoTheBodyFrame) {
   test::TempDir dir;
   test::WriteFile(dir / "long.obj", BoxObj(1, 1, 3));
+  GenerateOptions options = SmallDemo(dir / "seq", 1);
   options.mesh = dir / "long.obj";
   options.mesh_axes = "+z,-x";
   options.frames = 1;
