@@ -228,6 +228,8 @@ void VisitTrackerConfig(TrackerConfig& c, Visitor&& visit) {
         "confident when supporting predictions' weights sum to this");
   visit("trfe.sigma_translation_ratio", trfe.sigma_translation_ratio,
         "TRF origin prior, sigma / cloud radius");
+  visit("trfe.origin_from_model", trfe.origin_from_model,
+        "TRF origin from the model mesh's centroid, not the cloud's");
   auto& rc = c.recon;
   visit("recon.enabled", rc.enabled, "build the model (model.ply) in a background thread");
   visit("recon.pose_optimisation", rc.pose_optimisation,

@@ -19,10 +19,12 @@
 // predictions lie within agree_deg of it and their weights sum to min_support or more and to at
 // least half of all weights.
 //
-// Origin: the surface centroid of the target. While the run goes on, the centroid of the merged
-// cloud taken area-uniformly (one point per occupied voxel of 1/20 of the cloud's radius, so
-// that parts seen by many keyframes or from near do not weigh more); once the reconstruction's
-// mesh exists, its area-weighted surface centroid (SetOrigin).
+// Origin: the surface centroid of the target, estimated as the centroid of the merged cloud
+// taken area-uniformly (one point per occupied voxel of 1/20 of the cloud's radius, so that
+// parts seen by many keyframes or from near do not weigh more), the latest prediction's; or,
+// with origin_from_model, the reconstruction's mesh's area-weighted surface centroid once it
+// exists (SetOrigin). Over the 15 Table III runs the cloud's centroid was the better (TRF E_T
+// mean 0.046 against 0.060, better on 10 of 15; docs/TRFE.md).
 //
 // Coverage: the fraction of kCoverageDirections directions, spread evenly over the sphere
 // around the target (SRF), that lie within coverage_angle_deg of the direction from the SRF
@@ -54,6 +56,9 @@ struct TrfeConfig {
   double agree_deg = 10.0;          // predictions this close support each other
   double min_support = 1.0;         // confident: supporting weights sum to this
   double sigma_translation_ratio = 0.02;  // origin prior, times the cloud's radius
+  // The origin from the model mesh's surface centroid after the reconstruction (SetOrigin in
+  // the pipeline); off by default: measured worse than the cloud's area-uniform centroid.
+  bool origin_from_model = false;
 };
 
 inline constexpr int kCoverageDirections = 100;

@@ -471,9 +471,8 @@ TrackSummary TrackSequence(const TrackOptions& options) {
     reconstructor->Finish();
     summary.recon = reconstructor->Summary();
     mesh_srf = reconstructor->Mesh();
-    // The TRF origin: the model's surface centroid (area-weighted), better than any centroid of
-    // points seen from one side.
-    if (fusion.has_estimate() && mesh_srf.NumTriangles() > 0) {
+    // The TRF origin from the model's surface centroid (area-weighted), when asked.
+    if (trfe_config.origin_from_model && fusion.has_estimate() && mesh_srf.NumTriangles() > 0) {
       try {
         fusion.SetOrigin(io::SurfaceCentroid(mesh_srf), 0.01 * fusion.estimate().prediction.scale,
                          "surface centroid of the model mesh");
