@@ -17,10 +17,10 @@
 namespace ncslam {
 namespace {
 
-// Evenly spread unit directions (Fibonacci sphere).
 // A sigma that leaves a residual row free (its whitened value is ~0).
 constexpr double kFreeSigma = 1e6;
 
+// Evenly spread unit directions (Fibonacci sphere).
 const std::vector<Eigen::Vector3d>& CoverageDirections() {
   static const std::vector<Eigen::Vector3d> directions = [] {
     std::vector<Eigen::Vector3d> d;
