@@ -4,6 +4,7 @@
 ncslam_add_library(ncslam_recon recon SOURCES
   voxel_field.cc
   keyframe_image.cc
+  sparse_keyframe_image.cc
   tsdf_fusion.cc
   field_mesher.cc
   reconstruction_round.cc

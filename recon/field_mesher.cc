@@ -24,7 +24,8 @@ openvdb::FloatGrid::Ptr ToLevelSet(const VoxelField& field, double min_weight) {
   auto accessor = grid->getAccessor();
   for (const FieldVertex& v : field.vertices()) {
     if (v.weight < min_weight) continue;
-    const float s = static_cast<float>(std::clamp(v.sdf, -field.truncation(), field.truncation()));
+    const float s = static_cast<float>(
+        std::clamp(static_cast<double>(v.sdf), -field.truncation(), field.truncation()));
     accessor.setValue(openvdb::Coord(v.index.x(), v.index.y(), v.index.z()), s);
   }
   // Without it, the inactive voxels inside keep the positive background and volumeToMesh

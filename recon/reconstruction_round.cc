@@ -47,7 +47,7 @@ class RoundGraph {
   // target's far points by that much), since the tracker's estimate is a measurement too.
   void AddKeyframe(const RoundKeyframe& k, const SE3& T_tracked, double target_radius,
                    bool fix_exposure) {
-    const int frame = k.image->frame;
+    const int frame = k.image->frame();
     graph_.AddPose(PoseKey(frame), k.T_cam_srf);
     graph_.SetFixed(PoseKey(frame), !k.free);
     if (k.free && config_.pose_prior_sigma_voxels > 0.0) {
@@ -63,7 +63,7 @@ class RoundGraph {
   // The observations of one keyframe: surface points, a ray sample per point (alternately in
   // front of and behind the surface), colours.
   void AddObservations(const RoundKeyframe& k, int samples) {
-    const KeyframeImage& image = *k.image;
+    const KeyframeImage image = k.image->Unpack();
     const SE3 T_srf_cam = k.T_cam_srf.Inverse();
     std::vector<int> pixels;
     for (int i = 0; i < static_cast<int>(image.depth.size()); ++i) {
@@ -117,15 +117,17 @@ class RoundGraph {
   void AddRegularisers() {
     for (const auto& [position, key] : sdf_) {
       const FieldVertex& v = field_.vertex(position);
-      const double sigma = config_.prior_sigma_voxels * h_ / std::sqrt(std::max(v.weight, 1e-3));
+      const double sigma =
+          config_.prior_sigma_voxels * h_ / std::sqrt(std::max<double>(v.weight, 1e-3));
       graph_.AddFactor(std::make_unique<FieldPriorFactor>(key, Eigen::VectorXd::Constant(1, v.sdf),
                                                           NoiseModel::Isotropic(1, sigma)));
     }
     for (const auto& [position, key] : colour_) {
       const FieldVertex& v = field_.vertex(position);
-      const double sigma = 0.1 / std::sqrt(std::max(v.colour_weight, 1e-3));
-      graph_.AddFactor(std::make_unique<FieldPriorFactor>(
-          key, Eigen::VectorXd(v.appearance), NoiseModel::Isotropic(kAppearanceSize, sigma)));
+      const double sigma = 0.1 / std::sqrt(std::max<double>(v.colour_weight, 1e-3));
+      graph_.AddFactor(
+          std::make_unique<FieldPriorFactor>(key, Eigen::VectorXd(v.AppearanceValue()),
+                                             NoiseModel::Isotropic(kAppearanceSize, sigma)));
     }
     const NoiseModel curvature = NoiseModel::Isotropic(1, config_.curvature_sigma_voxels * h_);
     if (!config_.curvature_terms) return;
@@ -145,11 +147,12 @@ class RoundGraph {
   // Copies the solved vertex values back into the field.
   void WriteBack() {
     for (const auto& [position, key] : sdf_) {
-      field_.vertex(position).sdf = graph_.BlockValues(key, 0)[0];
+      field_.vertex(position).sdf = static_cast<float>(graph_.BlockValues(key, 0)[0]);
     }
     for (const auto& [position, key] : colour_) {
       const std::vector<double> values = graph_.BlockValues(key, 0);
-      field_.vertex(position).appearance = Eigen::Map<const Appearance>(values.data());
+      field_.vertex(position).appearance =
+          Eigen::Map<const Appearance>(values.data()).cast<float>();
     }
   }
 
@@ -182,8 +185,9 @@ class RoundGraph {
     });
   }
   std::array<Key, 8> ColourCorners(const Eigen::Vector3i& base) {
-    return CornerVariables(base, kColourKey, colour_,
-                           [](const FieldVertex& v) { return Eigen::VectorXd(v.appearance); });
+    return CornerVariables(base, kColourKey, colour_, [](const FieldVertex& v) {
+      return Eigen::VectorXd(v.AppearanceValue());
+    });
   }
   // The keys of the cell's corner variables of one kind, each made (from the vertex's current
   // value) the first time a factor needs it.
@@ -233,7 +237,7 @@ double KeyframeExtent(const std::vector<RoundKeyframe>& keyframes) {
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d hi = -lo;
   for (const RoundKeyframe& k : keyframes) {
-    const KeyframeImage& image = *k.image;
+    const KeyframeImage image = k.image->Unpack();
     const SE3 T_srf_cam = k.T_cam_srf.Inverse();
     for (int v = 0; v < image.height; v += 2) {
       for (int u = 0; u < image.width; u += 2) {
@@ -262,12 +266,15 @@ double FieldExtent(const VoxelField& field) {
   return (hi.array() >= lo.array()).all() ? (hi - lo).norm() : 0.0;
 }
 
+// The pass's starting field: empty, a copy of the base, or the base itself when `take_base` (the
+// round's last pass) and nobody else holds it.
 std::shared_ptr<VoxelField> NewField(double voxel_size, const ReconConfig& config,
-                                     const VoxelField* base) {
+                                     std::shared_ptr<VoxelField>& base, bool take_base) {
   if (base) {
     if (base->voxel_size() != voxel_size) {
       throw std::invalid_argument("RunReconstructionRound: base field of another voxel size");
     }
+    if (take_base && base.use_count() == 1) return std::move(base);
     return std::make_shared<VoxelField>(*base);
   }
   return std::make_shared<VoxelField>(voxel_size, config.truncation_voxels * voxel_size);
@@ -276,12 +283,14 @@ std::shared_ptr<VoxelField> NewField(double voxel_size, const ReconConfig& confi
 // One pass: fuse with the current poses, build the factors, solve; the free poses of `keyframes`
 // are updated in place when the solve is usable.
 void RunPass(std::vector<RoundKeyframe>& keyframes, const std::vector<RoundKeyframe>& tracked,
-             double voxel_size, const ReconConfig& config, const VoxelField* base,
-             RoundResult& result) {
+             double voxel_size, const ReconConfig& config, std::shared_ptr<VoxelField>& base,
+             bool last_pass, RoundResult& result) {
   auto start = Clock::now();
-  result.field = NewField(voxel_size, config, base);
+  result.field.reset();  // the previous pass's field goes before the next one is made
+  result.field = NewField(voxel_size, config, base, last_pass);
   VoxelField& field = *result.field;
-  for (const RoundKeyframe& k : keyframes) FuseKeyframe(*k.image, k.T_cam_srf, field);
+  for (const RoundKeyframe& k : keyframes) FuseKeyframe(k.image->Unpack(), k.T_cam_srf, field);
+  field.ShrinkToFit();
   result.stats.fusion_s += Seconds(start);
   result.stats.vertices = field.size();
 
@@ -325,14 +334,15 @@ void RunPass(std::vector<RoundKeyframe>& keyframes, const std::vector<RoundKeyfr
   if (!report.usable) return;
   round_graph.WriteBack();
   for (RoundKeyframe& k : keyframes) {
-    if (k.free) k.T_cam_srf = round_graph.graph().PoseValue(PoseKey(k.image->frame));
+    if (k.free) k.T_cam_srf = round_graph.graph().PoseValue(PoseKey(k.image->frame()));
   }
 }
 
 }  // namespace
 
 RoundResult RunReconstructionRound(const std::vector<RoundKeyframe>& keyframes, double voxel_size,
-                                   const ReconConfig& config, int round, const VoxelField* base) {
+                                   const ReconConfig& config, int round,
+                                   std::shared_ptr<VoxelField> base) {
   const auto start = Clock::now();
   RoundResult result;
   result.stats.round = round;
@@ -342,8 +352,11 @@ RoundResult RunReconstructionRound(const std::vector<RoundKeyframe>& keyframes, 
       config.iterations > 0 && config.samples_per_keyframe > 0 && config.round_samples > 0;
   std::vector<RoundKeyframe> current = keyframes;
   if (!solve) {
-    result.field = NewField(voxel_size, config, base);
-    for (const RoundKeyframe& k : current) FuseKeyframe(*k.image, k.T_cam_srf, *result.field);
+    result.field = NewField(voxel_size, config, base, /*take_base=*/true);
+    for (const RoundKeyframe& k : current) {
+      FuseKeyframe(k.image->Unpack(), k.T_cam_srf, *result.field);
+    }
+    result.field->ShrinkToFit();
     result.stats.fusion_s = Seconds(start);
     result.stats.vertices = result.field->size();
     result.stats.termination = "NOT_RUN";
@@ -352,14 +365,14 @@ RoundResult RunReconstructionRound(const std::vector<RoundKeyframe>& keyframes, 
     // the initial pose errors (the prior holds each pass's field near its fused values).
     const int passes = result.stats.free_keyframes > 0 ? config.passes : 1;
     for (int pass = 0; pass < passes; ++pass) {
-      RunPass(current, keyframes, voxel_size, config, base, result);
+      RunPass(current, keyframes, voxel_size, config, base, pass + 1 == passes, result);
     }
   }
   result.target_radius = 0.5 * FieldExtent(*result.field);
   for (size_t i = 0; i < keyframes.size(); ++i) {
     if (!keyframes[i].free || !solve) continue;
     const SE3& T = current[i].T_cam_srf;
-    result.refined[keyframes[i].image->frame] = T;
+    result.refined[keyframes[i].image->frame()] = T;
     result.stats.max_pose_update_m =
         std::max(result.stats.max_pose_update_m,
                  SurfaceDisplacement(keyframes[i].T_cam_srf, T, result.target_radius));

@@ -19,14 +19,14 @@
 #include <vector>
 
 #include "ncslam/core/se3.h"
-#include "ncslam/recon/keyframe_image.h"
 #include "ncslam/recon/recon_config.h"
+#include "ncslam/recon/sparse_keyframe_image.h"
 #include "ncslam/recon/voxel_field.h"
 
 namespace ncslam::recon {
 
 struct RoundKeyframe {
-  std::shared_ptr<const KeyframeImage> image;
+  std::shared_ptr<const SparseKeyframeImage> image;
   SE3 T_cam_srf;
   bool free = false;  // refined by this round (else a constant)
 };
@@ -62,10 +62,12 @@ struct RoundResult {
 
 // Fuses `keyframes` into a field of the given voxel size and refines it (and the free poses).
 // With no free keyframe the field alone is refined. With `base` (keyframes fused earlier whose
-// images are no longer held, of the same voxel size), the field starts as a copy of it.
+// images are no longer held, of the same voxel size), the field starts from it: a copy for
+// every pass but the last, which takes the base itself over when the caller holds no other
+// reference to it (the caller's last use: no copy of the largest object beside it).
 RoundResult RunReconstructionRound(const std::vector<RoundKeyframe>& keyframes, double voxel_size,
                                    const ReconConfig& config, int round,
-                                   const VoxelField* base = nullptr);
+                                   std::shared_ptr<VoxelField> base = nullptr);
 
 // How far a pose change moves the target's surface as that camera sees it: with
 // D = T_after^-1 T_before, |t_D| + angle(D) * radius, radius the target's extent about the SRF

@@ -85,11 +85,13 @@ Reconstructor::~Reconstructor() {
 
 void Reconstructor::AddKeyframe(std::shared_ptr<const KeyframeImage> image) {
   if (!image) throw std::invalid_argument("Reconstructor::AddKeyframe: null image");
-  ValidateKeyframeImage(*image);
+  // Held without its empty pixels (sparse_keyframe_image.h); validates the image.
+  auto held = std::make_shared<const SparseKeyframeImage>(*image);
+  image.reset();
   bool run_now = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    images_[image->frame] = std::move(image);
+    images_[held->frame()] = std::move(held);
     ++pending_;
     // Without the background thread the round runs here, in the caller's thread, when it is
     // due: the same rounds at the same keyframes on every run (deterministic, slower).
@@ -188,7 +190,7 @@ void Reconstructor::RunRound(bool last) {
   } else {
     int free = 0, context = 0;
     for (auto it = keyframes.rbegin(); it != keyframes.rend(); ++it) {
-      const bool movable = can_move(it->image->frame);
+      const bool movable = can_move(it->image->frame());
       if (movable && free < config_.window_keyframes) {
         it->free = true;
         ++free;
@@ -217,8 +219,9 @@ void Reconstructor::RunRound(bool last) {
     std::lock_guard<std::mutex> lock(mutex_);
     round_number = static_cast<int>(summary_.rounds.size()) + 1;
   }
+  // The last round takes the base field over (nothing needs it after): no copy beside it.
   RoundResult result = RunReconstructionRound(round, voxel_size, config_, round_number,
-                                              last ? base_.get() : nullptr);
+                                              last ? std::move(base_) : nullptr);
 
   // Write the refined poses back and fix them (xi_nerf), unless a keyframe moved further than
   // the field can justify (then the round's estimate is not trusted for it).
@@ -255,7 +258,7 @@ void Reconstructor::RunRound(bool last) {
 
 void Reconstructor::RetireImages(double voxel_size) {
   if (config_.held_images <= 0) return;
-  std::vector<std::shared_ptr<const KeyframeImage>> retired;
+  std::vector<std::shared_ptr<const SparseKeyframeImage>> retired;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     while (static_cast<int>(images_.size()) > config_.held_images) {
@@ -266,14 +269,14 @@ void Reconstructor::RetireImages(double voxel_size) {
   for (const auto& image : retired) {
     SE3 T_cam_srf;
     try {
-      T_cam_srf = graph_.PoseValue(PoseKey(image->frame));
+      T_cam_srf = graph_.PoseValue(PoseKey(image->frame()));
     } catch (const std::invalid_argument&) {
       continue;  // it left the pool: its pose is gone with it
     }
     if (!base_) {
       base_ = std::make_shared<VoxelField>(voxel_size, config_.truncation_voxels * voxel_size);
     }
-    FuseKeyframe(*image, T_cam_srf, *base_);
+    FuseKeyframe(image->Unpack(), T_cam_srf, *base_);
   }
   if (base_) {
     std::lock_guard<std::mutex> lock(mutex_);

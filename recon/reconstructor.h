@@ -28,6 +28,7 @@
 #include "ncslam/recon/keyframe_image.h"
 #include "ncslam/recon/recon_config.h"
 #include "ncslam/recon/reconstruction_round.h"
+#include "ncslam/recon/sparse_keyframe_image.h"
 #include "ncslam/recon/voxel_field.h"
 
 namespace ncslam::recon {
@@ -82,7 +83,7 @@ class Reconstructor {
   std::function<void()> release_memory_;
   mutable std::mutex mutex_;  // images_, pending_, stop_, summary_, field_
   std::condition_variable wake_;
-  std::map<int, std::shared_ptr<const KeyframeImage>> images_;
+  std::map<int, std::shared_ptr<const SparseKeyframeImage>> images_;  // held, by frame
   std::vector<int> refined_;  // frames refined by a round (fixed in the graph)
   int pending_ = 0;           // keyframes added since the last round started
   bool stop_ = false;

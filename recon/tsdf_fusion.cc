@@ -102,13 +102,15 @@ FusionStats FuseKeyframe(const KeyframeImage& image, const SE3& T_cam_obj, Voxel
     const double behind = s < -h ? (band + s) / (band - h) : 1.0;
     const double w = vertex.weight, w_new = cosine * cosine * behind;
     if (w_new <= 0.0) continue;
-    vertex.sdf = (w * vertex.sdf + w_new * s) / (w + w_new);
-    vertex.weight = std::min(w + w_new, options.max_weight);
+    vertex.sdf = static_cast<float>((w * vertex.sdf + w_new * s) / (w + w_new));
+    vertex.weight = static_cast<float>(std::min(w + w_new, options.max_weight));
     if (std::abs(s) < 0.5 * band) {
       const double cw = vertex.colour_weight;
       const Eigen::Vector3d rgb = image.Colour(u, v).cast<double>();
-      vertex.appearance.head<3>() = (cw * vertex.appearance.head<3>() + w_new * rgb) / (cw + w_new);
-      vertex.colour_weight = std::min(cw + w_new, options.max_weight);
+      const Eigen::Vector3d mean =
+          (cw * vertex.appearance.head<3>().cast<double>() + w_new * rgb) / (cw + w_new);
+      vertex.appearance.head<3>() = mean.cast<float>();
+      vertex.colour_weight = static_cast<float>(std::min(cw + w_new, options.max_weight));
     }
     ++stats.updated;
   }

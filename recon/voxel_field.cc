@@ -33,9 +33,15 @@ int VoxelField::Find(const Eigen::Vector3i& index) const {
 int VoxelField::FindOrAdd(const Eigen::Vector3i& index) {
   const auto [it, added] = lookup_.try_emplace(Hash(index), static_cast<int>(vertices_.size()));
   if (added) {
+    // Grown by a quarter at a time rather than doubled: a field is the largest object of a
+    // round, and a doubling would leave up to half of its list unused (and hold three times
+    // its size while it copies).
+    if (vertices_.size() == vertices_.capacity()) {
+      vertices_.reserve(vertices_.size() + vertices_.size() / 4 + 1024);
+    }
     FieldVertex v;
     v.index = index;
-    v.sdf = truncation_;
+    v.sdf = static_cast<float>(truncation_);
     vertices_.push_back(v);
   }
   return it->second;
@@ -91,7 +97,8 @@ std::optional<Appearance> VoxelField::AppearanceAt(const Eigen::Vector3d& x_obj)
   const auto w =
       factors::TrilinearWeights<double>(factors::CellCoordinates(x_obj, voxel_size_, base));
   Appearance a = Appearance::Zero();
-  for (int c = 0; c < factors::kCellCorners; ++c) a += w[c] * vertices_[(*cell)[c]].appearance;
+  for (int c = 0; c < factors::kCellCorners; ++c)
+    a += w[c] * vertices_[(*cell)[c]].AppearanceValue();
   return a;
 }
 

@@ -28,12 +28,18 @@ namespace ncslam::recon {
 inline constexpr int kAppearanceSize = 6;
 using Appearance = Eigen::Matrix<double, kAppearanceSize, 1>;
 
+// Stored in single precision (48 bytes a vertex instead of 96): a field holds 1e5-1e6 of them,
+// and float's 7 digits are far below what the values resolve (a micrometre of a 5 cm
+// truncation, 1e-7 of a colour). Every computation on them is in double.
 struct FieldVertex {
   Eigen::Vector3i index = Eigen::Vector3i::Zero();
-  double sdf = 0.0;
-  double weight = 0.0;
-  Appearance appearance = Appearance::Zero();
-  double colour_weight = 0.0;
+  float sdf = 0.0f;
+  float weight = 0.0f;
+  Eigen::Matrix<float, kAppearanceSize, 1> appearance =
+      Eigen::Matrix<float, kAppearanceSize, 1>::Zero();
+  float colour_weight = 0.0f;
+
+  Appearance AppearanceValue() const { return appearance.cast<double>(); }
 };
 
 class VoxelField {
@@ -68,6 +74,8 @@ class VoxelField {
 
   // Approximate memory held, bytes (vertices and the hash table).
   size_t MemoryBytes() const;
+  // Frees the vertex list's unused capacity (after fusion, before the field is kept).
+  void ShrinkToFit() { vertices_.shrink_to_fit(); }
 
  private:
   static std::uint64_t Hash(const Eigen::Vector3i& index);

@@ -12,7 +12,7 @@ namespace {
 
 struct Views {
   std::vector<SE3> truth;
-  std::vector<std::shared_ptr<const KeyframeImage>> images;
+  std::vector<std::shared_ptr<const SparseKeyframeImage>> images;
 };
 
 // Eight oblique views of the box from 3 m (each sees three faces: all six degrees of freedom
@@ -25,7 +25,7 @@ Views BoxViews(const test::Box& box) {
       for (double sz : {0.6, -0.6}) {
         const SE3 T_cam_obj = test::LookAtOrigin(Eigen::Vector3d(sx, 0.8 * sy, sz), 3.0);
         views.truth.push_back(T_cam_obj);
-        views.images.push_back(std::make_shared<KeyframeImage>(
+        views.images.push_back(std::make_shared<SparseKeyframeImage>(
             test::RenderBox(box, T_cam_obj, frame++, 320, 240, 300.0)));
       }
     }

@@ -17,7 +17,8 @@ TEST(VoxelField, InterpolatesALinearFieldExactlyAndOnlyWhereObserved) {
         FieldVertex& v = field.vertex(field.FindOrAdd({i, j, k}));
         v.sdf = n.dot(field.Position(v.index)) - 0.01;
         v.weight = 1.0;
-        v.appearance.head<3>() = Eigen::Vector3d(0.2, 0.4, 0.6) + field.Position(v.index);
+        v.appearance.head<3>() =
+            (Eigen::Vector3d(0.2, 0.4, 0.6) + field.Position(v.index)).cast<float>();
       }
     }
   }
@@ -26,12 +27,12 @@ TEST(VoxelField, InterpolatesALinearFieldExactlyAndOnlyWhereObserved) {
   EXPECT_EQ(field.size(), 343u);
   const Eigen::Vector3d x(0.013, -0.027, 0.031);
   ASSERT_TRUE(field.Sdf(x));
-  EXPECT_NEAR(*field.Sdf(x), n.dot(x) - 0.01, 1e-12);
+  // Exact up to the vertices' single-precision storage (about 1e-9 m here).
+  EXPECT_NEAR(*field.Sdf(x), n.dot(x) - 0.01, 1e-8);
   ASSERT_TRUE(field.SdfGradient(x));
-  EXPECT_LT((*field.SdfGradient(x) - n).norm(), 1e-9);
+  EXPECT_LT((*field.SdfGradient(x) - n).norm(), 1e-6);
   ASSERT_TRUE(field.AppearanceAt(x));
-  EXPECT_LT((field.AppearanceAt(x)->head<3>() - (Eigen::Vector3d(0.2, 0.4, 0.6) + x)).norm(),
-            1e-12);
+  EXPECT_LT((field.AppearanceAt(x)->head<3>() - (Eigen::Vector3d(0.2, 0.4, 0.6) + x)).norm(), 1e-6);
   // Outside the allocated block, and in a cell with an unobserved corner: nothing.
   EXPECT_FALSE(field.Sdf(Eigen::Vector3d(0.2, 0.0, 0.0)));
   field.vertex(field.Find({0, 0, 0})).weight = 0.0;
