@@ -305,7 +305,7 @@ void Tracker::ChooseGauge(FrameWindow& window) const {
 }
 
 void Tracker::AddMemoryEdges(const FrameWindow& window) {
-  if (!config_.graph.memory_edges) return;
+  if (!config_.graph.KeepsMemoryEdges()) return;
   for (size_t a = 0; a < window.edges.size(); ++a) {
     for (size_t b = a + 1; b < window.edges.size(); ++b) {
       const WindowEdge& ea = window.edges[a];
@@ -503,7 +503,7 @@ void Tracker::Accept(std::shared_ptr<Keyframe> keyframe, const PreprocessedFrame
     keyframe->p_cam = cloud.p_cam;
     keyframe->n_cam = cloud.n_cam;
     // The new keyframe's edges to the keyframes it was solved against stay in the graph.
-    if (config_.graph.memory_edges) {
+    if (config_.graph.KeepsMemoryEdges()) {
       for (const WindowEdge& e : accepted_.edges) {
         if (e.in_pool && graph_.HasFrame(e.ref_frame)) {
           graph_.AddEdge(e.ref_frame, frame, e.inliers, e.plane);

@@ -62,8 +62,13 @@ struct GraphConfig {
   // loses 5 frames of cubesat_symmetric seed 1 where the fixed pool loses none. Keyframes refined
   // by the reconstruction (xi_nerf) and the anchor are held fixed either way.
   bool optimize_memory_poses = false;
-  bool memory_edges = true;  // edges between memory keyframes too (all pairs), not only to
-                             // the current frame
+  // Keep the edges between memory keyframes in the keyframe graph (a new keyframe's edges to its
+  // references, and those between the references of a window), not only the current frame's.
+  // Only a window with free references (optimize_memory_poses, which keeps them whatever this
+  // says) or a module of the caller's own reads them; otherwise they cost memory and nothing
+  // else (about 20 MB over a 3000-frame run), so they are off by default.
+  bool memory_edges = false;
+  bool KeepsMemoryEdges() const { return memory_edges || optimize_memory_poses; }
 };
 
 struct TrackerConfig {
@@ -193,7 +198,8 @@ void VisitTrackerConfig(TrackerConfig& c, Visitor&& visit) {
   visit("graph.max_iterations", g.max_iterations, "Ceres iterations per frame");
   visit("graph.optimize_memory_poses", g.optimize_memory_poses,
         "free the current frame's keyframe references in its window (docs/TRACKING.md)");
-  visit("graph.memory_edges", g.memory_edges, "keep edges between keyframes in the keyframe graph");
+  visit("graph.memory_edges", g.memory_edges,
+        "keep edges between keyframes in the keyframe graph (always with optimize_memory_poses)");
   auto& d = c.dense;
   visit("dense.enabled", d.enabled, "point-to-plane (ICP) term against the memory keyframes");
   visit("dense.iterations", d.iterations, "association + solve rounds per frame");

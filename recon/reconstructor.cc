@@ -214,6 +214,18 @@ void Reconstructor::RunRound(bool last) {
     }
     voxel_size = summary_.voxel_size;
   }
+  if (last && static_cast<int>(round.size()) > config_.window_keyframes) {
+    // The last round keeps to the budget of the others (its solve is the largest allocation
+    // of a run): it refines the newest window_keyframes images on top of the base field, into
+    // which the older ones are fused first. The run's peak memory is then the same at 300
+    // frames as at 3000.
+    RetireImages(voxel_size, config_.window_keyframes);
+    std::lock_guard<std::mutex> lock(mutex_);
+    round.erase(std::remove_if(
+                    round.begin(), round.end(),
+                    [&](const RoundKeyframe& k) { return images_.count(k.image->frame()) == 0; }),
+                round.end());
+  }
   int round_number = 0;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -243,7 +255,7 @@ void Reconstructor::RunRound(bool last) {
     written_frames.push_back(frame);
     ++written;
   }
-  if (!last) RetireImages(voxel_size);
+  if (!last) RetireImages(voxel_size, config_.held_images);
   {
     std::lock_guard<std::mutex> lock(mutex_);
     refined_.insert(refined_.end(), written_frames.begin(), written_frames.end());
@@ -256,12 +268,12 @@ void Reconstructor::RunRound(bool last) {
   if (release_memory_ && !last) release_memory_();
 }
 
-void Reconstructor::RetireImages(double voxel_size) {
-  if (config_.held_images <= 0) return;
+void Reconstructor::RetireImages(double voxel_size, int keep) {
+  if (keep <= 0) return;
   std::vector<std::shared_ptr<const SparseKeyframeImage>> retired;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    while (static_cast<int>(images_.size()) > config_.held_images) {
+    while (static_cast<int>(images_.size()) > keep) {
       retired.push_back(images_.begin()->second);  // the oldest
       images_.erase(images_.begin());
     }

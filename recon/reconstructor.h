@@ -3,14 +3,16 @@
 // tracking keeps its rate) fuses them into the field with the keyframe graph's current poses
 // (tsdf_fusion.h) and refines field and poses jointly (reconstruction_round.h). The keyframes a
 // round refines are written back to the keyframe graph and held fixed from then on (xi_nerf):
-// the tracker uses the refined poses at its next frame. Finish() runs the last round over
-// every keyframe still held; Mesh() is the field's zero level (field_mesher.h) in the SRF.
+// the tracker uses the refined poses at its next frame. Finish() runs the last round (see
+// Memory below); Mesh() is the field's zero level (field_mesher.h) in the SRF.
 //
 // Memory: after each round the images beyond the newest recon.held_images are fused into a base
-// field with their current poses and dropped (the last round starts from that field and fuses
-// the images still held on top); images of keyframes that left the keyframe graph (evicted from
-// the memory pool) are dropped at the next round. What is held is then bounded by held_images
-// and the target's size, not by the sequence's length or the pool's size.
+// field with their current poses and dropped; the last round fuses all but the newest
+// recon.window_keyframes into it too, starts from that field and refines it over those, so that
+// every round, the last one included, has the same budget. Images of keyframes that left the
+// keyframe graph (evicted from the memory pool) are dropped at the next round. What is held is
+// then bounded by held_images and the target's size, not by the sequence's length or the pool's
+// size.
 #pragma once
 
 #include <condition_variable>
@@ -64,7 +66,8 @@ class Reconstructor {
   // (with config.background false it runs the round that comes due, and returns after it).
   // Throws std::invalid_argument for an invalid image.
   void AddKeyframe(std::shared_ptr<const KeyframeImage> image);
-  // Stops the background rounds and runs the last one over every keyframe still in the graph.
+  // Stops the background rounds and runs the last one: every keyframe still in the graph is in
+  // the model, the newest recon.window_keyframes refined with it (the others through the base).
   // Safe to call twice (the second call does nothing).
   void Finish();
   // The mesh of the last round's field, SRF, metres (empty before any round).
@@ -75,8 +78,8 @@ class Reconstructor {
   void Worker();
   // One round over the keyframes held now; `last` refines every unrefined keyframe.
   void RunRound(bool last);
-  // Fuses the images beyond the newest config_.held_images into base_ and drops them.
-  void RetireImages(double voxel_size);
+  // Fuses the images beyond the newest `keep` into base_ and drops them (keep <= 0: none).
+  void RetireImages(double voxel_size, int keep);
 
   ReconConfig config_;
   FactorGraph& graph_;

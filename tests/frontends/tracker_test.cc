@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <fstream>
 #include <set>
 
@@ -112,6 +114,7 @@ TEST_F(TrackerTest, TheKeyframeGraphFollowsThePool) {
   TrackerConfig config;
   config.pool.max_keyframes = 2;
   config.pool.keyframe_rotation_deg = 0.5;  // a keyframe every few frames, so the pool evicts
+  config.graph.memory_edges = true;
   Tracker tracker(config);
   int keyframes = 0;
   for (int k = 0; k < reader.NumFrames(); ++k) {
@@ -138,6 +141,33 @@ TEST_F(TrackerTest, TheKeyframeGraphFollowsThePool) {
   Tracker other{TrackerConfig{}};
   other.Track(reader.Read(3));
   EXPECT_THROW(other.Track(reader.Read(2)), std::invalid_argument);  // frames out of order
+}
+
+// By default (graph.memory_edges off, keyframes fixed) the graph keeps no edge between two
+// keyframes, which no window would read: every edge left after a frame is one of that frame's.
+// With memory_edges on, the new keyframes' edges to their references stay.
+TEST_F(TrackerTest, KeyframeEdgesAreKeptOnlyWhenAskedFor) {
+  const SequenceReader reader(Sequence());
+  for (const bool keep : {false, true}) {
+    TrackerConfig config;
+    config.pool.keyframe_rotation_deg = 0.5;
+    config.graph.memory_edges = keep;
+    Tracker tracker(config);
+    size_t between_keyframes = 0;
+    for (int k = 0; k < reader.NumFrames(); ++k) {
+      const FrameResult r = tracker.Track(reader.Read(k));
+      between_keyframes = 0;
+      for (const auto& [id, factor] : tracker.graph().graph().factors()) {
+        const std::vector<Key>& keys = factor->keys();
+        if (std::find(keys.begin(), keys.end(), PoseKey(r.frame_index)) == keys.end() ||
+            r.keyframe) {
+          ++between_keyframes;
+        }
+      }
+      if (!keep) ASSERT_EQ(between_keyframes, 0u) << "frame " << k;
+    }
+    if (keep) EXPECT_GT(between_keyframes, 0u);
+  }
 }
 
 // Frames with empty depth (the target out of range, a sensor dropout) are lost with the

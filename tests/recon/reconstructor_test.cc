@@ -174,6 +174,40 @@ TEST(Reconstructor, RetiredImagesStayInTheModel) {
   EXPECT_NEAR(triangles[1], triangles[0], 0.15 * triangles[0]);
 }
 
+// The last round keeps to a round's budget: with every image held (held_images 0) it refines
+// the newest window_keyframes of them on top of a base field into which the older ones are
+// fused first, and the model still covers every view.
+TEST(Reconstructor, TheLastRoundRefinesAtMostAWindowOfKeyframes) {
+  const test::Box box;
+  const std::vector<SE3> cameras = BoxCameras();
+  std::map<int, ReconSummary> summaries;
+  std::map<int, int> triangles;
+  for (const int window : {4, 2}) {
+    FactorGraph graph;
+    ReconConfig config = SmallConfig();
+    config.background = false;
+    config.held_images = 0;
+    config.round_keyframes = 100;  // no round before the last
+    config.window_keyframes = window;
+    Reconstructor reconstructor(config, graph);
+    for (size_t i = 0; i < cameras.size(); ++i) {
+      AddBoxKeyframe(box, cameras, i, graph, reconstructor);
+    }
+    reconstructor.Finish();
+    summaries[window] = reconstructor.Summary();
+    triangles[window] = reconstructor.Mesh().NumTriangles();
+  }
+  ASSERT_EQ(summaries[4].rounds.size(), 1u);
+  EXPECT_EQ(summaries[4].rounds.back().keyframes, 4);
+  EXPECT_EQ(summaries[4].retired_images, 0);
+  ASSERT_EQ(summaries[2].rounds.size(), 1u);
+  EXPECT_EQ(summaries[2].rounds.back().keyframes, 2);
+  EXPECT_EQ(summaries[2].retired_images, 2);
+  EXPECT_LT(summaries[2].rounds.back().residuals, summaries[4].rounds.back().residuals);
+  ASSERT_GT(triangles[4], 500);
+  EXPECT_NEAR(triangles[2], triangles[4], 0.15 * triangles[4]);
+}
+
 TEST(Reconstructor, RejectsBadConfigAndImages) {
   FactorGraph graph;
   ReconConfig config;
