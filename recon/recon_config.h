@@ -39,7 +39,8 @@ struct ReconConfig {
   // Bounded memory: after a round, the images of keyframes beyond the newest held_images are
   // fused into the model's base field (with their current poses) and dropped; the last round
   // starts from that field. 0: every image is kept to the end (memory grows with the keyframes).
-  int held_images = 16;
+  // 12 = window_keyframes + context_keyframes: what one round can use.
+  int held_images = 12;
   // Rounds in a background thread while tracking goes on (which keyframes a round takes then
   // depends on the machine's speed); false: each round runs in the tracking thread when it is
   // due, which blocks tracking but gives the same result on every run.
