@@ -108,20 +108,11 @@ struct PairSystem {
   }
 };
 
-// A held match in double, its normals unit again (single precision leaves them 1e-7 off, and
-// the per-match factors this one equals normalise theirs).
-PointMatch Held(const PackedPointMatch& packed) {
-  PointMatch m = packed.Unpack();
-  m.n_i.normalize();
-  m.n_j.normalize();
-  return m;
-}
-
 class MatchSetCost : public ceres::CostFunction {
  public:
   static constexpr int kRows = 7;
 
-  MatchSetCost(std::shared_ptr<const std::vector<PackedPointMatch>> matches,
+  MatchSetCost(std::shared_ptr<const std::vector<PointMatch>> matches,
                std::shared_ptr<const std::vector<double>> plane_weights,
                const MatchSetOptions& options, const MatchWeights& weights)
       : matches_(std::move(matches)),
@@ -210,7 +201,7 @@ class MatchSetCost : public ceres::CostFunction {
   double CostOnly(const Mat3& R_ji, const Eigen::Vector3d& t_ji) const {
     double cost2 = 0.0, rho, rho_prime;
     for (size_t k = 0; k < matches_->size(); ++k) {
-      const PointMatch m = Held((*matches_)[k]);
+      const PointMatch& m = (*matches_)[k];
       const MatchTerms t = Terms(m, R_ji, t_ji);
       if (options_.point_to_plane) {
         double r = m.n_j.dot(t.r_point);
@@ -236,7 +227,7 @@ class MatchSetCost : public ceres::CostFunction {
     PairSystem system;
     Eigen::Matrix<double, 3, 6> J;
     for (size_t k = 0; k < matches_->size(); ++k) {
-      const PointMatch m = Held((*matches_)[k]);
+      const PointMatch& m = (*matches_)[k];
       const MatchTerms t = Terms(m, R_ji, t_ji);
       // Point term (eq. 2): d q / d [v; w] = [I, -Hat(q)].
       J << Mat3::Identity(), -Hat(t.q);
@@ -289,8 +280,8 @@ class MatchSetCost : public ceres::CostFunction {
     return 4.0 * P.transpose();
   }
 
-  std::shared_ptr<const std::vector<PackedPointMatch>> matches_;  // shared with the factor
-  std::shared_ptr<const std::vector<double>> plane_weights_;      // likewise
+  std::shared_ptr<const std::vector<PointMatch>> matches_;    // shared with the factor
+  std::shared_ptr<const std::vector<double>> plane_weights_;  // likewise
   MatchSetOptions options_;
   MatchWeights weights_;
 };
@@ -383,18 +374,14 @@ MatchSetFactor::MatchSetFactor(Key pose_i, Key pose_j, std::vector<PointMatch> m
       m.n_j.normalize();
     }
   }
-  std::vector<PackedPointMatch> packed;
-  packed.reserve(matches.size());
-  for (const PointMatch& m : matches) packed.push_back(PackedPointMatch::Pack(m));
-  matches_ = std::make_shared<const std::vector<PackedPointMatch>>(std::move(packed));
   if (options_.point_to_plane && !noise().IsUnit()) {
-    // From the normals as held, which the residuals use.
     const Mat3 L = noise().sqrt_information();
     std::vector<double> weights;
-    weights.reserve(matches_->size());
-    for (const PackedPointMatch& m : *matches_) weights.push_back(PlaneWeight(L, Held(m).n_j));
+    weights.reserve(matches.size());
+    for (const PointMatch& m : matches) weights.push_back(PlaneWeight(L, m.n_j));
     plane_weights_ = std::make_shared<const std::vector<double>>(std::move(weights));
   }
+  matches_ = std::make_shared<const std::vector<PointMatch>>(std::move(matches));
 }
 
 int MatchSetFactor::ResidualSize() const { return MatchSetCost::kRows; }
@@ -406,7 +393,7 @@ double MatchSetFactor::Cost(const SE3& T_i, const SE3& T_j) const {
   const Mat3 L = noise().sqrt_information();
   double cost = 0.0;
   for (size_t k = 0; k < matches_->size(); ++k) {
-    const PointMatch m = Held((*matches_)[k]);
+    const PointMatch& m = (*matches_)[k];
     if (options_.point_to_plane) {
       double r = PointToPlaneFactor::Residual(T_i, T_j, m.p_i, m.p_j, m.n_j);
       if (!unit) r *= (*plane_weights_)[k];
@@ -423,13 +410,6 @@ double MatchSetFactor::Cost(const SE3& T_i, const SE3& T_j) const {
     }
   }
   return 0.5 * cost;
-}
-
-std::vector<PointMatch> MatchSetFactor::matches() const {
-  std::vector<PointMatch> matches;
-  matches.reserve(matches_->size());
-  for (const PackedPointMatch& m : *matches_) matches.push_back(Held(m));
-  return matches;
 }
 
 std::unique_ptr<ceres::CostFunction> MatchSetFactor::CreateResidualCost() const {

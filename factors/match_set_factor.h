@@ -80,10 +80,7 @@ class MatchSetFactor : public Factor {
   std::string TypeName() const override { return "MatchSet"; }
   int ResidualSize() const override;
 
-  // The matches as the factor uses them: rounded to single precision (PackedPointMatch),
-  // normals unit.
-  std::vector<PointMatch> matches() const;
-  size_t NumMatches() const { return matches_->size(); }
+  const std::vector<PointMatch>& matches() const { return *matches_; }
   const MatchSetOptions& options() const { return options_; }
 
  protected:
@@ -91,7 +88,7 @@ class MatchSetFactor : public Factor {
   bool AppliesNoiseInternally() const override { return true; }
 
  private:
-  std::shared_ptr<const std::vector<PackedPointMatch>> matches_;  // shared with the Ceres costs
+  std::shared_ptr<const std::vector<PointMatch>> matches_;  // shared with the Ceres costs
   // 1 / sigma_m of each match's point-to-plane residual; empty for a unit point noise.
   std::shared_ptr<const std::vector<double>> plane_weights_;
   MatchSetOptions options_;

@@ -15,18 +15,4 @@ struct PointMatch {
   Eigen::Vector3d n_j;  // unit normal in camera j
 };
 
-// A match as a factor holds it: single precision, 48 bytes instead of 96. A long run keeps the
-// edges of every pool keyframe (tens of thousands of matches), and float's 7 digits are a
-// micrometre at 10 m, far below what a depth sensor resolves; all arithmetic stays double.
-struct PackedPointMatch {
-  Eigen::Vector3f p_i, n_i, p_j, n_j;
-
-  static PackedPointMatch Pack(const PointMatch& m) {
-    return {m.p_i.cast<float>(), m.n_i.cast<float>(), m.p_j.cast<float>(), m.n_j.cast<float>()};
-  }
-  PointMatch Unpack() const {
-    return {p_i.cast<double>(), n_i.cast<double>(), p_j.cast<double>(), n_j.cast<double>()};
-  }
-};
-
 }  // namespace ncslam

@@ -39,9 +39,8 @@ TEST(MatchSetFactor, ZeroAtTruth) {
                          return m;
                        }(),
                        {});
-  // Zero up to the matches' single-precision storage (residuals of about 1e-7 m).
-  EXPECT_LT(clean.Cost(T_i, T_j), 1e-10);
-  EXPECT_GT(factor.Cost(T_i, T_j), 1e-3);
+  EXPECT_LT(clean.Cost(T_i, T_j), 1e-20);
+  EXPECT_GT(factor.Cost(T_i, T_j), 0.0);
   EXPECT_EQ(clean.ResidualSize(), 7);
 }
 
@@ -59,9 +58,7 @@ TEST(MatchSetFactor, CostEqualsPerMatchFactors) {
     g->AddPose(PoseKey(1), T_j_off);
   }
   aggregated.AddFactor(std::make_unique<MatchSetFactor>(PoseKey(0), PoseKey(1), matches, options));
-  const MatchSetFactor factor(PoseKey(0), PoseKey(1), matches, options);
-  // The per-match factors get the matches as the factor holds them (single precision).
-  for (const PointMatch& m : factor.matches()) {
+  for (const PointMatch& m : matches) {
     per_match.AddFactor(
         std::make_unique<PointToPointFactor>(PoseKey(0), PoseKey(1), m.p_i, m.p_j, 0.02));
     per_match.AddFactor(
@@ -71,6 +68,7 @@ TEST(MatchSetFactor, CostEqualsPerMatchFactors) {
   const CeresBackend backend;
   const double expected = backend.EvaluateCost(per_match);
   EXPECT_NEAR(backend.EvaluateCost(aggregated), expected, 1e-12 * expected);
+  const MatchSetFactor factor(PoseKey(0), PoseKey(1), matches, options);
   EXPECT_NEAR(factor.Cost(T_i, T_j_off), expected, 1e-12 * expected);
 }
 
@@ -97,8 +95,7 @@ TEST(MatchSetFactor, LinearizationEqualsPerMatchFactors) {
       }
       aggregated.AddFactor(
           std::make_unique<MatchSetFactor>(PoseKey(0), PoseKey(1), matches, options));
-      const MatchSetFactor factor(PoseKey(0), PoseKey(1), matches, options);
-      for (const PointMatch& m : factor.matches()) {  // as held (single precision)
+      for (const PointMatch& m : matches) {
         if (form == Form::kPointToPlane) {
           per_match.AddFactor(std::make_unique<PointToPlaneFactor>(PoseKey(0), PoseKey(1), m.p_i,
                                                                    m.p_j, m.n_j, 0.02));
@@ -114,6 +111,7 @@ TEST(MatchSetFactor, LinearizationEqualsPerMatchFactors) {
       const CeresBackend backend;
       const Linearization a = backend.Linearize(aggregated), b = backend.Linearize(per_match);
       EXPECT_NEAR(a.cost, b.cost, 1e-10 * b.cost);
+      const MatchSetFactor factor(PoseKey(0), PoseKey(1), matches, options);
       EXPECT_NEAR(factor.Cost(T_i_off, T_j), b.cost, 1e-10 * b.cost);
       const double g_scale = b.gradient.cwiseAbs().maxCoeff();
       EXPECT_LT((a.gradient - b.gradient).cwiseAbs().maxCoeff(), 1e-9 * g_scale);
@@ -158,8 +156,7 @@ TEST(MatchSetFactor, NoiseModelsEqualPerMatchFactors) {
       }
       aggregated.AddFactor(
           std::make_unique<MatchSetFactor>(PoseKey(0), PoseKey(1), matches, options));
-      const MatchSetFactor factor(PoseKey(0), PoseKey(1), matches, options);
-      for (const PointMatch& m : factor.matches()) {  // as held (single precision)
+      for (const PointMatch& m : matches) {
         if (form == Form::kPointToPlane) {
           const Eigen::Vector3d n = m.n_j.normalized();
           const double sigma = std::sqrt(n.dot(covariance * n));
@@ -178,6 +175,7 @@ TEST(MatchSetFactor, NoiseModelsEqualPerMatchFactors) {
       const CeresBackend backend;
       const Linearization a = backend.Linearize(aggregated), b = backend.Linearize(per_match);
       EXPECT_NEAR(a.cost, b.cost, 1e-10 * b.cost);
+      const MatchSetFactor factor(PoseKey(0), PoseKey(1), matches, options);
       EXPECT_NEAR(factor.Cost(T_i_off, T_j), b.cost, 1e-10 * b.cost);
       EXPECT_EQ(factor.CreateLoss(), nullptr);  // the kernels are inside the cost
       const double g_scale = b.gradient.cwiseAbs().maxCoeff();
