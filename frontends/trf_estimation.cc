@@ -160,12 +160,6 @@ const TrfEstimate& TrfFusion::Add(TrfPrediction record) {
   options.kernel = RobustKernel::Cauchy(config_.kernel_width);
   rotation_factors_.push_back(
       graph_.AddFactor(std::make_unique<TrfAlignmentFactor>(key, q, record.origin, options)));
-  estimate_.frame_index = record.frame_index;
-  estimate_.trigger = record.trigger;
-  estimate_.coverage = record.coverage;
-  estimate_.keyframes = record.keyframes;
-  estimate_.cloud_points = record.cloud_points;
-  estimate_.prediction = p;
   estimate_.predictions.push_back(std::move(record));
   if (!origin_set_) {
     const TrfPrediction& latest = estimate_.predictions.back();

@@ -89,17 +89,12 @@ struct TrfPrediction {
 };
 
 struct TrfEstimate {
-  // The latest prediction's context (as when TRFE ran once).
-  int frame_index = -1;
-  std::string trigger;
-  double coverage = 0.0;
-  int keyframes = 0;
-  int cloud_points = 0;
-  trfe::TrfePrediction prediction;  // the latest
-  // The fusion.
   std::vector<TrfPrediction> predictions;  // in the order made
-  SE3 T_srf_trf;                           // after the last solve
-  double support = 0.0;                    // summed weights of the supporting predictions
+  // The latest prediction (its context: frame, trigger, coverage, cloud). Precondition: at
+  // least one prediction (a TrfEstimate is handed out only then).
+  const TrfPrediction& latest() const { return predictions.back(); }
+  SE3 T_srf_trf;         // after the last solve
+  double support = 0.0;  // summed weights of the supporting predictions
   double total_weight = 0.0;
   int supporting = 0;
   bool confident = false;  // the rule above

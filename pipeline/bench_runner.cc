@@ -143,7 +143,7 @@ void RunBenchJob(const fs::path& out, const BenchJob& job,
     << "\n  matching: " << m.matching_ms << "\n  filter_3d: " << m.filter_ms
     << "\n  ransac: " << m.ransac_ms << "\n  graph: " << m.graph_ms << "\n  total: " << m.total_ms
     << "\n";
-  if (s.trf) y << "trfe_ms: " << s.trf->prediction.milliseconds + s.trf->solve_ms << "\n";
+  if (s.trf) y << "trfe_ms: " << s.trf->latest().prediction.milliseconds + s.trf->solve_ms << "\n";
   if (s.recon && !s.recon->rounds.empty()) {
     y << "recon_round_s: [";
     for (size_t i = 0; i < s.recon->rounds.size(); ++i) {

@@ -82,10 +82,11 @@ void WriteTrfeYaml(std::ostream& out, const TrackSummary& s) {
     return;
   }
   const TrfEstimate& e = *s.trf;
-  const trfe::TrfePrediction& p = e.prediction;
-  out << "  state: done\n  after_frame: " << e.frame_index << "\n  trigger: " << e.trigger
-      << "\n  coverage: " << e.coverage << "\n  keyframes: " << e.keyframes
-      << "\n  cloud_points: " << e.cloud_points << "\n  category: " << p.category_name
+  const TrfPrediction& latest = e.latest();
+  const trfe::TrfePrediction& p = latest.prediction;
+  out << "  state: done\n  after_frame: " << latest.frame_index << "\n  trigger: " << latest.trigger
+      << "\n  coverage: " << latest.coverage << "\n  keyframes: " << latest.keyframes
+      << "\n  cloud_points: " << latest.cloud_points << "\n  category: " << p.category_name
       << "\n  confidence: " << p.confidence
       << "\n  direction_confidence: " << p.direction_confidence << "\n  probabilities: [";
   for (size_t c = 0; c < p.probabilities.size(); ++c) {
@@ -474,7 +475,8 @@ TrackSummary TrackSequence(const TrackOptions& options) {
     // The TRF origin from the model's surface centroid (area-weighted), when asked.
     if (trfe_config.origin_from_model && fusion.has_estimate() && mesh_srf.NumTriangles() > 0) {
       try {
-        fusion.SetOrigin(io::SurfaceCentroid(mesh_srf), 0.01 * fusion.estimate().prediction.scale,
+        fusion.SetOrigin(io::SurfaceCentroid(mesh_srf),
+                         0.01 * fusion.estimate().latest().prediction.scale,
                          "surface centroid of the model mesh");
       } catch (const std::exception& e) {
         summary.trfe_note = std::string("the origin from the model failed: ") + e.what();

@@ -114,16 +114,18 @@ TEST(TrfFusion, OnePredictionGivesItsRotationAndTheAreaUniformCentroid) {
   TrfFusion fusion(TrfeConfig{}, graph);
   EXPECT_TRUE(fusion.Due(pool) == (pool.size() >= TrfeConfig{}.min_keyframes));
   const TrfEstimate e = fusion.Predict(pool, predictor, 41, "coverage");
-  EXPECT_EQ(e.frame_index, 41);
-  EXPECT_EQ(e.trigger, "coverage");
-  EXPECT_EQ(e.keyframes, 3);
-  EXPECT_EQ(e.cloud_points, 3 * 2400);
-  EXPECT_GT(e.coverage, 0.3);
   ASSERT_EQ(e.predictions.size(), 1u);
+  EXPECT_EQ(e.latest().frame_index, 41);
+  EXPECT_EQ(e.latest().trigger, "coverage");
+  EXPECT_EQ(e.latest().keyframes, 3);
+  EXPECT_EQ(e.latest().cloud_points, 3 * 2400);
+  EXPECT_GT(e.latest().coverage, 0.3);
   // One prediction: the solution is its rotation (up to the category's accepted answers) and
   // the cloud's area-uniform centroid, which for this box is its centre.
   const Eigen::Matrix3d R = e.T_srf_trf.rotation().toRotationMatrix();
-  EXPECT_LT(trfe::CategoryRotationError(R, e.prediction.R_cloud_trf, e.prediction.category), 1e-4);
+  EXPECT_LT(trfe::CategoryRotationError(R, e.latest().prediction.R_cloud_trf,
+                                        e.latest().prediction.category),
+            1e-4);
   EXPECT_LT(e.T_srf_trf.translation().norm(), 0.05);
   // Alone it is not confident (the rule asks for two agreeing predictions).
   EXPECT_FALSE(e.confident);
