@@ -20,7 +20,10 @@ struct ReconConfig {
   int context_keyframes = 4;       // refined keyframes that join a round as constants
   int passes = 1;            // fuse-and-solve passes per round (later ones fuse with refined poses)
   int iterations = 6;        // Levenberg-Marquardt iterations per pass
-  int round_samples = 6000;  // at most this many over a round's keyframes (fewer per keyframe)
+  // At most this many over a round's keyframes (fewer per keyframe). 4800 = window_keyframes x
+  // samples_per_keyframe: a round that takes more keyframes (the background thread fell
+  // behind) keeps the budget, and the memory, of a round of 8.
+  int round_samples = 4800;
   int samples_per_keyframe = 600;      // observed pixels per keyframe in a round's factors
   double surface_sigma_voxels = 0.25;  // SdfSurface / SdfDistance noise, voxels
   double huber_width = 2.0;            // on the whitened residuals (sigmas)
