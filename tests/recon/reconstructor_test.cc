@@ -5,6 +5,8 @@
 #include <chrono>
 #include <map>
 #include <thread>
+#include <tuple>
+#include <utility>
 
 #include "ncslam/core/key.h"
 #include "tests/recon/analytic_views.h"
@@ -142,27 +144,30 @@ TEST(Reconstructor, ReleasesMemoryAfterEveryRoundAndBeforeTheLast) {
   EXPECT_GT(reconstructor.Mesh().NumTriangles(), 0);
 }
 
+// Every BoxCameras() keyframe through a foreground reconstruction with `config`, then Finish():
+// its summary and the model's triangle count.
+std::pair<ReconSummary, int> ReconstructAllBoxViews(ReconConfig config) {
+  const test::Box box;
+  const std::vector<SE3> cameras = BoxCameras();
+  FactorGraph graph;
+  config.background = false;
+  Reconstructor reconstructor(config, graph);
+  for (size_t i = 0; i < cameras.size(); ++i) AddBoxKeyframe(box, cameras, i, graph, reconstructor);
+  reconstructor.Finish();
+  return {reconstructor.Summary(), reconstructor.Mesh().NumTriangles()};
+}
+
 // Bounded memory: with recon.held_images = 1, the images of older keyframes are fused into
 // the base field after each round and dropped. The last round then fuses only what is held, on
 // top of that field, and the model still covers every view: about as many triangles as with
 // every image kept (0), from a quarter of the images.
 TEST(Reconstructor, RetiredImagesStayInTheModel) {
-  const test::Box box;
-  const std::vector<SE3> cameras = BoxCameras();
   std::map<int, ReconSummary> summaries;
   std::map<int, int> triangles;
   for (const int held : {0, 1}) {
-    FactorGraph graph;
     ReconConfig config = SmallConfig();
-    config.background = false;
     config.held_images = held;
-    Reconstructor reconstructor(config, graph);
-    for (size_t i = 0; i < cameras.size(); ++i) {
-      AddBoxKeyframe(box, cameras, i, graph, reconstructor);
-    }
-    reconstructor.Finish();
-    summaries[held] = reconstructor.Summary();
-    triangles[held] = reconstructor.Mesh().NumTriangles();
+    std::tie(summaries[held], triangles[held]) = ReconstructAllBoxViews(config);
   }
   EXPECT_EQ(summaries[0].retired_images, 0);
   EXPECT_EQ(summaries[0].rounds.back().keyframes, 4);
@@ -178,24 +183,14 @@ TEST(Reconstructor, RetiredImagesStayInTheModel) {
 // the newest window_keyframes of them on top of a base field into which the older ones are
 // fused first, and the model still covers every view.
 TEST(Reconstructor, TheLastRoundRefinesAtMostAWindowOfKeyframes) {
-  const test::Box box;
-  const std::vector<SE3> cameras = BoxCameras();
   std::map<int, ReconSummary> summaries;
   std::map<int, int> triangles;
   for (const int window : {4, 2}) {
-    FactorGraph graph;
     ReconConfig config = SmallConfig();
-    config.background = false;
     config.held_images = 0;
     config.round_keyframes = 100;  // no round before the last
     config.window_keyframes = window;
-    Reconstructor reconstructor(config, graph);
-    for (size_t i = 0; i < cameras.size(); ++i) {
-      AddBoxKeyframe(box, cameras, i, graph, reconstructor);
-    }
-    reconstructor.Finish();
-    summaries[window] = reconstructor.Summary();
-    triangles[window] = reconstructor.Mesh().NumTriangles();
+    std::tie(summaries[window], triangles[window]) = ReconstructAllBoxViews(config);
   }
   ASSERT_EQ(summaries[4].rounds.size(), 1u);
   EXPECT_EQ(summaries[4].rounds.back().keyframes, 4);
