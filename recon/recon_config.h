@@ -18,8 +18,8 @@ struct ReconConfig {
   int round_keyframes = 4;         // new keyframes that start a round
   int window_keyframes = 8;        // keyframes refined in one round (the newest not yet refined)
   int context_keyframes = 4;       // refined keyframes that join a round as constants
-  int passes = 1;            // fuse-and-solve passes per round (later ones fuse with refined poses)
-  int iterations = 6;        // Levenberg-Marquardt iterations per pass
+  int passes = 1;      // fuse-and-solve passes per round (later ones fuse with refined poses)
+  int iterations = 6;  // Levenberg-Marquardt iterations per pass
   // At most this many over a round's keyframes (fewer per keyframe). 4800 = window_keyframes x
   // samples_per_keyframe: a round that takes more keyframes (the background thread fell
   // behind) keeps the budget, and the memory, of a round of 8.
