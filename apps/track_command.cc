@@ -79,14 +79,15 @@ void PrintSummary(const TrackSummary& s, const std::string& out, bool plot) {
   }
   if (s.trf) {
     const TrfEstimate& e = *s.trf;
+    const TrfPrediction& latest = e.latest();
     std::cout << fmt::format(
         "TRFE: body frame fused from {} prediction(s), the last after frame {} ({}: view "
         "coverage {:.0f}%, {} keyframes, {} points): {} (confidence {:.2f}), {:.0f} ms; {} of "
         "them agree (support {:.2f} of {:.2f}): {}; poses are T_cam_trf\n",
-        e.predictions.size(), e.latest().frame_index, e.latest().trigger, 100 * e.latest().coverage,
-        e.latest().keyframes, e.latest().cloud_points, e.latest().prediction.category_name,
-        e.latest().prediction.confidence, e.latest().prediction.milliseconds, e.supporting,
-        e.support, e.total_weight, e.confident ? "confident" : "NOT confident (a guess)");
+        e.predictions.size(), latest.frame_index, latest.trigger, 100 * latest.coverage,
+        latest.keyframes, latest.cloud_points, latest.prediction.category_name,
+        latest.prediction.confidence, latest.prediction.milliseconds, e.supporting, e.support,
+        e.total_weight, e.confident ? "confident" : "NOT confident (a guess)");
   } else {
     std::cout << "TRFE: not run (" << s.trfe_note << "); poses are T_cam_srf\n";
   }
