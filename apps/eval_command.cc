@@ -10,6 +10,7 @@
 #include "apps/commands.h"
 #include "ncslam/eval/evaluation_report.h"
 #include "ncslam/eval/run_evaluation.h"
+#include "ncslam/pipeline/sequence_depth_views.h"
 
 namespace ncslam::apps {
 namespace {
@@ -24,6 +25,7 @@ struct EvalArgs {
   std::int64_t max_samples = 3000000;
   std::uint64_t seed = 0;
   bool json = false;
+  bool observed = true;
 };
 
 void RunEval(const EvalArgs& args) {
@@ -38,6 +40,9 @@ void RunEval(const EvalArgs& args) {
   options.chamfer.sampling.spacing = 1e-3 * args.spacing_mm;
   options.chamfer.sampling.max_samples = args.max_samples;
   options.chamfer.sampling.seed = args.seed;
+  // The part of the true surface the sequence's depth measured (eval/observed_surface.h).
+  if (options.gt_mesh && args.observed)
+    options.read_depth = SequenceDepthViews(options.sequence_dir);
 
   const eval::RunEvaluation evaluation = eval::EvaluateRun(options);
   for (const std::string& warning : eval::EvaluationWarnings(evaluation)) {
@@ -108,6 +113,10 @@ void AddEvalCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--seed", args->seed, "Seed of the chamfer surface sampling.")
       ->capture_default_str();
+  cmd->add_flag("!--no-observed", args->observed,
+                "Skip the chamfer distance over the part of the true surface the\n"
+                "sequence's depth measured (by default computed when SEQ_DIR has\n"
+                "depth/: it reads every frame's depth, a few seconds).");
   cmd->add_flag("--json", args->json,
                 "Print one JSON object instead of the table (keys: align,\n"
                 "E_T, E_R_deg, E_P, frames, missing, ..., chamfer_cm, chamfer_rel).");

@@ -6,6 +6,7 @@ ncslam_add_library(ncslam_eval eval INSTALL SOURCES
   evaluation_report.cc
   kpec.cc
   nearest_neighbour_index.cc
+  observed_surface.cc
   primitive_meshes.cc
   run_evaluation.cc
   surface_sampling.cc

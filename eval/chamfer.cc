@@ -1,5 +1,6 @@
 #include "ncslam/eval/chamfer.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <utility>
 
@@ -30,6 +31,22 @@ ChamferResult ComputeChamfer(const io::Mesh& estimate, const io::Mesh& reference
       estimate_index.MeanDistance(reference_index.points(), options.num_threads);
   result.chamfer = 0.5 * (result.mean_estimate_to_reference + result.mean_reference_to_estimate);
   result.relative = result.chamfer / result.reference_diagonal;
+  if (options.mark_observed) {
+    const std::vector<std::uint8_t> flags = options.mark_observed(reference_index.points());
+    if (flags.size() != static_cast<size_t>(reference_index.points().rows())) {
+      throw std::invalid_argument("chamfer: mark_observed must give one flag per sample");
+    }
+    const auto observed = std::count_if(flags.begin(), flags.end(), [](auto f) { return f != 0; });
+    if (observed > 0) {
+      ObservedChamfer part;
+      part.fraction = static_cast<double>(observed) / static_cast<double>(flags.size());
+      part.mean_reference_to_estimate =
+          estimate_index.MeanDistance(reference_index.points(), options.num_threads, &flags);
+      part.chamfer = 0.5 * (result.mean_estimate_to_reference + part.mean_reference_to_estimate);
+      part.relative = part.chamfer / result.reference_diagonal;
+      result.observed = part;
+    }
+  }
   return result;
 }
 

@@ -8,7 +8,17 @@
 // Sampling floor: two independent samplings of the same surface at spacing s are on average
 // about s/2 apart, so CD has a floor near s/2 for meshes that are equal but differently
 // triangulated; identical meshes sampled with the same seed give exactly 0 (docs/METRICS.md).
+//
+// Observed part: with ChamferOptions::mark_observed (observed_surface.h), the reference samples
+// it flags are the part of the truth the input data measured; the completeness over only those
+// (and the chamfer distance with it) separates what the reconstruction lost from what no sensor
+// saw.
 #pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <vector>
 
 #include "ncslam/eval/surface_sampling.h"
 #include "ncslam/io/mesh.h"
@@ -18,6 +28,17 @@ namespace ncslam::eval {
 struct ChamferOptions {
   SurfaceSamplingOptions sampling;  // the same options (and seed) for both meshes
   int num_threads = 0;              // 0: all cores
+  // Optional: given the reference's samples (object frame), one flag per sample, non-zero
+  // where the input data measured the surface.
+  std::function<std::vector<std::uint8_t>(const io::PointMatrix& reference_points)> mark_observed;
+};
+
+// The chamfer distance over the observed part of the reference (see above).
+struct ObservedChamfer {
+  double fraction = 0.0;                    // of the reference's samples that were observed
+  double mean_reference_to_estimate = 0.0;  // metres, over the observed samples only
+  double chamfer = 0.0;   // metres: 1/2 (mean_estimate_to_reference + the observed mean)
+  double relative = 0.0;  // chamfer / reference_diagonal
 };
 
 struct ChamferResult {
@@ -26,7 +47,9 @@ struct ChamferResult {
   double mean_estimate_to_reference = 0.0;  // metres
   double mean_reference_to_estimate = 0.0;  // metres
   double reference_diagonal = 0.0;          // bounding-box diagonal of the reference mesh, metres
-  SurfaceSamples estimate_samples;          // how each mesh was sampled (points dropped: 0 rows)
+  // With mark_observed and at least one observed sample.
+  std::optional<ObservedChamfer> observed;
+  SurfaceSamples estimate_samples;  // how each mesh was sampled (points dropped: 0 rows)
   SurfaceSamples reference_samples;
 };
 

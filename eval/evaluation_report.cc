@@ -69,6 +69,18 @@ std::string FormatEvaluationTable(const RunEvaluation& evaluation) {
     row("  completeness",
         fmt::format("{:<13}mean distance from the true model to the estimate (unseen parts count)",
                     fmt::format("{:.4f} cm", 100.0 * c.mean_reference_to_estimate)));
+    if (c.observed) {
+      const ObservedChamfer& o = *c.observed;
+      row("observed part",
+          fmt::format("{:<13}of the true surface was measured by the sequence's depth",
+                      fmt::format("{:.1f}%", 100.0 * o.fraction)));
+      row("  completeness",
+          fmt::format("{:<13}over the measured part only (what was seen but not built)",
+                      fmt::format("{:.4f} cm", 100.0 * o.mean_reference_to_estimate)));
+      row("  chamfer",
+          fmt::format("{:<13}{:.5f} of the diagonal: accuracy and the measured part's completeness",
+                      fmt::format("{:.4f} cm", 100.0 * o.chamfer), o.relative));
+    }
   }
   return out;
 }
@@ -98,6 +110,13 @@ std::string FormatEvaluationJson(const RunEvaluation& evaluation) {
         "\"accuracy_cm\": {}, \"completeness_cm\": {}",
         100.0 * c.chamfer, c.relative, 1000.0 * c.reference_samples.effective_spacing,
         100.0 * c.mean_estimate_to_reference, 100.0 * c.mean_reference_to_estimate);
+    if (c.observed) {
+      json += fmt::format(
+          ", \"observed_fraction\": {}, \"observed_completeness_cm\": {}, "
+          "\"observed_chamfer_cm\": {}, \"observed_chamfer_rel\": {}",
+          c.observed->fraction, 100.0 * c.observed->mean_reference_to_estimate,
+          100.0 * c.observed->chamfer, c.observed->relative);
+    }
   }
   return json + "}\n";
 }

@@ -16,7 +16,9 @@ std::string FormatEvaluationTable(const RunEvaluation& evaluation);
 // One JSON object on one line, newline-terminated, with keys
 //   align, E_T, E_R_deg, E_P, frames, missing, missing_frames, ignored_estimates,
 //   reference_frame (first-frame only), and with meshes: chamfer_cm, chamfer_rel,
-//   chamfer_spacing_mm (the effective spacing of the true mesh's samples).
+//   chamfer_spacing_mm (the effective spacing of the true mesh's samples), accuracy_cm,
+//   completeness_cm, and with the sequence's depth: observed_fraction, observed_completeness_cm,
+//   observed_chamfer_cm, observed_chamfer_rel (chamfer.h).
 std::string FormatEvaluationJson(const RunEvaluation& evaluation);
 
 // Conditions that make the numbers less comparable: a mesh sampled more coarsely than asked

@@ -71,9 +71,16 @@ double NearestNeighbourIndex::Distance(const Eigen::Vector3d& query) const {
 
 const io::PointMatrix& NearestNeighbourIndex::points() const { return impl_->points; }
 
-double NearestNeighbourIndex::MeanDistance(const io::PointMatrix& queries, int num_threads) const {
+double NearestNeighbourIndex::MeanDistance(const io::PointMatrix& queries, int num_threads,
+                                           const std::vector<std::uint8_t>* subset) const {
   const Eigen::Index n = queries.rows();
-  if (n == 0) throw std::invalid_argument("NearestNeighbourIndex::MeanDistance: no queries");
+  if (subset != nullptr && subset->size() != static_cast<size_t>(n)) {
+    throw std::invalid_argument("NearestNeighbourIndex::MeanDistance: one flag per query expected");
+  }
+  Eigen::Index counted = n;
+  if (subset != nullptr)
+    counted = std::count_if(subset->begin(), subset->end(), [](auto f) { return f != 0; });
+  if (counted == 0) throw std::invalid_argument("NearestNeighbourIndex::MeanDistance: no queries");
   const Eigen::Index num_chunks = (n + kChunkSize - 1) / kChunkSize;
   std::vector<double> chunk_sums(static_cast<size_t>(num_chunks), 0.0);
   std::atomic<Eigen::Index> next_chunk{0};
@@ -82,6 +89,7 @@ double NearestNeighbourIndex::MeanDistance(const io::PointMatrix& queries, int n
       double sum = 0.0;
       const Eigen::Index end = std::min(n, (c + 1) * kChunkSize);
       for (Eigen::Index i = c * kChunkSize; i < end; ++i) {
+        if (subset != nullptr && (*subset)[static_cast<size_t>(i)] == 0) continue;
         sum += Distance(queries.row(i).transpose());
       }
       chunk_sums[static_cast<size_t>(c)] = sum;
@@ -95,7 +103,7 @@ double NearestNeighbourIndex::MeanDistance(const io::PointMatrix& queries, int n
   for (std::thread& thread : threads) thread.join();
   double total = 0.0;
   for (double sum : chunk_sums) total += sum;
-  return total / static_cast<double>(n);
+  return total / static_cast<double>(counted);
 }
 
 }  // namespace ncslam::eval

@@ -2,7 +2,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "ncslam/io/mesh.h"
 
@@ -24,8 +26,10 @@ class NearestNeighbourIndex {
 
   // Mean distance from each row of `queries` to its nearest point, over `num_threads` threads
   // (0: all cores). The sum is taken in fixed-size chunks in a fixed order, so the result does
-  // not depend on the thread count.
-  double MeanDistance(const io::PointMatrix& queries, int num_threads = 0) const;
+  // not depend on the thread count. With `subset` (one flag per query), only the queries whose
+  // flag is non-zero count. Throws std::invalid_argument when no query counts.
+  double MeanDistance(const io::PointMatrix& queries, int num_threads = 0,
+                      const std::vector<std::uint8_t>* subset = nullptr) const;
 
  private:
   struct Impl;

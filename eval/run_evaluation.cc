@@ -47,12 +47,26 @@ io::Mesh ReadTargetMesh(const std::filesystem::path& path) {
   return mesh;
 }
 
-ChamferResult ScoreMeshes(const RunEvaluationOptions& options, const SE3& T_est_obj) {
+ChamferResult ScoreMeshes(const RunEvaluationOptions& options, const SE3& T_est_obj,
+                          const io::PoseMap& T_cam_obj_gt) {
   const io::Mesh gt_mesh_obj = ReadTargetMesh(*options.gt_mesh);
   const io::Mesh est_mesh_est = ReadTargetMesh(*options.est_mesh);
   const io::Mesh est_mesh_obj = io::TransformMesh(T_est_obj.Inverse(), est_mesh_est);
+  ChamferOptions chamfer = options.chamfer;
+  if (options.read_depth && !chamfer.mark_observed) {
+    chamfer.mark_observed = [&](const io::PointMatrix& points_obj) {
+      std::vector<std::uint8_t> observed(static_cast<size_t>(points_obj.rows()), 0);
+      for (const auto& [frame, T_cam_obj] : T_cam_obj_gt) {
+        DepthView view;
+        if (!options.read_depth(frame, view)) continue;
+        view.T_cam_obj = T_cam_obj;
+        MarkObservedPoints(points_obj, view, options.observed, observed);
+      }
+      return observed;
+    };
+  }
   try {
-    return ComputeChamfer(est_mesh_obj, gt_mesh_obj, options.chamfer);
+    return ComputeChamfer(est_mesh_obj, gt_mesh_obj, chamfer);
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error(fmt::format("chamfer of {} against {}: {}", options.est_mesh->string(),
                                          options.gt_mesh->string(), e.what()));
@@ -96,7 +110,9 @@ RunEvaluation EvaluateRun(const RunEvaluationOptions& options) {
       ++evaluation.missing_by_state[it == states.end() ? "not in the run" : it->second];
     }
   }
-  if (options.gt_mesh) evaluation.chamfer = ScoreMeshes(options, evaluation.kpec.T_est_obj);
+  if (options.gt_mesh) {
+    evaluation.chamfer = ScoreMeshes(options, evaluation.kpec.T_est_obj, T_cam_obj_gt);
+  }
   return evaluation;
 }
 

@@ -5,12 +5,14 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
 
 #include "ncslam/eval/chamfer.h"
 #include "ncslam/eval/kpec.h"
+#include "ncslam/eval/observed_surface.h"
 
 namespace ncslam::eval {
 
@@ -23,6 +25,13 @@ struct RunEvaluationOptions {
   std::optional<std::filesystem::path> gt_mesh;
   std::optional<std::filesystem::path> est_mesh;
   ChamferOptions chamfer;
+  // Optional, for the observed part of the chamfer distance (chamfer.h, observed_surface.h):
+  // fills the view's K, size, depth and mask of a sequence frame and returns true, or returns
+  // false when that frame has no depth. EvaluateRun sets each view's pose to the frame's true
+  // pose and asks for every frame with one. eval reads no images itself; the caller (the `eval`
+  // and `track` commands) reads them with the sequence reader.
+  std::function<bool(int frame_index, DepthView& view)> read_depth;
+  ObservedSurfaceOptions observed;
 };
 
 struct RunEvaluation {

@@ -16,6 +16,7 @@ ncslam_add_library(ncslam_pipeline pipeline SOURCES
   pose_plot.cc
   recon_input.cc
   recon_report.cc
+  sequence_depth_views.cc
   track_sequence.cc
 )
 target_link_libraries(ncslam_pipeline

@@ -28,6 +28,7 @@
 #include "ncslam/pipeline/pose_plot.h"
 #include "ncslam/pipeline/recon_input.h"
 #include "ncslam/pipeline/recon_report.h"
+#include "ncslam/pipeline/sequence_depth_views.h"
 
 namespace ncslam {
 namespace fs = std::filesystem;
@@ -283,6 +284,7 @@ bool ScoreRun(const TrackOptions& options, const io::PoseMap& estimates, TrackSu
   if (summary.model_triangles > 0) eval::UseRunModelIfPresent(eval_options);
   io::PoseMap truth;
   try {
+    if (eval_options.gt_mesh) eval_options.read_depth = SequenceDepthViews(options.data);
     summary.evaluation = eval::EvaluateRun(eval_options);
     if (summary.trf) {
       eval_options.alignment = eval::Alignment::kTrf;

@@ -33,17 +33,6 @@ std::string PoseText(const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
   return out.str();
 }
 
-// The value of a numeric key of a one-line JSON object.
-double JsonNumber(const std::string& json, const std::string& key) {
-  std::smatch match;
-  const std::regex pattern("\"" + key + "\": (-?[0-9.eE+-]+)");
-  if (!std::regex_search(json, match, pattern)) {
-    ADD_FAILURE() << "no key " << key << " in " << json;
-    return NAN;
-  }
-  return std::stod(match[1].str());
-}
-
 // Ground truth for frames 0-3: no rotation, 5 m ahead. The estimate, in the target's frame, is
 // exact at frame 0, 0.1 m off sideways at frame 1 (E_T = 0.02), rotated 10 degrees at frame 2,
 // missing at frame 3, and has an extra frame 9 that has no ground truth. So E_T = 0.02 / 3,

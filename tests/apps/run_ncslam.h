@@ -6,7 +6,9 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
+#include <regex>
 #include <string>
 
 #include "tests/file_test_util.h"
@@ -36,6 +38,17 @@ inline CommandResult RunNcslam(const std::string& args) {
     result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
   return result;
+}
+
+// The value of a numeric key of a one-line JSON object (a test failure and NaN when absent).
+inline double JsonNumber(const std::string& json, const std::string& key) {
+  std::smatch match;
+  const std::regex pattern("\"" + key + "\": (-?[0-9.eE+-]+)");
+  if (!std::regex_search(json, match, pattern)) {
+    ADD_FAILURE() << "no key " << key << " in " << json;
+    return NAN;
+  }
+  return std::stod(match[1].str());
 }
 
 // A suite of tests sharing one generated `demo` sequence of kFrames frames (Seq()), made once.

@@ -62,6 +62,18 @@ TEST_F(TrackCommandTest, ReconstructsTheTargetAndScoresTheModel) {
   const size_t at = e.stdout_only.find("\"accuracy_cm\": ");
   ASSERT_NE(at, std::string::npos) << e.stdout_only;
   EXPECT_LT(std::stod(e.stdout_only.substr(at + 15)), 2.0) << e.stdout_only;
+  // The part of the truth the sequence's depth measured: a part (20 frames from one side), and
+  // over it the model misses far less than over the whole.
+  const double fraction = JsonNumber(e.stdout_only, "observed_fraction");
+  EXPECT_GT(fraction, 0.05);
+  EXPECT_LT(fraction, 0.9);
+  EXPECT_LT(JsonNumber(e.stdout_only, "observed_completeness_cm"),
+            0.5 * JsonNumber(e.stdout_only, "completeness_cm"))
+      << e.stdout_only;
+  const CommandResult without =
+      RunNcslam("eval --json --no-observed --gt " + Seq() + " --est " + (run / "out").string());
+  ASSERT_EQ(without.exit_code, 0) << without.output;
+  EXPECT_FALSE(Contains(without.stdout_only, "observed_")) << without.stdout_only;
 }
 
 TEST_F(TrackCommandTest, ReconstructionCanBeTurnedOff) {

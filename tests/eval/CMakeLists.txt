@@ -4,6 +4,7 @@ ncslam_add_test_suite(ncslam_eval_tests
     evaluation_report_test.cc
     kpec_test.cc
     nearest_neighbour_index_test.cc
+    observed_surface_test.cc
     primitive_meshes_test.cc
     run_evaluation_test.cc
     surface_sampling_test.cc

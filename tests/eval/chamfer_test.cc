@@ -74,6 +74,44 @@ TEST(ChamferTest, HalvesTheSumOfBothDirections) {
   EXPECT_TRUE(result.estimate_samples.from_point_cloud);
 }
 
+// The estimate is the upper half of the reference's points (exact distances, point clouds), and
+// the upper half is what was observed: over that part nothing is missing, over the whole the
+// lower half counts.
+TEST(ChamferTest, TheObservedPartCountsOnlyTheFlaggedReferenceSamples) {
+  io::Mesh reference;
+  reference.vertices = MakeIcosphere(1.0, 2).vertices;
+  io::Mesh estimate;
+  std::vector<Eigen::Index> upper;
+  for (Eigen::Index i = 0; i < reference.vertices.rows(); ++i) {
+    if (reference.vertices(i, 2) > 0.0) upper.push_back(i);
+  }
+  estimate.vertices.resize(static_cast<Eigen::Index>(upper.size()), 3);
+  for (size_t k = 0; k < upper.size(); ++k) {
+    estimate.vertices.row(static_cast<Eigen::Index>(k)) = reference.vertices.row(upper[k]);
+  }
+  ChamferOptions options = DefaultOptions();
+  options.mark_observed = [](const io::PointMatrix& points) {
+    std::vector<std::uint8_t> flags(static_cast<size_t>(points.rows()));
+    for (Eigen::Index i = 0; i < points.rows(); ++i) flags[i] = points(i, 2) > 0.0 ? 1 : 0;
+    return flags;
+  };
+  const ChamferResult result = ComputeChamfer(estimate, reference, options);
+  ASSERT_TRUE(result.observed.has_value());
+  EXPECT_NEAR(result.observed->fraction,
+              static_cast<double>(upper.size()) / reference.vertices.rows(), 1e-15);
+  EXPECT_EQ(result.observed->mean_reference_to_estimate, 0.0);
+  EXPECT_EQ(result.observed->chamfer, 0.0);
+  EXPECT_GT(result.mean_reference_to_estimate, 0.1);  // the lower half is missing
+  EXPECT_EQ(result.mean_estimate_to_reference, 0.0);
+
+  options.mark_observed = [](const io::PointMatrix& points) {
+    return std::vector<std::uint8_t>(static_cast<size_t>(points.rows()), 0);
+  };
+  EXPECT_FALSE(ComputeChamfer(estimate, reference, options).observed.has_value());
+  options.mark_observed = [](const io::PointMatrix&) { return std::vector<std::uint8_t>(3, 1); };
+  EXPECT_THROW(ComputeChamfer(estimate, reference, options), std::invalid_argument);
+}
+
 TEST(ChamferTest, DegenerateMeshesThrow) {
   const io::Mesh cube = MakeBox(Eigen::Vector3d::Ones());
   EXPECT_THROW(ComputeChamfer(io::Mesh(), cube, DefaultOptions()), std::invalid_argument);

@@ -59,6 +59,26 @@ TEST(NearestNeighbourIndexTest, MeanDistanceDoesNotDependOnThreads) {
   EXPECT_NEAR(index.MeanDistance(first), sum / 1000.0, 1e-15);
 }
 
+TEST(NearestNeighbourIndexTest, MeanDistanceOverASubsetCountsOnlyTheFlaggedQueries) {
+  std::mt19937 rng(4);
+  const NearestNeighbourIndex index(RandomPoints(2000, rng));
+  const io::PointMatrix queries = RandomPoints(50000, rng);
+  std::vector<std::uint8_t> every_third(50000, 0);
+  double sum = 0.0;
+  int count = 0;
+  for (int i = 0; i < 50000; i += 3) {
+    every_third[static_cast<size_t>(i)] = 1;
+    sum += index.Distance(queries.row(i).transpose());
+    ++count;
+  }
+  EXPECT_NEAR(index.MeanDistance(queries, 2, &every_third), sum / count, 1e-12);
+  EXPECT_EQ(index.MeanDistance(queries, 1, &every_third),
+            index.MeanDistance(queries, 2, &every_third));
+  const std::vector<std::uint8_t> none(50000, 0), wrong_size(3, 1);
+  EXPECT_THROW(index.MeanDistance(queries, 1, &none), std::invalid_argument);
+  EXPECT_THROW(index.MeanDistance(queries, 1, &wrong_size), std::invalid_argument);
+}
+
 TEST(NearestNeighbourIndexTest, EmptyInputsThrow) {
   EXPECT_THROW(NearestNeighbourIndex(io::PointMatrix(0, 3)), std::invalid_argument);
   const NearestNeighbourIndex index(io::PointMatrix::Zero(1, 3));
