@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
+#include <utility>
+#include <vector>
 
 #include "ncslam/factors/field_cell.h"
 
@@ -23,6 +27,40 @@ int AllocateAlongRay(const Eigen::Vector3d& p_obj, const Eigen::Vector3d& ray_ob
     }
   }
   return static_cast<int>(field.size() - before);
+}
+
+// The pixel whose tangent plane gives a vertex projected at (u_f, v_f) its distance: the pixel
+// it falls in when that one has a depth and a normal; else, when the pixel lies between two
+// measured ones (left and right, above and below, or diagonally opposite), the nearer of them:
+// a gap inside a measured surface, whose plane a neighbour gives as well. Without that, a lidar
+// that returns every other row leaves half the vertices of a surface it measured without
+// evidence (and the mesh, which needs every corner of a cell observed, with nothing). A pixel
+// beside the silhouette has measured neighbours on one side only and stays empty, so the
+// surface does not grow past its edges.
+std::optional<std::pair<int, int>> MeasuredPixel(const KeyframeImage& image,
+                                                 const std::vector<Eigen::Vector3f>& normals,
+                                                 double u_f, double v_f) {
+  const int u0 = static_cast<int>(std::lround(u_f)), v0 = static_cast<int>(std::lround(v_f));
+  const auto measured = [&](int u, int v) {
+    return image.InBounds(u, v) && image.Depth(u, v) > 0.0f &&
+           normals[static_cast<size_t>(v) * image.width + u] != Eigen::Vector3f::Zero();
+  };
+  if (measured(u0, v0)) return std::make_pair(u0, v0);
+  std::optional<std::pair<int, int>> best;
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (const auto& [du, dv] :
+       {std::pair{1, 0}, std::pair{0, 1}, std::pair{1, 1}, std::pair{1, -1}}) {
+    if (!measured(u0 + du, v0 + dv) || !measured(u0 - du, v0 - dv)) continue;
+    for (const int sign : {1, -1}) {
+      const int u = u0 + sign * du, v = v0 + sign * dv;
+      const double distance = (u - u_f) * (u - u_f) + (v - v_f) * (v - v_f);
+      if (distance < best_distance) {
+        best_distance = distance;
+        best = std::make_pair(u, v);
+      }
+    }
+  }
+  return best;
 }
 
 }  // namespace
@@ -83,11 +121,11 @@ FusionStats FuseKeyframe(const KeyframeImage& image, const SE3& T_cam_obj, Voxel
     FieldVertex& vertex = field.vertex(static_cast<int>(i));
     const Eigen::Vector3d x_cam = T_cam_obj * field.Position(vertex.index);
     if (x_cam.z() <= 0.0) continue;
-    const int u =
-        static_cast<int>(std::lround(image.K(0, 0) * x_cam.x() / x_cam.z() + image.K(0, 2)));
-    const int v =
-        static_cast<int>(std::lround(image.K(1, 1) * x_cam.y() / x_cam.z() + image.K(1, 2)));
-    if (!image.InBounds(u, v)) continue;
+    const double u_f = image.K(0, 0) * x_cam.x() / x_cam.z() + image.K(0, 2);
+    const double v_f = image.K(1, 1) * x_cam.y() / x_cam.z() + image.K(1, 2);
+    const auto pixel = MeasuredPixel(image, normals, u_f, v_f);
+    if (!pixel) continue;
+    const auto [u, v] = *pixel;
     const float d = image.Depth(u, v);
     const Eigen::Vector3d n_cam = normals[static_cast<size_t>(v) * image.width + u].cast<double>();
     const Eigen::Vector3d p_cam = image.BackProject(u, v, d);
