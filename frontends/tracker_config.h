@@ -250,6 +250,11 @@ void VisitTrackerConfig(TrackerConfig& c, Visitor&& visit) {
   visit("recon.context_keyframes", rc.context_keyframes,
         "refined keyframes that join a round as constants");
   visit("recon.passes", rc.passes, "fuse-and-solve passes per round");
+  visit("recon.mesh_min_weight", rc.mesh_min_weight,
+        "evidence (keyframes x incidence cos^2) a model.ply vertex needs");
+  visit("recon.coarse_passes", rc.coarse_passes,
+        "passes at coarse_factor x the voxel size before those (coarse to fine; 0: none)");
+  visit("recon.coarse_factor", rc.coarse_factor, "voxel size of the coarse passes, in voxels");
   visit("recon.iterations", rc.iterations, "solver iterations per pass (0: fusion only)");
   visit("recon.round_samples", rc.round_samples,
         "observed pixels in a round's factors, over all its keyframes");

@@ -18,7 +18,12 @@ struct ReconConfig {
   int round_keyframes = 4;         // new keyframes that start a round
   int window_keyframes = 8;        // keyframes refined in one round (the newest not yet refined)
   int context_keyframes = 4;       // refined keyframes that join a round as constants
-  int passes = 1;      // fuse-and-solve passes per round (later ones fuse with refined poses)
+  int passes = 1;  // fuse-and-solve passes per round (later ones fuse with refined poses)
+  // Coarse to fine: passes at coarse_factor x the voxel size (and band) before the passes above,
+  // over the round's keyframes alone; they refine the free poses first, on a field whose band
+  // tolerates larger pose errors, and the fine passes fuse with those poses. 0: none.
+  int coarse_passes = 0;
+  double coarse_factor = 2.0;
   int iterations = 6;  // Levenberg-Marquardt iterations per pass
   // At most this many over a round's keyframes (fewer per keyframe). 4800 = window_keyframes x
   // samples_per_keyframe: a round that takes more keyframes (the background thread fell
@@ -39,6 +44,9 @@ struct ReconConfig {
   bool photometric_terms = true;        // PhotometricFactor
   bool curvature_terms = true;          // FieldCurvatureFactor
   int image_stride = 0;                 // kept keyframe pixels: 0 chooses about h / 2 per pixel
+  // Evidence a vertex of model.ply needs (keyframes x squared incidence cosine, field_mesher.h):
+  // lower keeps surfaces seen by few keyframes or at grazing angles, higher only well-seen ones.
+  double mesh_min_weight = 0.5;
   // Bounded memory: after a round, the images of keyframes beyond the newest held_images are
   // fused into the model's base field (with their current poses) and dropped; the last round
   // starts from that field. 0: every image is kept to the end (memory grows with the keyframes).

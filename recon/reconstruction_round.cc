@@ -363,7 +363,19 @@ RoundResult RunReconstructionRound(const std::vector<RoundKeyframe>& keyframes, 
   } else {
     // Later passes fuse with the poses the earlier ones refined, so the field stops carrying
     // the initial pose errors (the prior holds each pass's field near its fused values).
-    const int passes = result.stats.free_keyframes > 0 ? config.passes : 1;
+    const bool free = result.stats.free_keyframes > 0;
+    if (free && config.coarse_passes > 0) {
+      // Coarse to fine: the round's keyframes alone (the base is at the fine size), a wider
+      // band and pose priors as wide as the coarse voxels.
+      const auto coarse_start = Clock::now();
+      std::shared_ptr<VoxelField> no_base;
+      for (int pass = 0; pass < config.coarse_passes; ++pass) {
+        RunPass(current, keyframes, config.coarse_factor * voxel_size, config, no_base,
+                /*last_pass=*/false, result);
+      }
+      result.stats.coarse_s = Seconds(coarse_start);
+    }
+    const int passes = free ? config.passes : 1;
     for (int pass = 0; pass < passes; ++pass) {
       RunPass(current, keyframes, voxel_size, config, base, pass + 1 == passes, result);
     }

@@ -44,6 +44,7 @@ struct RoundStats {
   double fusion_s = 0.0;
   double build_s = 0.0;
   double solve_s = 0.0;
+  double coarse_s = 0.0;  // of the three above, the coarse passes' part (recon.coarse_passes)
   double total_s = 0.0;
   int iterations = 0;
   double initial_cost = 0.0;

@@ -49,6 +49,9 @@ void ValidateReconConfig(const ReconConfig& c) {
           "in [0, 1000]");
   Require(c.iterations >= 0 && c.iterations <= 1000, "iterations", "in [0, 1000]");
   Require(c.passes >= 1 && c.passes <= 100, "passes", "in [1, 100]");
+  Require(c.coarse_passes >= 0 && c.coarse_passes <= 100, "coarse_passes", "in [0, 100]");
+  Require(Finite(c.coarse_factor) && c.coarse_factor >= 1.0 && c.coarse_factor <= 16.0,
+          "coarse_factor", "in [1, 16]");
   Require(c.round_samples >= 0 && c.round_samples <= 10000000, "round_samples", "in [0, 1e7]");
   Require(c.samples_per_keyframe >= 0 && c.samples_per_keyframe <= 1000000, "samples_per_keyframe",
           "in [0, 1e6]");
@@ -63,6 +66,8 @@ void ValidateReconConfig(const ReconConfig& c) {
   }
   Require(std::isfinite(c.pose_prior_sigma_voxels) && c.pose_prior_sigma_voxels >= 0.0,
           "pose_prior_sigma_voxels", "finite and >= 0");
+  Require(Finite(c.mesh_min_weight) && c.mesh_min_weight >= 0.0 && c.mesh_min_weight <= 1000.0,
+          "mesh_min_weight", "in [0, 1000]");
   Require(c.image_stride >= 0 && c.image_stride <= 64, "image_stride", "in [0, 64]");
   Require(c.held_images >= 0 && c.held_images <= 100000, "held_images", "in [0, 100000]");
 }
@@ -303,7 +308,9 @@ io::Mesh Reconstructor::Mesh() const {
     std::lock_guard<std::mutex> lock(mutex_);
     field = field_;
   }
-  return field ? ExtractMesh(*field) : io::Mesh();
+  MeshOptions options;
+  options.min_weight = config_.mesh_min_weight;
+  return field ? ExtractMesh(*field, options) : io::Mesh();
 }
 
 ReconSummary Reconstructor::Summary() const {

@@ -40,6 +40,31 @@ ReconConfig TestConfig() {
   return config;
 }
 
+// The views as keyframes, the first two constant at the truth and the others free, moved by
+// `translation` metres in a random direction and rotated by a random vector of `rotation_sigma`
+// rad per axis. `error` gets the sum of the free ones' BoxPoseError.
+std::vector<RoundKeyframe> PerturbedKeyframes(const Views& views, double translation,
+                                              double rotation_sigma, unsigned seed, double* error) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<RoundKeyframe> keyframes;
+  *error = 0.0;
+  for (size_t i = 0; i < views.images.size(); ++i) {
+    SE3 T = views.truth[i];
+    const bool free = i >= 2;
+    if (free) {
+      Eigen::Matrix<double, 6, 1> d;
+      for (int k = 0; k < 3; ++k) d[k] = n(rng);
+      d.head<3>() *= translation / d.head<3>().norm();
+      for (int k = 3; k < 6; ++k) d[k] = rotation_sigma * n(rng);
+      T = T.Plus(d);
+      *error += test::BoxPoseError(T, views.truth[i]);
+    }
+    keyframes.push_back({views.images[i], T, free});
+  }
+  return keyframes;
+}
+
 double MeshRms(const io::Mesh& mesh, const test::Box& box) {
   double sum = 0.0;
   for (int i = 0; i < mesh.NumVertices(); ++i) {
@@ -72,28 +97,13 @@ TEST(ReconstructionRound, StaysAtTheTruthAndKeepsTheSurface) {
 }
 
 // Free keyframes started 1.5 cm and ~0.35 degrees off come back towards the truth (measured:
-// mean corner displacement 19.8 mm -> 5.2 mm), with the
+// mean corner displacement 19.8 mm -> 8.1 mm), with the
 // field fused from the wrong poses refined with them; with no free keyframe nothing moves.
 TEST(ReconstructionRound, RefinesPerturbedKeyframePoses) {
   const test::Box box;
   const Views views = BoxViews(box);
-  std::mt19937 rng(7);
-  std::normal_distribution<double> n(0.0, 1.0);
-  std::vector<RoundKeyframe> keyframes;
   double before = 0.0;
-  for (size_t i = 0; i < views.images.size(); ++i) {
-    SE3 T = views.truth[i];
-    const bool free = i >= 2;
-    if (free) {
-      Eigen::Matrix<double, 6, 1> d;
-      for (int k = 0; k < 3; ++k) d[k] = n(rng);
-      d.head<3>() *= 0.015 / d.head<3>().norm();
-      for (int k = 3; k < 6; ++k) d[k] = 0.006 * n(rng);
-      T = T.Plus(d);
-      before += test::BoxPoseError(T, views.truth[i]);
-    }
-    keyframes.push_back({views.images[i], T, free});
-  }
+  std::vector<RoundKeyframe> keyframes = PerturbedKeyframes(views, 0.015, 0.006, 7, &before);
   const RoundResult result = RunReconstructionRound(keyframes, 0.02, TestConfig(), 1);
   ASSERT_EQ(result.refined.size(), 6u);
   double after = 0.0;
@@ -109,6 +119,36 @@ TEST(ReconstructionRound, RefinesPerturbedKeyframePoses) {
   const RoundResult fixed = RunReconstructionRound(keyframes, 0.02, TestConfig(), 2);
   EXPECT_TRUE(fixed.refined.empty());
   EXPECT_EQ(fixed.stats.free_keyframes, 0);
+}
+
+// Coarse to fine: free keyframes 4 cm off (two voxels of 2 cm, near the edge of the 5 cm band)
+// are refined first on a field of 4 cm voxels (a 10 cm band), then at 2 cm.
+TEST(ReconstructionRound, CoarsePassesRefineLargerPoseErrorsFirst) {
+  const test::Box box;
+  const Views views = BoxViews(box);
+  double before = 0.0;
+  const std::vector<RoundKeyframe> keyframes = PerturbedKeyframes(views, 0.04, 0.01, 11, &before);
+  ReconConfig config = TestConfig();
+  config.max_pose_update_voxels = 100.0;
+  const auto mean_error = [&](const RoundResult& result) {
+    double sum = 0.0;
+    for (const auto& [frame, T] : result.refined) sum += test::BoxPoseError(T, views.truth[frame]);
+    return sum / std::max<size_t>(1, result.refined.size());
+  };
+  const RoundResult fine = RunReconstructionRound(keyframes, 0.02, config, 1);
+  config.coarse_passes = 1;
+  const RoundResult coarse = RunReconstructionRound(keyframes, 0.02, config, 1);
+  std::printf(
+      "mean keyframe error %.2f mm -> %.2f mm fine only, %.2f mm coarse to fine "
+      "(coarse %.2f s of %.2f s)\n",
+      1e3 * before / 6, 1e3 * mean_error(fine), 1e3 * mean_error(coarse), coarse.stats.coarse_s,
+      coarse.stats.total_s);
+  EXPECT_EQ(fine.stats.coarse_s, 0.0);
+  EXPECT_GT(coarse.stats.coarse_s, 0.0);
+  ASSERT_EQ(coarse.refined.size(), 6u);
+  EXPECT_LT(mean_error(coarse), 0.5 * before / 6);
+  EXPECT_LT(mean_error(coarse), mean_error(fine));  // measured 13.4 mm against 26.6 mm
+  EXPECT_EQ(coarse.field->voxel_size(), 0.02);      // the model is at the fine size
 }
 
 // A camera 40 m away turned about the target moves its centre by the lever arm but the target's
