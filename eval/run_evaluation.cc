@@ -55,6 +55,8 @@ ChamferResult ScoreMeshes(const RunEvaluationOptions& options, const SE3& T_est_
   ChamferOptions chamfer = options.chamfer;
   if (options.read_depth && !chamfer.mark_observed) {
     chamfer.mark_observed = [&](const io::PointMatrix& points_obj) {
+      const auto& cache = options.observed_cache;
+      if (cache && cache->size() == static_cast<size_t>(points_obj.rows())) return *cache;
       std::vector<std::uint8_t> observed(static_cast<size_t>(points_obj.rows()), 0);
       for (const auto& [frame, T_cam_obj] : T_cam_obj_gt) {
         DepthView view;
@@ -62,6 +64,7 @@ ChamferResult ScoreMeshes(const RunEvaluationOptions& options, const SE3& T_est_
         view.T_cam_obj = T_cam_obj;
         MarkObservedPoints(points_obj, view, options.observed, observed);
       }
+      if (cache) *cache = observed;
       return observed;
     };
   }

@@ -7,8 +7,10 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "ncslam/eval/chamfer.h"
 #include "ncslam/eval/kpec.h"
@@ -32,6 +34,10 @@ struct RunEvaluationOptions {
   // and `track` commands) reads them with the sequence reader.
   std::function<bool(int frame_index, DepthView& view)> read_depth;
   ObservedSurfaceOptions observed;
+  // Optional: the observed flags of the true mesh's samples, filled by the first evaluation
+  // that computes them and reused by the next (they depend only on the true mesh, its sampling
+  // and the true poses, so the first-frame and trf scores of one run share them).
+  std::shared_ptr<std::vector<std::uint8_t>> observed_cache;
 };
 
 struct RunEvaluation {

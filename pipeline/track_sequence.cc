@@ -284,7 +284,10 @@ bool ScoreRun(const TrackOptions& options, const io::PoseMap& estimates, TrackSu
   if (summary.model_triangles > 0) eval::UseRunModelIfPresent(eval_options);
   io::PoseMap truth;
   try {
-    if (eval_options.gt_mesh) eval_options.read_depth = SequenceDepthViews(options.data);
+    if (eval_options.gt_mesh) {
+      eval_options.read_depth = SequenceDepthViews(options.data);
+      eval_options.observed_cache = std::make_shared<std::vector<std::uint8_t>>();
+    }
     summary.evaluation = eval::EvaluateRun(eval_options);
     if (summary.trf) {
       eval_options.alignment = eval::Alignment::kTrf;

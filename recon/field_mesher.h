@@ -12,7 +12,8 @@
 namespace ncslam::recon {
 
 struct MeshOptions {
-  double min_weight = 0.5;  // evidence (keyframes x squared incidence cosine) a meshed vertex needs
+  double min_weight =
+      0.05;  // evidence (keyframes x squared incidence cosine) a meshed vertex needs
 };
 
 // The mesh in the field's frame (the SRF), metres; empty (no vertices) for an empty field.

@@ -71,6 +71,35 @@ TEST(RunEvaluationTest, FirstFrameScoresPosesAndAlignsTheMesh) {
   EXPECT_GT(EvaluateRun(options).chamfer->chamfer, 0.01);
 }
 
+// The observed part asks for every true frame's depth, once per run when the evaluations share
+// a cache: here no pixel has a return, so nothing is observed and there is no observed part.
+TEST(RunEvaluationTest, TheObservedPartReadsEveryFramesDepthOncePerCache) {
+  TempDir dir;
+  const io::PoseMap gt = WriteGroundTruth(dir, 6);
+  io::WritePoseDirectory(dir / "run" / "ob_in_cam", gt);
+  const io::Mesh model_obj = MakeBox(Eigen::Vector3d(0.4, 0.3, 0.2));
+  std::filesystem::create_directories(dir / "seq" / "model");
+  io::WritePly(dir / "seq" / "model" / "model.ply", model_obj);
+  io::WritePly(dir / "run" / "model.ply", model_obj);
+  RunEvaluationOptions options = Options(dir, Alignment::kFirstFrame);
+  options.gt_mesh = dir / "seq" / "model" / "model.ply";
+  options.est_mesh = dir / "run" / "model.ply";
+  std::vector<int> asked;
+  options.read_depth = [&](int frame, DepthView& view) {
+    asked.push_back(frame);
+    view.width = 8;
+    view.height = 6;
+    view.depth.assign(48, 0.0f);
+    return true;
+  };
+  options.observed_cache = std::make_shared<std::vector<std::uint8_t>>();
+  EXPECT_FALSE(EvaluateRun(options).chamfer->observed.has_value());
+  EXPECT_EQ(asked, (std::vector<int>{0, 1, 2, 3, 4, 5}));
+  EXPECT_EQ(options.observed_cache->size(),
+            static_cast<size_t>(EvaluateRun(options).chamfer->reference_samples.num_samples));
+  EXPECT_EQ(asked.size(), 6u);  // the second evaluation used the cache
+}
+
 TEST(RunEvaluationTest, TrfReadsTheModelSymmetries) {
   TempDir dir;
   const io::PoseMap gt = WriteGroundTruth(dir, 6);
