@@ -2,6 +2,7 @@
 
 #include <map>
 #include <memory>
+#include <stdexcept>
 
 #include "ncslam/frontends/sequence_reader.h"
 #include "ncslam/io/dataset_layout.h"
@@ -18,7 +19,12 @@ std::function<bool(int, eval::DepthView&)> SequenceDepthViews(
   return [reader, position](int frame_index, eval::DepthView& view) {
     const auto it = position->find(frame_index);
     if (it == position->end()) return false;
-    RgbdFrame frame = reader->Read(it->second);
+    RgbdFrame frame;
+    try {
+      frame = reader->Read(it->second);
+    } catch (const std::runtime_error&) {
+      return false;  // unreadable (the tracker skipped it too): no depth to count
+    }
     if (!frame.depth.isContinuous()) frame.depth = frame.depth.clone();
     if (!frame.mask.empty() && !frame.mask.isContinuous()) frame.mask = frame.mask.clone();
     view.K = frame.K;
