@@ -164,9 +164,13 @@ TEST_F(TrackerTest, KeyframeEdgesAreKeptOnlyWhenAskedFor) {
           ++between_keyframes;
         }
       }
-      if (!keep) ASSERT_EQ(between_keyframes, 0u) << "frame " << k;
+      if (!keep) {
+        ASSERT_EQ(between_keyframes, 0u) << "frame " << k;
+      }
     }
-    if (keep) EXPECT_GT(between_keyframes, 0u);
+    if (keep) {
+      EXPECT_GT(between_keyframes, 0u);
+    }
   }
 }
 
