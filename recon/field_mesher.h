@@ -7,13 +7,14 @@
 
 #include "ncslam/factors/field_cell.h"
 #include "ncslam/io/mesh.h"
+#include "ncslam/recon/recon_config.h"
 #include "ncslam/recon/voxel_field.h"
 
 namespace ncslam::recon {
 
 struct MeshOptions {
-  double min_weight =
-      0.05;  // evidence (keyframes x squared incidence cosine) a meshed vertex needs
+  // Evidence (keyframes x squared incidence cosine) a meshed vertex needs.
+  double min_weight = kDefaultMeshMinWeight;
 };
 
 // The mesh in the field's frame (the SRF), metres; empty (no vertices) for an empty field.

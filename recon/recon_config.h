@@ -4,6 +4,9 @@
 
 namespace ncslam::recon {
 
+// Evidence a vertex of model.ply needs, by default (ReconConfig::mesh_min_weight, MeshOptions).
+inline constexpr double kDefaultMeshMinWeight = 0.05;
+
 struct ReconConfig {
   bool enabled = true;            // build the field and write model.ply (--no-recon: false)
   bool pose_optimisation = true;  // refine keyframe poses with the field (--no-recon-pose-opt)
@@ -46,7 +49,7 @@ struct ReconConfig {
   int image_stride = 0;                 // kept keyframe pixels: 0 chooses about h / 2 per pixel
   // Evidence a vertex of model.ply needs (keyframes x squared incidence cosine, field_mesher.h):
   // lower keeps surfaces seen by few keyframes or at grazing angles, higher only well-seen ones.
-  double mesh_min_weight = 0.05;
+  double mesh_min_weight = kDefaultMeshMinWeight;
   // Bounded memory: after a round, the images of keyframes beyond the newest held_images are
   // fused into the model's base field (with their current poses) and dropped; the last round
   // starts from that field. 0: every image is kept to the end (memory grows with the keyframes).
