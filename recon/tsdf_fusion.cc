@@ -130,7 +130,7 @@ FusionStats FuseKeyframe(const KeyframeImage& image, const SE3& T_cam_obj, Voxel
     const Eigen::Vector3d n_cam = normals[static_cast<size_t>(v) * image.width + u].cast<double>();
     const Eigen::Vector3d p_cam = image.BackProject(u, v, d);
     const double cosine = -n_cam.dot(p_cam.normalized());
-    if (d <= 0.0f || cosine < options.min_incidence_cos) continue;
+    if (cosine < options.min_incidence_cos) continue;  // MeasuredPixel: a depth, a normal
     double s = n_cam.dot(x_cam - p_cam);
     if (s < -band) continue;
     s = std::min(s, band);
