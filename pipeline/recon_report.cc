@@ -36,9 +36,9 @@ void WriteReconYaml(std::ostream& out, const std::optional<recon::ReconSummary>&
         << ", free: " << r.free_keyframes << ", vertices: " << r.vertices
         << ", solve_vertices: " << r.free_vertices << ", samples: [" << r.samples << ", "
         << r.samples_in_field << "], residuals: " << r.residuals << ", fusion_s: " << r.fusion_s
-        << ", build_s: " << r.build_s << ", solve_s: " << r.solve_s
-        << (r.coarse_s > 0.0 ? ", coarse_s: " + std::to_string(r.coarse_s) : std::string())
-        << ", total_s: " << r.total_s << ", iterations: " << r.iterations << ", cost: ["
+        << ", build_s: " << r.build_s << ", solve_s: " << r.solve_s;
+    if (r.coarse_s > 0.0) out << ", coarse_s: " << r.coarse_s;  // recon.coarse_passes only
+    out << ", total_s: " << r.total_s << ", iterations: " << r.iterations << ", cost: ["
         << r.initial_cost << ", " << r.final_cost << "], termination: " << r.termination
         << ", max_pose_update_m: " << r.max_pose_update_m << "}\n";
   }
