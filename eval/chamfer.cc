@@ -44,6 +44,15 @@ ChamferResult ComputeChamfer(const io::Mesh& estimate, const io::Mesh& reference
           estimate_index.MeanDistance(reference_index.points(), options.num_threads, &flags);
       part.chamfer = 0.5 * (result.mean_estimate_to_reference + part.mean_reference_to_estimate);
       part.relative = part.chamfer / result.reference_diagonal;
+      io::PointMatrix observed_points(observed, 3);
+      for (Eigen::Index i = 0, row = 0; i < reference_index.points().rows(); ++i) {
+        if (flags[static_cast<size_t>(i)] != 0) {
+          observed_points.row(row++) = reference_index.points().row(i);
+        }
+      }
+      const NearestNeighbourIndex observed_index(std::move(observed_points));
+      part.floor = 0.5 * observed_index.MeanDistance(reference_index.points(), options.num_threads);
+      part.floor_relative = part.floor / result.reference_diagonal;
       result.observed = part;
     }
   }

@@ -39,6 +39,11 @@ struct ObservedChamfer {
   double mean_reference_to_estimate = 0.0;  // metres, over the observed samples only
   double chamfer = 0.0;   // metres: 1/2 (mean_estimate_to_reference + the observed mean)
   double relative = 0.0;  // chamfer / reference_diagonal
+  // Eq. 20 over the whole reference for a model that is exactly the observed part and nothing
+  // else (the observed samples themselves: 1/2 the mean distance from every reference sample to
+  // the nearest observed one): what reconstructing only what was measured can score at best.
+  double floor = 0.0;           // metres
+  double floor_relative = 0.0;  // floor / reference_diagonal
 };
 
 struct ChamferResult {

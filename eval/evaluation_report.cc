@@ -80,6 +80,10 @@ std::string FormatEvaluationTable(const RunEvaluation& evaluation) {
       row("  chamfer",
           fmt::format("{:<13}{:.5f} of the diagonal: accuracy and the measured part's completeness",
                       fmt::format("{:.4f} cm", 100.0 * o.chamfer), o.relative));
+      row("  floor",
+          fmt::format("{:<13}{:.5f} of the diagonal: eq. 20 of the measured part alone (the best a "
+                      "model of what was measured can score)",
+                      fmt::format("{:.4f} cm", 100.0 * o.floor), o.floor_relative));
     }
   }
   return out;
@@ -113,9 +117,11 @@ std::string FormatEvaluationJson(const RunEvaluation& evaluation) {
     if (c.observed) {
       json += fmt::format(
           ", \"observed_fraction\": {}, \"observed_completeness_cm\": {}, "
-          "\"observed_chamfer_cm\": {}, \"observed_chamfer_rel\": {}",
+          "\"observed_chamfer_cm\": {}, \"observed_chamfer_rel\": {}, "
+          "\"observed_floor_cm\": {}, \"observed_floor_rel\": {}",
           c.observed->fraction, 100.0 * c.observed->mean_reference_to_estimate,
-          100.0 * c.observed->chamfer, c.observed->relative);
+          100.0 * c.observed->chamfer, c.observed->relative, 100.0 * c.observed->floor,
+          c.observed->floor_relative);
     }
   }
   return json + "}\n";

@@ -18,7 +18,7 @@ std::string FormatEvaluationTable(const RunEvaluation& evaluation);
 //   reference_frame (first-frame only), and with meshes: chamfer_cm, chamfer_rel,
 //   chamfer_spacing_mm (the effective spacing of the true mesh's samples), accuracy_cm,
 //   completeness_cm, and with the sequence's depth: observed_fraction, observed_completeness_cm,
-//   observed_chamfer_cm, observed_chamfer_rel (chamfer.h).
+//   observed_chamfer_cm, observed_chamfer_rel, observed_floor_cm, observed_floor_rel (chamfer.h).
 std::string FormatEvaluationJson(const RunEvaluation& evaluation);
 
 // Conditions that make the numbers less comparable: a mesh sampled more coarsely than asked

@@ -7,7 +7,9 @@
 # longest run of consecutive lost frames and, when the run wrote model.ply, the chamfer distance
 # relative to the true model's diagonal, its accuracy and completeness in cm, and the longest
 # reconstruction round in s, the fraction of the true surface the sequence's depth measured and
-# the chamfer distance over that part, relative) and the means per seed.
+# the chamfer distance over that part, relative, and the chamfer distance a model of exactly that
+# part would score, relative: the floor of a reconstruction of what was measured) and the means
+# per seed.
 set -euo pipefail
 NCSLAM=${1:-build/apps/ncslam}
 WORK=${2:-/tmp/ncslam_table}
@@ -15,8 +17,8 @@ shift $(( $# >= 2 ? 2 : $# ))
 PRESETS=${PRESETS:-"hubble_large_motion gaofen_specular cubesat_symmetric gaofen_partial gaofen_approach"}
 SEEDS=${SEEDS:-"1 2 3"}
 mkdir -p "$WORK/seq" "$WORK/run"
-printf '%-22s %4s %8s %8s %7s %5s %5s %9s %7s %8s %7s %6s %9s\n' preset seed E_R_deg E_P Hz lost \
-  lrun chamfer acc_cm compl_cm round_s obs obs_chamf
+printf '%-22s %4s %8s %8s %7s %5s %5s %9s %7s %8s %7s %6s %9s %9s\n' preset seed E_R_deg E_P Hz \
+  lost lrun chamfer acc_cm compl_cm round_s obs obs_chamf obs_floor
 for seed in $SEEDS; do
   for preset in $PRESETS; do
     seq="$WORK/seq/${preset}_s$seed"
@@ -48,7 +50,8 @@ print(f"{preset:<22} {seed:>4} {find(j,'E_R_deg'):8.3f} {find(j,'E_P'):8.4f} "
       f"{lrun.group(1) if lrun else '0':>5} "
       f"{ch if ch is not None else nan:9.5f} {find(j,'accuracy_cm') or nan:7.3f} "
       f"{find(j,'completeness_cm') or nan:8.2f} {float(rnd.group(1)) if rnd else nan:7.2f} "
-      f"{find(j,'observed_fraction') or nan:6.3f} {find(j,'observed_chamfer_rel') or nan:9.5f}")
+      f"{find(j,'observed_fraction') or nan:6.3f} {find(j,'observed_chamfer_rel') or nan:9.5f} "
+      f"{find(j,'observed_floor_rel') or nan:9.5f}")
 PY
   done
 done | tee "$WORK/table.txt"
@@ -57,11 +60,13 @@ import sys, collections
 rows = [l.split() for l in open(sys.argv[1]) if l.strip() and not l.startswith("preset")]
 by = collections.defaultdict(list)
 for r in rows: by[r[1]].append((float(r[2]), float(r[3]), float(r[4]), float(r[7]), float(r[8]),
-                                float(r[12]) if len(r) > 12 else float('nan')))
+                                float(r[12]) if len(r) > 12 else float('nan'),
+                                float(r[13]) if len(r) > 13 else float('nan')))
 for s, v in sorted(by.items()):
     n = len(v)
     print(f"seed {s}: mean E_R {sum(x[0] for x in v)/n:.3f} deg, mean E_P {sum(x[1] for x in v)/n:.4f}, "
           f"median Hz {sorted(x[2] for x in v)[n//2]:.1f}, mean chamfer {sum(x[3] for x in v)/n:.5f}, "
           f"mean accuracy {sum(x[4] for x in v)/n:.3f} cm, "
-          f"mean observed-part chamfer {sum(x[5] for x in v)/n:.5f}")
+          f"mean observed-part chamfer {sum(x[5] for x in v)/n:.5f}, "
+          f"mean observed-part floor {sum(x[6] for x in v)/n:.5f}")
 PY

@@ -76,7 +76,7 @@ TEST(ChamferTest, HalvesTheSumOfBothDirections) {
 
 // The estimate is the upper half of the reference's points (exact distances, point clouds), and
 // the upper half is what was observed: over that part nothing is missing, over the whole the
-// lower half counts.
+// lower half counts, and the whole scores the floor of a model of only the observed part.
 TEST(ChamferTest, TheObservedPartCountsOnlyTheFlaggedReferenceSamples) {
   io::Mesh reference;
   reference.vertices = MakeIcosphere(1.0, 2).vertices;
@@ -103,6 +103,9 @@ TEST(ChamferTest, TheObservedPartCountsOnlyTheFlaggedReferenceSamples) {
   EXPECT_EQ(result.observed->chamfer, 0.0);
   EXPECT_GT(result.mean_reference_to_estimate, 0.1);  // the lower half is missing
   EXPECT_EQ(result.mean_estimate_to_reference, 0.0);
+  // The estimate is exactly the observed part, so it scores the observed part's floor.
+  EXPECT_NEAR(result.observed->floor, result.chamfer, 1e-15);
+  EXPECT_NEAR(result.observed->floor_relative, result.relative, 1e-15);
 
   options.mark_observed = [](const io::PointMatrix& points) {
     return std::vector<std::uint8_t>(static_cast<size_t>(points.rows()), 0);
