@@ -19,7 +19,9 @@ ChamferResult ComputeChamfer(const io::Mesh& estimate, const io::Mesh& reference
     throw std::invalid_argument("chamfer: the reference mesh has a zero-size bounding box");
   }
   result.estimate_samples = SampleSurface(estimate, options.sampling);
-  result.reference_samples = SampleSurface(reference, options.sampling);
+  SurfaceSamplingOptions reference_sampling = options.sampling;
+  reference_sampling.normals = static_cast<bool>(options.mark_observed);
+  result.reference_samples = SampleSurface(reference, reference_sampling);
   const NearestNeighbourIndex estimate_index(std::move(result.estimate_samples.points));
   const NearestNeighbourIndex reference_index(std::move(result.reference_samples.points));
   result.estimate_samples.points.resize(0, 3);
@@ -32,7 +34,9 @@ ChamferResult ComputeChamfer(const io::Mesh& estimate, const io::Mesh& reference
   result.chamfer = 0.5 * (result.mean_estimate_to_reference + result.mean_reference_to_estimate);
   result.relative = result.chamfer / result.reference_diagonal;
   if (options.mark_observed) {
-    const std::vector<std::uint8_t> flags = options.mark_observed(reference_index.points());
+    const std::vector<std::uint8_t> flags =
+        options.mark_observed(reference_index.points(), result.reference_samples.normals);
+    result.reference_samples.normals.resize(0, 3);
     if (flags.size() != static_cast<size_t>(reference_index.points().rows())) {
       throw std::invalid_argument("chamfer: mark_observed must give one flag per sample");
     }

@@ -28,9 +28,12 @@ namespace ncslam::eval {
 struct ChamferOptions {
   SurfaceSamplingOptions sampling;  // the same options (and seed) for both meshes
   int num_threads = 0;              // 0: all cores
-  // Optional: given the reference's samples (object frame), one flag per sample, non-zero
-  // where the input data measured the surface.
-  std::function<std::vector<std::uint8_t>(const io::PointMatrix& reference_points)> mark_observed;
+  // Optional: given the reference's samples (object frame) and their unit normals (one row per
+  // sample; 0 rows when the reference is a point cloud), one flag per sample, non-zero where the
+  // input data measured the surface.
+  std::function<std::vector<std::uint8_t>(const io::PointMatrix& reference_points,
+                                          const io::PointMatrix& reference_normals)>
+      mark_observed;
 };
 
 // The chamfer distance over the observed part of the reference (see above).

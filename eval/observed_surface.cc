@@ -7,11 +7,15 @@
 
 namespace ncslam::eval {
 
-void MarkObservedPoints(const io::PointMatrix& points_obj, const DepthView& view,
-                        const ObservedSurfaceOptions& options,
+void MarkObservedPoints(const io::PointMatrix& points_obj, const io::PointMatrix& normals_obj,
+                        const DepthView& view, const ObservedSurfaceOptions& options,
                         std::vector<std::uint8_t>& observed) {
   if (observed.size() != static_cast<size_t>(points_obj.rows())) {
     throw std::invalid_argument("MarkObservedPoints: one flag per point expected");
+  }
+  const bool facing = normals_obj.rows() > 0;
+  if (facing && normals_obj.rows() != points_obj.rows()) {
+    throw std::invalid_argument("MarkObservedPoints: one normal per point expected");
   }
   const size_t pixels = static_cast<size_t>(view.width) * static_cast<size_t>(view.height);
   if (view.width <= 0 || view.height <= 0 || view.depth.size() != pixels ||
@@ -38,7 +42,12 @@ void MarkObservedPoints(const io::PointMatrix& points_obj, const DepthView& view
       const double measured = view.depth[pixel];
       if (!(measured > 0.0) || !std::isfinite(measured)) continue;
       const double tolerance = std::max(options.tolerance, options.relative_tolerance * z);
-      if (std::abs(measured - z) <= tolerance) observed[static_cast<size_t>(i)] = 1;
+      if (!(std::abs(measured - z) <= tolerance)) continue;
+      if (facing) {
+        const Eigen::Vector3d n_cam = R * normals_obj.row(i).transpose();
+        if (!(std::abs(n_cam.dot(p_cam)) >= options.min_incidence_cos * p_cam.norm())) continue;
+      }
+      observed[static_cast<size_t>(i)] = 1;
     }
   };
   const Eigen::Index n = points_obj.rows();

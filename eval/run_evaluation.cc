@@ -54,7 +54,8 @@ ChamferResult ScoreMeshes(const RunEvaluationOptions& options, const SE3& T_est_
   const io::Mesh est_mesh_obj = io::TransformMesh(T_est_obj.Inverse(), est_mesh_est);
   ChamferOptions chamfer = options.chamfer;
   if (options.read_depth && !chamfer.mark_observed) {
-    chamfer.mark_observed = [&](const io::PointMatrix& points_obj) {
+    chamfer.mark_observed = [&](const io::PointMatrix& points_obj,
+                                const io::PointMatrix& normals_obj) {
       const auto& cache = options.observed_cache;
       if (cache && cache->size() == static_cast<size_t>(points_obj.rows())) return *cache;
       std::vector<std::uint8_t> observed(static_cast<size_t>(points_obj.rows()), 0);
@@ -62,7 +63,7 @@ ChamferResult ScoreMeshes(const RunEvaluationOptions& options, const SE3& T_est_
         DepthView view;
         if (!options.read_depth(frame, view)) continue;
         view.T_cam_obj = T_cam_obj;
-        MarkObservedPoints(points_obj, view, options.observed, observed);
+        MarkObservedPoints(points_obj, normals_obj, view, options.observed, observed);
       }
       if (cache) *cache = observed;
       return observed;

@@ -50,6 +50,7 @@ SurfaceSamples SampleSurface(const io::Mesh& mesh, const SurfaceSamplingOptions&
   samples.area = area;
   samples.effective_spacing = std::sqrt(area / static_cast<double>(n));
   samples.points.resize(n, 3);
+  if (options.normals) samples.normals.resize(n, 3);
   samples.num_samples = n;
 
   std::mt19937_64 rng(options.seed);
@@ -69,6 +70,7 @@ SurfaceSamples SampleSurface(const io::Mesh& mesh, const SurfaceSamplingOptions&
     const double s = std::sqrt(Uniform(rng));
     const double r = Uniform(rng);
     samples.points.row(k) = ((1.0 - s) * a + s * (1.0 - r) * b + s * r * c).transpose();
+    if (options.normals) samples.normals.row(k) = (b - a).cross(c - a).normalized().transpose();
   }
   return samples;
 }

@@ -14,10 +14,14 @@ struct SurfaceSamplingOptions {
   double spacing = 0.005;              // metres per sample side: one sample per spacing^2
   std::int64_t max_samples = 3000000;  // cap per mesh; above it the spacing grows
   std::uint64_t seed = 0;
+  bool normals = false;  // also give each sample its triangle's unit normal (SurfaceSamples)
 };
 
 struct SurfaceSamples {
   io::PointMatrix points;
+  // With SurfaceSamplingOptions::normals, one row per sample: the unit normal of the triangle it
+  // lies on (its winding's side); 0 rows otherwise, and for a point cloud.
+  io::PointMatrix normals;
   std::int64_t num_samples = 0;    // rows of points (kept when the points are dropped)
   bool from_point_cloud = false;   // the input had no triangles: its vertices, as they are
   bool capped = false;             // max_samples was reached

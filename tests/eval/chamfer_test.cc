@@ -90,7 +90,7 @@ TEST(ChamferTest, TheObservedPartCountsOnlyTheFlaggedReferenceSamples) {
     estimate.vertices.row(static_cast<Eigen::Index>(k)) = reference.vertices.row(upper[k]);
   }
   ChamferOptions options = DefaultOptions();
-  options.mark_observed = [](const io::PointMatrix& points) {
+  options.mark_observed = [](const io::PointMatrix& points, const io::PointMatrix&) {
     std::vector<std::uint8_t> flags(static_cast<size_t>(points.rows()));
     for (Eigen::Index i = 0; i < points.rows(); ++i) flags[i] = points(i, 2) > 0.0 ? 1 : 0;
     return flags;
@@ -107,11 +107,13 @@ TEST(ChamferTest, TheObservedPartCountsOnlyTheFlaggedReferenceSamples) {
   EXPECT_NEAR(result.observed->floor, result.chamfer, 1e-15);
   EXPECT_NEAR(result.observed->floor_relative, result.relative, 1e-15);
 
-  options.mark_observed = [](const io::PointMatrix& points) {
+  options.mark_observed = [](const io::PointMatrix& points, const io::PointMatrix&) {
     return std::vector<std::uint8_t>(static_cast<size_t>(points.rows()), 0);
   };
   EXPECT_FALSE(ComputeChamfer(estimate, reference, options).observed.has_value());
-  options.mark_observed = [](const io::PointMatrix&) { return std::vector<std::uint8_t>(3, 1); };
+  options.mark_observed = [](const io::PointMatrix&, const io::PointMatrix&) {
+    return std::vector<std::uint8_t>(3, 1);
+  };
   EXPECT_THROW(ComputeChamfer(estimate, reference, options), std::invalid_argument);
 }
 

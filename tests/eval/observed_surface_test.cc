@@ -30,7 +30,7 @@ io::PointMatrix Points(std::initializer_list<Eigen::Vector3d> points) {
 std::vector<std::uint8_t> Mark(const io::PointMatrix& points, const DepthView& view,
                                const ObservedSurfaceOptions& options = {}) {
   std::vector<std::uint8_t> observed(static_cast<size_t>(points.rows()), 0);
-  MarkObservedPoints(points, view, options, observed);
+  MarkObservedPoints(points, io::PointMatrix(), view, options, observed);
   return observed;
 }
 
@@ -72,15 +72,43 @@ TEST(ObservedSurface, MarksAccumulateOverViews) {
   const io::PointMatrix points =
       Points({Eigen::Vector3d(0.0, 0.0, 0.0), Eigen::Vector3d(0.0, 0.0, 0.5)});
   std::vector<std::uint8_t> observed(2, 0);
-  MarkObservedPoints(points, FlatView(5.0f), {}, observed);
-  MarkObservedPoints(points, FlatView(5.5f), {}, observed);  // the second view sees the far one
+  MarkObservedPoints(points, io::PointMatrix(), FlatView(5.0f), {}, observed);
+  MarkObservedPoints(points, io::PointMatrix(), FlatView(5.5f), {},
+                     observed);  // the second view sees the far one
   EXPECT_EQ(observed, (std::vector<std::uint8_t>{1, 1}));
+}
+
+// A panel edge-on to the camera: its depth is measured along a line, but its faces are not.
+// Normals along the view (either side) count; one at 84 degrees does not, one at 72 does.
+TEST(ObservedSurface, WithNormalsOnlySurfacesFacingTheViewAreObserved) {
+  const io::PointMatrix points =
+      Points({Eigen::Vector3d(0.0, 0.0, 0.0), Eigen::Vector3d(0.0, 0.0, 0.0),
+              Eigen::Vector3d(0.0, 0.0, 0.0), Eigen::Vector3d(0.0, 0.0, 0.0),
+              Eigen::Vector3d(0.0, 0.0, 0.0)});
+  const double deg = M_PI / 180.0;
+  const io::PointMatrix normals =
+      Points({Eigen::Vector3d(0.0, 0.0, -1.0), Eigen::Vector3d(0.0, 0.0, 1.0),
+              Eigen::Vector3d(1.0, 0.0, 0.0),
+              Eigen::Vector3d(std::sin(84.0 * deg), 0.0, -std::cos(84.0 * deg)),
+              Eigen::Vector3d(std::sin(72.0 * deg), 0.0, -std::cos(72.0 * deg))});
+  std::vector<std::uint8_t> observed(5, 0);
+  MarkObservedPoints(points, normals, FlatView(5.0f), {}, observed);
+  EXPECT_EQ(observed, (std::vector<std::uint8_t>{1, 1, 0, 0, 1}));
+  ObservedSurfaceOptions any_angle;
+  any_angle.min_incidence_cos = 0.0;
+  std::fill(observed.begin(), observed.end(), 0);
+  MarkObservedPoints(points, normals, FlatView(5.0f), any_angle, observed);
+  EXPECT_EQ(observed, (std::vector<std::uint8_t>(5, 1)));
 }
 
 TEST(ObservedSurface, WrongSizesAreErrors) {
   const io::PointMatrix points = Points({Eigen::Vector3d(0.0, 0.0, 0.0)});
   std::vector<std::uint8_t> wrong(3, 0);
-  EXPECT_THROW(MarkObservedPoints(points, FlatView(5.0f), {}, wrong), std::invalid_argument);
+  EXPECT_THROW(MarkObservedPoints(points, io::PointMatrix(), FlatView(5.0f), {}, wrong),
+               std::invalid_argument);
+  std::vector<std::uint8_t> one(1, 0);
+  EXPECT_THROW(MarkObservedPoints(points, io::PointMatrix::Zero(2, 3), FlatView(5.0f), {}, one),
+               std::invalid_argument);
   DepthView short_depth = FlatView(5.0f);
   short_depth.depth.pop_back();
   EXPECT_THROW(Mark(points, short_depth), std::invalid_argument);

@@ -48,6 +48,24 @@ TEST(SurfaceSamplingTest, SamplesLieOnTheSurfaceInProportionToArea) {
   EXPECT_NEAR(on_face[2], n * 4.0 / 22.0, 4.0);
 }
 
+// Each sample's normal is its face's outward normal (the box is wound counter-clockwise seen
+// from outside); without the option there are none.
+TEST(SurfaceSamplingTest, NormalsAreTheFacesOutwardNormals) {
+  const Eigen::Vector3d size(1.0, 2.0, 3.0);
+  SurfaceSamplingOptions options = Spacing(1.0 / 16.0);
+  EXPECT_EQ(SampleSurface(MakeBox(size), options).normals.rows(), 0);
+  options.normals = true;
+  const SurfaceSamples samples = SampleSurface(MakeBox(size), options);
+  ASSERT_EQ(samples.normals.rows(), samples.points.rows());
+  for (int i = 0; i < samples.points.rows(); ++i) {
+    const Eigen::Vector3d p = samples.points.row(i);
+    Eigen::Index axis = 0;
+    (0.5 * size - p.cwiseAbs()).cwiseAbs().minCoeff(&axis);
+    const Eigen::Vector3d outward = std::copysign(1.0, p[axis]) * Eigen::Vector3d::Unit(axis);
+    ASSERT_LT((samples.normals.row(i).transpose() - outward).norm(), 1e-12) << p.transpose();
+  }
+}
+
 TEST(SurfaceSamplingTest, UniformInsideATriangle) {
   io::Mesh triangle;
   triangle.vertices.resize(3, 3);
@@ -90,9 +108,11 @@ TEST(SurfaceSamplingTest, PointCloudIsUsedAsItIs) {
   cloud.vertices = MakeIcosphere(1.0, 2).vertices;
   SurfaceSamplingOptions options = Spacing(0.5);
   options.max_samples = 10;  // not applied to a cloud
+  options.normals = true;    // a cloud has no triangles to take them from
   const SurfaceSamples samples = SampleSurface(cloud, options);
   EXPECT_TRUE(samples.from_point_cloud);
   EXPECT_EQ(samples.points, cloud.vertices);
+  EXPECT_EQ(samples.normals.rows(), 0);
 }
 
 TEST(SurfaceSamplingTest, BadInputsThrow) {
