@@ -236,6 +236,10 @@ void VisitTrackerConfig(TrackerConfig& c, Visitor&& visit) {
         "TRF origin prior, sigma / cloud radius");
   visit("trfe.origin_from_model", trfe.origin_from_model,
         "TRF origin from the model mesh's centroid, not the cloud's");
+  visit("trfe.predict_on_model", trfe.predict_on_model,
+        "one more prediction on samples of the model mesh after the reconstruction");
+  visit("trfe.model_weight", trfe.model_weight,
+        "weight of that prediction against one on the pool's merged cloud");
   auto& rc = c.recon;
   visit("recon.enabled", rc.enabled, "build the model (model.ply) in a background thread");
   visit("recon.pose_optimisation", rc.pose_optimisation,

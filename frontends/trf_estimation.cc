@@ -143,7 +143,8 @@ const TrfEstimate& TrfFusion::Predict(const MemoryPool& pool, const trfe::TrfePr
 
 const TrfEstimate& TrfFusion::Add(TrfPrediction record) {
   const trfe::TrfePrediction& p = record.prediction;
-  record.weight = std::clamp(p.confidence * p.direction_confidence, 0.0, 1.0);
+  record.weight = std::max(record.input_weight, 0.0) *
+                  std::clamp(p.confidence * p.direction_confidence, 0.0, 1.0);
   const Eigen::Quaterniond q(p.R_cloud_trf);
   const Key key = kTrfFrameKey;
   if (!graph_.HasVariable(key)) {

@@ -59,6 +59,12 @@ struct TrfeConfig {
   // The origin from the model mesh's surface centroid after the reconstruction (SetOrigin in
   // the pipeline); off by default: measured worse than the cloud's area-uniform centroid.
   bool origin_from_model = false;
+  // One more prediction after the reconstruction, on area-uniform samples of the model mesh
+  // (with its normals): the seen surface without the keyframe clouds' uneven density, holes and
+  // rows, closer to the network's training clouds (docs/TRFE.md). Its weight counts
+  // model_weight times as much as a prediction on the pool's merged cloud.
+  bool predict_on_model = true;
+  double model_weight = 4.0;
 };
 
 inline constexpr int kCoverageDirections = 100;
@@ -77,13 +83,16 @@ Eigen::Vector3d AreaUniformCentroid(const trfe::CloudMatrix6f& cloud, double vox
 // One prediction and how it stands against the fused estimate.
 struct TrfPrediction {
   int frame_index = -1;  // the last frame tracked when it was made
-  std::string trigger;   // "coverage", "new keyframes", "end of sequence"
+  std::string trigger;   // "coverage", "new keyframes", "end of sequence", "model mesh"
   double coverage = 0.0;
   int keyframes = 0;
   int cloud_points = 0;             // merged points (before resampling to the network's size)
   trfe::TrfePrediction prediction;  // in the SRF (R_cloud_trf = R_srf_trf as predicted)
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // area-uniform centroid of its cloud, SRF
-  double weight = 0.0;                               // confidence x direction confidence
+  // How much the input counts, against a prediction on the pool's merged cloud (1): set by the
+  // caller (trfe.model_weight for a prediction on the model mesh).
+  double input_weight = 1.0;
+  double weight = 0.0;     // input_weight x confidence x direction confidence
   double angle_deg = 0.0;  // to the fused estimate (nearest accepted answer)
   bool supports = false;   // angle_deg <= agree_deg
 };

@@ -11,6 +11,7 @@ ncslam_add_library(ncslam_pipeline pipeline SOURCES
   bench_suite.cc
   heap_tuning.cc
   loss_summary.cc
+  mesh_trf_prediction.cc
   model_render.cc
   png_file.cc
   pose_plot.cc

@@ -24,6 +24,7 @@
 #include "ncslam/io/tum_trajectory.h"
 #include "ncslam/pipeline/axes_overlay.h"
 #include "ncslam/pipeline/heap_tuning.h"
+#include "ncslam/pipeline/mesh_trf_prediction.h"
 #include "ncslam/pipeline/model_render.h"
 #include "ncslam/pipeline/pose_plot.h"
 #include "ncslam/pipeline/recon_input.h"
@@ -477,6 +478,17 @@ TrackSummary TrackSequence(const TrackOptions& options) {
     reconstructor->Finish();
     summary.recon = reconstructor->Summary();
     mesh_srf = reconstructor->Mesh();
+    if (trfe_config.predict_on_model && predictor && fusion.has_estimate() &&
+        mesh_srf.NumTriangles() > 0) {
+      try {
+        TrfPrediction record =
+            PredictOnMesh(mesh_srf, *predictor, fusion.estimate().latest(), total - 1);
+        record.input_weight = trfe_config.model_weight;
+        fusion.Add(std::move(record));
+      } catch (const std::exception& e) {
+        summary.trfe_note = std::string("the prediction on the model failed: ") + e.what();
+      }
+    }
     // The TRF origin from the model's surface centroid (area-weighted), when asked.
     if (trfe_config.origin_from_model && fusion.has_estimate() && mesh_srf.NumTriangles() > 0) {
       try {

@@ -12,8 +12,10 @@
 namespace ncslam::trfe {
 namespace {
 
-// Measured on these 36 clouds with the committed weights (an ensemble of two networks):
-// accuracy 1.00, median 0.39 deg, mean 8.2 deg (PCA baseline: mean 47.5 deg).
+// Measured on these 48 clouds (four categories) with the committed weights (recipe 2, one
+// network; 2026-12-24): accuracy 0.94, median 0.35 deg, mean 12.8 deg (PCA baseline: mean
+// 65.7 deg). The previous default (models/trfe_net_3cat.pt, two networks, three categories):
+// accuracy 1.00, median 0.39 deg, mean 8.2 deg on its 36 clouds.
 constexpr double kMinAccuracy = 0.85;
 constexpr double kMaxMedianErrorDeg = 3.0;
 constexpr double kMaxMeanErrorDeg = 20.0;

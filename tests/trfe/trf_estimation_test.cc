@@ -198,6 +198,28 @@ TEST(TrfFusion, DisagreeingPredictionsAreNotConfident) {
   EXPECT_LE(e->supporting, 1);
 }
 
+// A prediction from a better input (input_weight, trfe.model_weight for the model mesh) counts
+// that many times: alone it outweighs two agreeing pool predictions, at weight 1 it does not.
+TEST(TrfFusion, TheInputWeightScalesAPredictionsPull) {
+  const Eigen::Matrix3d R_pool = test::AngleAxis(0.4, Eigen::Vector3d(1, 0, 1).normalized());
+  const Eigen::Matrix3d R_model = R_pool * test::AngleAxis(M_PI, Eigen::Vector3d::UnitZ());
+  for (const double input_weight : {1.0, 4.0}) {
+    FactorGraph graph;
+    TrfFusion fusion(TrfeConfig{}, graph);
+    fusion.Add(Record(R_pool, trfe::kNoSymmetry, 0.9, 10));
+    fusion.Add(Record(R_pool * test::AngleAxis(2.0 * kDeg, Eigen::Vector3d::UnitX()),
+                      trfe::kNoSymmetry, 0.9, 20));
+    TrfPrediction model = Record(R_model, trfe::kNoSymmetry, 0.9, 30);
+    model.input_weight = input_weight;
+    const TrfEstimate& e = fusion.Add(model);
+    EXPECT_NEAR(e.latest().weight, 0.9 * input_weight, 1e-12);
+    const Eigen::Matrix3d& winner = input_weight > 1.0 ? R_model : R_pool;
+    EXPECT_LT(RotationGeodesicDistance(e.T_srf_trf.rotation(), Eigen::Quaterniond(winner)),
+              3.0 * kDeg)
+        << "input weight " << input_weight;
+  }
+}
+
 // The origin from the model replaces the cloud's centroid; the rotation stays.
 TEST(TrfFusion, SetOriginMovesOnlyTheTranslation) {
   FactorGraph graph;
