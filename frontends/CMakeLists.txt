@@ -26,6 +26,7 @@ ncslam_add_library(ncslam_frontends frontends SOURCES
   tracker.cc
   tracker_config.cc
   trf_estimation.cc
+  trf_origin.cc
 )
 target_link_libraries(ncslam_frontends
   PUBLIC ncslam_backends ncslam_io ncslam_factors ncslam_trfe

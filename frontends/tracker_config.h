@@ -236,6 +236,9 @@ void VisitTrackerConfig(TrackerConfig& c, Visitor&& visit) {
         "TRF origin prior, sigma / cloud radius");
   visit("trfe.origin_from_model", trfe.origin_from_model,
         "TRF origin from the model mesh's centroid, not the cloud's");
+  visit(
+      "trfe.symmetric_origin", trfe.symmetric_origin,
+      "TRF origin centred on the cloud's extent along the axes the category's symmetries reverse");
   visit("trfe.predict_on_model", trfe.predict_on_model,
         "one more prediction on samples of the model mesh after the reconstruction");
   visit("trfe.model_weight", trfe.model_weight,

@@ -3,9 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdint>
 #include <stdexcept>
-#include <unordered_map>
 
 #include "ncslam/backends/ceres_backend.h"
 #include "ncslam/core/factor_graph.h"
@@ -72,34 +70,6 @@ trfe::CloudMatrix6f MergeKeyframeClouds(const MemoryPool& pool) {
   return cloud;
 }
 
-Eigen::Vector3d AreaUniformCentroid(const trfe::CloudMatrix6f& cloud, double voxel) {
-  if (cloud.rows() == 0) throw std::invalid_argument("AreaUniformCentroid: empty cloud");
-  if (!(voxel > 0.0) || !std::isfinite(voxel)) {
-    throw std::invalid_argument("AreaUniformCentroid: the voxel must be positive");
-  }
-  // Hand-written (a hash of voxel indices) rather than PCL's VoxelGrid: the frontends library
-  // does not link PCL, and this is a few lines.
-  struct Cell {
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    int count = 0;
-  };
-  std::unordered_map<std::uint64_t, Cell> cells;
-  for (Eigen::Index r = 0; r < cloud.rows(); ++r) {
-    const Eigen::Vector3d p = cloud.block<1, 3>(r, 0).transpose().cast<double>();
-    const Eigen::Vector3d q = (p / voxel).array().floor();
-    const auto key =
-        (static_cast<std::uint64_t>(static_cast<std::int64_t>(q.x()) & 0x1fffff) << 42) |
-        (static_cast<std::uint64_t>(static_cast<std::int64_t>(q.y()) & 0x1fffff) << 21) |
-        (static_cast<std::uint64_t>(static_cast<std::int64_t>(q.z()) & 0x1fffff));
-    Cell& cell = cells[key];
-    cell.sum += p;
-    ++cell.count;
-  }
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (const auto& [key, cell] : cells) sum += cell.sum / cell.count;
-  return sum / static_cast<double>(cells.size());
-}
-
 TrfFusion::TrfFusion(const TrfeConfig& config, FactorGraph& graph)
     : config_(config), graph_(graph) {}
 
@@ -136,7 +106,8 @@ const TrfEstimate& TrfFusion::Predict(const MemoryPool& pool, const trfe::TrfePr
                              " target points (64 needed)");
   }
   record.prediction = predictor.Predict(cloud);
-  record.origin = AreaUniformCentroid(cloud, std::max(1e-6, record.prediction.scale / 20.0));
+  origin_points_ = AreaUniformPoints(cloud, std::max(1e-6, record.prediction.scale / 20.0));
+  record.origin = SymmetricOrigin(origin_points_, Eigen::Matrix3d::Identity(), {});
   last_keyframe_frame_ = pool.keyframes().back()->frame_index;
   return Add(std::move(record));
 }
@@ -169,6 +140,7 @@ const TrfEstimate& TrfFusion::Add(TrfPrediction record) {
     estimate_.origin_source = "area-uniform centroid of the merged keyframe cloud";
   }
   Solve();
+  if (config_.symmetric_origin && !origin_set_ && !origin_points_.empty()) CentreOrigin();
   return estimate_;
 }
 
@@ -183,6 +155,36 @@ const TrfEstimate& TrfFusion::SetOrigin(const Eigen::Vector3d& p_srf, double sig
   estimate_.origin_source = source;
   Solve();
   return estimate_;
+}
+
+void TrfFusion::CentreOrigin() {
+  // The body axes centred: those the categories of the supporting predictions centre, by
+  // weight (a symmetry one prediction claims is not imposed on a frame others call asymmetric).
+  std::array<double, 3> votes{};
+  std::string categories;
+  for (const TrfPrediction& record : estimate_.predictions) {
+    if (!record.supports) continue;
+    const std::array<bool, 3> axes = CentredAxes(record.prediction.category);
+    for (int k = 0; k < 3; ++k) votes[k] += axes[k] ? record.weight : 0.0;
+    if (categories.find(record.prediction.category_name) == std::string::npos) {
+      categories += (categories.empty() ? "" : ", ") + record.prediction.category_name;
+    }
+  }
+  std::array<bool, 3> centred{};
+  std::string axes;
+  for (int k = 0; k < 3; ++k) {
+    centred[k] = estimate_.support > 0.0 && votes[k] > 0.5 * estimate_.support;
+    if (centred[k]) axes += std::string(axes.empty() ? "" : ", ") + "XYZ"[k];
+  }
+  if (axes.empty()) return;
+  const TrfPrediction& latest = estimate_.predictions.back();
+  ReplaceOriginFactor(
+      SymmetricOrigin(origin_points_, estimate_.T_srf_trf.rotation().toRotationMatrix(), centred),
+      std::max(1e-6, config_.sigma_translation_ratio * latest.prediction.scale));
+  Solve();
+  estimate_.origin_source = "area-uniform centroid of the merged keyframe cloud, centred along " +
+                            axes + " (symmetries of the supporting predictions: " + categories +
+                            ")";
 }
 
 void TrfFusion::ReplaceOriginFactor(const Eigen::Vector3d& p_srf, double sigma) {

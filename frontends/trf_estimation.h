@@ -21,7 +21,9 @@
 //
 // Origin: the surface centroid of the target, estimated as the centroid of the merged cloud
 // taken area-uniformly (one point per occupied voxel of 1/20 of the cloud's radius, so that
-// parts seen by many keyframes or from near do not weigh more), the latest prediction's; or,
+// parts seen by many keyframes or from near do not weigh more), the latest prediction's, and
+// with symmetric_origin centred on that cloud's extent along the fused frame's body axes that
+// the supporting predictions' symmetries reverse (trf_origin.h); or,
 // with origin_from_model, the reconstruction's mesh's area-weighted surface centroid once it
 // exists (SetOrigin). Over the 15 Table III runs the cloud's centroid was the better (TRF E_T
 // mean 0.046 against 0.060, better on 10 of 15; docs/TRFE.md).
@@ -38,6 +40,7 @@
 #include "ncslam/core/factor_graph.h"
 #include "ncslam/core/se3.h"
 #include "ncslam/frontends/memory_pool.h"
+#include "ncslam/frontends/trf_origin.h"
 #include "ncslam/frontends/trfe/trfe_predictor.h"
 
 namespace ncslam {
@@ -59,6 +62,10 @@ struct TrfeConfig {
   // The origin from the model mesh's surface centroid after the reconstruction (SetOrigin in
   // the pipeline); off by default: measured worse than the cloud's area-uniform centroid.
   bool origin_from_model = false;
+  // Along the body axes that the symmetries of the predictions supporting the fused frame
+  // reverse (by weight), the origin is the middle of the cloud's extent instead of its centroid
+  // (SymmetricOrigin, trf_origin.h).
+  bool symmetric_origin = true;
   // One more prediction after the reconstruction, on area-uniform samples of the model mesh
   // (with its normals): the seen surface without the keyframe clouds' uneven density, holes and
   // rows, closer to the network's training clouds (docs/TRFE.md). Its weight counts
@@ -75,11 +82,6 @@ double ViewCoverage(const MemoryPool& pool, double coverage_angle_deg);
 // Every keyframe's target points and normals, in the SRF.
 trfe::CloudMatrix6f MergeKeyframeClouds(const MemoryPool& pool);
 
-// The centroid of the cloud's points taken one per occupied voxel of edge `voxel` (the mean of
-// the points in it): the centroid of the surface seen, whatever its sampling density. Throws
-// std::invalid_argument for an empty cloud or a voxel that is not positive.
-Eigen::Vector3d AreaUniformCentroid(const trfe::CloudMatrix6f& cloud, double voxel);
-
 // One prediction and how it stands against the fused estimate.
 struct TrfPrediction {
   int frame_index = -1;  // the last frame tracked when it was made
@@ -89,6 +91,7 @@ struct TrfPrediction {
   int cloud_points = 0;             // merged points (before resampling to the network's size)
   trfe::TrfePrediction prediction;  // in the SRF (R_cloud_trf = R_srf_trf as predicted)
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // area-uniform centroid of its cloud, SRF
+  std::string origin_source;                         // how `origin` was made (run.yaml)
   // How much the input counts, against a prediction on the pool's merged cloud (1): set by the
   // caller (trfe.model_weight for a prediction on the model mesh).
   double input_weight = 1.0;
@@ -139,6 +142,9 @@ class TrfFusion {
  private:
   void Solve();
   void ReplaceOriginFactor(const Eigen::Vector3d& p_srf, double sigma);
+  // symmetric_origin: the origin centred along the supporting predictions' symmetric axes, from
+  // the latest pool cloud and the fused rotation, re-solved.
+  void CentreOrigin();
 
   TrfeConfig config_;
   FactorGraph& graph_;
@@ -146,7 +152,8 @@ class TrfFusion {
   std::vector<FactorId> rotation_factors_;  // one per prediction, in order
   FactorId origin_factor_ = 0;
   bool has_origin_factor_ = false;
-  bool origin_set_ = false;  // by SetOrigin
+  bool origin_set_ = false;                     // by SetOrigin
+  std::vector<Eigen::Vector3d> origin_points_;  // the latest pool cloud, area-uniform (SRF)
   int last_keyframe_frame_ = -1;
 };
 

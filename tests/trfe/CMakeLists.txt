@@ -13,5 +13,6 @@ ncslam_add_test_suite(ncslam_trfe_tests
     trfe_views_test.cc
     trfe_weights_test.cc
     trf_estimation_test.cc
+    trf_origin_test.cc
   LIBS ncslam_frontends ncslam_sim ${TORCH_LIBRARIES}
 )

@@ -239,13 +239,71 @@ TEST(TrfFusion, SetOriginMovesOnlyTheTranslation) {
   EXPECT_THROW(fusion.SetOrigin(Eigen::Vector3d(NAN, 0, 0), 0.01, "mesh"), std::invalid_argument);
 }
 
-TEST(AreaUniformCentroid, CountsEachOccupiedVoxelOnce) {
-  // 1000 points piled at x = 0 and one at x = 1: per voxel, the centroid is halfway.
-  trfe::CloudMatrix6f cloud = trfe::CloudMatrix6f::Zero(1001, 6);
-  cloud(1000, 0) = 1.0f;
-  EXPECT_NEAR(AreaUniformCentroid(cloud, 0.1).x(), 0.5, 1e-6);
-  EXPECT_THROW(AreaUniformCentroid(cloud, 0.0), std::invalid_argument);
-  EXPECT_THROW(AreaUniformCentroid(trfe::CloudMatrix6f(0, 6), 0.1), std::invalid_argument);
+// The faces of a box (half extents 1.5, 0.8, 0.4 along its body axes R, centre c) that face
+// +X, +Y and +Z: a target seen from one corner, as three keyframes from that side hold it.
+MemoryPool OneSidedBoxPool(const Eigen::Matrix3d& R, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d half(1.5, 0.8, 0.4);
+  std::vector<Eigen::Vector3d> p, n;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int i = 0; i < 1500; ++i) {
+      Eigen::Vector3d q = Eigen::Vector3d::Random().cwiseProduct(half);
+      q[axis] = half[axis];
+      p.push_back(R * q + c);
+      n.push_back(R.col(axis));
+    }
+  }
+  MemoryPool pool(MemoryPoolConfig{});
+  for (const Eigen::Vector3d& v :
+       {Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(1, 0.5, 0.8), Eigen::Vector3d(0.6, 1, 1)}) {
+    pool.Insert(KeyframeAt(pool.size(), LookingAt(R * v, 12.0), p, n));
+  }
+  return pool;
+}
+
+// symmetric_origin: once the predictions supporting the fused frame call it symmetric, the
+// origin moves from the centroid of the side seen to the middle of the box; predictions that
+// call it asymmetric keep the centroid.
+TEST(TrfFusion, SymmetricPredictionsCentreTheOriginOnTheExtent) {
+  const trfe::TrfePredictor predictor = SmallPredictor();
+  const Eigen::Matrix3d R = test::AngleAxis(0.8, Eigen::Vector3d(1, -2, 0.5).normalized());
+  const Eigen::Vector3d centre(0.3, -0.2, 0.5);
+  const MemoryPool pool = OneSidedBoxPool(R, centre);
+  for (int category : {trfe::kSquare, trfe::kNoSymmetry}) {
+    FactorGraph graph;
+    TrfFusion fusion(TrfeConfig{}, graph);
+    const Eigen::Vector3d centroid =
+        fusion.Predict(pool, predictor, 10, "coverage").latest().origin;
+    ASSERT_GT((centroid - centre).norm(), 0.3);
+    for (int frame : {20, 30}) {
+      TrfPrediction record = Record(R, category, 0.9, frame);
+      record.origin = centroid;
+      fusion.Add(record);
+    }
+    const TrfEstimate& e = fusion.estimate();
+    // (The small network's own prediction pulls a little.)
+    ASSERT_LT(trfe::CategoryRotationError(e.T_srf_trf.rotation().toRotationMatrix(), R, category),
+              1.0 * kDeg);
+    if (category == trfe::kSquare) {
+      EXPECT_LT((e.T_srf_trf.translation() - centre).norm(), 0.05);
+      EXPECT_NE(e.origin_source.find("centred along X, Y, Z"), std::string::npos)
+          << e.origin_source;
+    } else {
+      EXPECT_LT((e.T_srf_trf.translation() - centroid).norm(), 1e-3);
+      EXPECT_EQ(e.origin_source, "area-uniform centroid of the merged keyframe cloud");
+    }
+  }
+  // Off: the centroid whatever the category.
+  TrfeConfig off;
+  off.symmetric_origin = false;
+  FactorGraph graph;
+  TrfFusion fusion(off, graph);
+  const Eigen::Vector3d centroid = fusion.Predict(pool, predictor, 10, "coverage").latest().origin;
+  for (int frame : {20, 30}) {
+    TrfPrediction record = Record(R, trfe::kSquare, 0.9, frame);
+    record.origin = centroid;
+    fusion.Add(record);
+  }
+  EXPECT_LT((fusion.estimate().T_srf_trf.translation() - centroid).norm(), 1e-3);
 }
 
 // The schedule: the first prediction needs min_keyframes and min_coverage; the next one

@@ -1,0 +1,99 @@
+#include "ncslam/frontends/trf_origin.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <unordered_map>
+
+#include <Eigen/Geometry>
+
+#include "ncslam/frontends/trfe/trfe_categories.h"
+
+namespace ncslam {
+namespace {
+
+// Each end of an extent drops this fraction of the points (stray returns, mixed pixels).
+constexpr double kExtentTrim = 0.005;
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> AreaUniformPoints(const trfe::CloudMatrix6f& cloud, double voxel) {
+  if (cloud.rows() == 0) throw std::invalid_argument("AreaUniformCentroid: empty cloud");
+  if (!(voxel > 0.0) || !std::isfinite(voxel)) {
+    throw std::invalid_argument("AreaUniformCentroid: the voxel must be positive");
+  }
+  // Hand-written (a hash of voxel indices) rather than PCL's VoxelGrid: the frontends library
+  // does not link PCL, and this is a few lines.
+  struct Cell {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int count = 0;
+  };
+  std::unordered_map<std::uint64_t, Cell> cells;
+  for (Eigen::Index r = 0; r < cloud.rows(); ++r) {
+    const Eigen::Vector3d p = cloud.block<1, 3>(r, 0).transpose().cast<double>();
+    const Eigen::Vector3d q = (p / voxel).array().floor();
+    const auto key =
+        (static_cast<std::uint64_t>(static_cast<std::int64_t>(q.x()) & 0x1fffff) << 42) |
+        (static_cast<std::uint64_t>(static_cast<std::int64_t>(q.y()) & 0x1fffff) << 21) |
+        (static_cast<std::uint64_t>(static_cast<std::int64_t>(q.z()) & 0x1fffff));
+    Cell& cell = cells[key];
+    cell.sum += p;
+    ++cell.count;
+  }
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(cells.size());
+  for (const auto& [key, cell] : cells) points.push_back(cell.sum / cell.count);
+  return points;
+}
+
+Eigen::Vector3d AreaUniformCentroid(const trfe::CloudMatrix6f& cloud, double voxel) {
+  const std::vector<Eigen::Vector3d> points = AreaUniformPoints(cloud, voxel);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : points) sum += p;
+  return sum / static_cast<double>(points.size());
+}
+
+std::array<bool, 3> CentredAxes(int category) {
+  std::vector<Eigen::Quaterniond> group = trfe::CategorySymmetries(category);
+  // An axial target turns freely about X; the half turn is enough to centre Y and Z.
+  if (trfe::IsAxial(category))
+    group.emplace_back(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));
+  std::array<bool, 3> centred{};
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d e = Eigen::Vector3d::Unit(k);
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const Eigen::Quaterniond& g : group) mean += g * e;
+    // Along e the group fixes nothing when some answer moves e (the mean of the orbit then lies
+    // strictly inside the unit ball, zero for the finite groups here).
+    centred[k] = mean.norm() < 0.5 * static_cast<double>(group.size());
+  }
+  return centred;
+}
+
+Eigen::Vector3d SymmetricOrigin(const std::vector<Eigen::Vector3d>& points,
+                                const Eigen::Matrix3d& R_srf_trf,
+                                const std::array<bool, 3>& centred) {
+  if (points.empty()) throw std::invalid_argument("SymmetricOrigin: no points");
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : points) centroid += p;
+  centroid /= static_cast<double>(points.size());
+  // The origin in body-axis coordinates (about the SRF origin), axis by axis.
+  Eigen::Vector3d body = R_srf_trf.transpose() * centroid;
+  std::vector<double> coordinate(points.size());
+  for (int k = 0; k < 3; ++k) {
+    if (!centred[k]) continue;
+    const Eigen::Vector3d axis = R_srf_trf.col(k);
+    for (size_t i = 0; i < points.size(); ++i) coordinate[i] = axis.dot(points[i]);
+    const auto quantile = [&](double q) {
+      const auto nth =
+          coordinate.begin() + static_cast<std::ptrdiff_t>(std::floor(q * (coordinate.size() - 1)));
+      std::nth_element(coordinate.begin(), nth, coordinate.end());
+      return *nth;
+    };
+    body[k] = 0.5 * (quantile(kExtentTrim) + quantile(1.0 - kExtentTrim));
+  }
+  return R_srf_trf * body;
+}
+
+}  // namespace ncslam
