@@ -220,11 +220,13 @@ SpacecraftModel MakeRandomSpacecraft(ShapeCategory category, unsigned seed) {
     // A telescope (Hubble-like; a third of the nosym shapes, by seed so that the others keep
     // their draws): an open tube along X with its aperture at +X, the aperture door hinged at
     // the +Z rim (what tells +Z, hence Y, apart), an aft shroud, two wings along +-Y (equal or
-    // not) and, sometimes, high-gain antennas on booms along +-Z.
-    const double radius = range(0.5, 2.2), length = range(2.5, 6.0) * radius;
+    // not) and, sometimes, high-gain antennas on booms along +-Z. The proportions span those of
+    // real telescopes: up to 8 radii long (Hubble: 6.3), an aft shroud up to 1.45 times the
+    // tube's radius (Hubble: 1.4), wings up to 6.5 radii long (Hubble: 5.8).
+    const double radius = range(0.5, 2.2), length = range(2.5, 8.0) * radius;
     const double x0 = -0.5 * length, x1 = 0.5 * length;
     const double aft = range(0.2, 0.4) * length;
-    b.AddCylinder(At(Eigen::Vector3d(x0, 0, 0)), range(1.0, 1.1) * radius, aft, 48, white);
+    b.AddCylinder(At(Eigen::Vector3d(x0, 0, 0)), range(1.0, 1.45) * radius, aft, 48, white);
     b.AddCylinder(At(Eigen::Vector3d(x0 + aft, 0, 0)), radius, length - aft, 48, skin, false,
                   false);
     b.AddCylinder(At(Eigen::Vector3d(x0 + aft + 0.05 * length, 0, 0)), 0.95 * radius,
@@ -233,7 +235,7 @@ SpacecraftModel MakeRandomSpacecraft(ShapeCategory category, unsigned seed) {
     b.AddCylinder(
         At(Eigen::Vector3d(x1, 0, radius), kY, -(door)) * At(Eigen::Vector3d(0, 0, -radius)),
         radius, 0.05 * radius, 48, white);
-    const Eigen::Vector2d panel(range(0.4, 1.2) * aft, range(2.0, 5.0) * radius);
+    const Eigen::Vector2d panel(range(0.4, 1.2) * aft, range(2.0, 6.5) * radius);
     const double wing_x = x0 + range(0.3, 0.7) * aft, yoke = range(0.1, 0.4) * radius;
     const int panels = 1 + static_cast<int>(rng() % 2);
     AddWing(b, 1.0, radius, yoke, panels, panel, cells, metal, wing_x);
