@@ -23,8 +23,8 @@ struct TrainArgs {
   std::string out;
   trfe::TrfeTrainOptions options;
   bool no_two_stage = false, quaternion = false, no_expanded_space = false, raw_frame = false;
-  bool no_direction_head = false, flip_views = false, z_direction = false;
-  bool face_aligned_frame = false, no_sensor_model = false;
+  bool no_direction_head = false, flip_views = false, z_direction = false, no_z_direction = false;
+  bool face_aligned_frame = false, principal_axes_frame = false, no_sensor_model = false;
 };
 
 void RunTrain(TrainArgs args) {
@@ -35,8 +35,11 @@ void RunTrain(TrainArgs args) {
   o.net.pca_input_frame = !args.raw_frame;
   // A quaternion has no separate axes to give directions to.
   o.net.direction_head = !args.no_direction_head && !args.quaternion;
-  o.net.z_direction = args.z_direction && o.net.direction_head;
-  o.net.face_aligned_frame = args.face_aligned_frame;
+  // The Z logit and the face-aligned frame are the defaults (both measured better, docs/TRFE.md);
+  // --z-direction and --face-aligned-frame are still accepted, as the committed command lines
+  // in models/README.md name them.
+  o.net.z_direction = !args.no_z_direction && o.net.direction_head;
+  o.net.face_aligned_frame = !args.principal_axes_frame && !args.raw_frame;
   // The flips only exist in the principal-axes frame.
   o.net.flip_views = args.flip_views && !args.raw_frame;
   o.loss.expanded_solution_space = !args.no_expanded_space;
@@ -224,12 +227,17 @@ void AddTrfeCommand(CLI::App& app) {
   auto* raw_frame = train->add_flag("--raw-frame", train_args->raw_frame,
                                     "Ablation: feed the cloud as it is, not in its principal-axes "
                                     "frame");
+  auto* principal_axes = train->add_flag(
+      "--principal-axes-frame", train_args->principal_axes_frame,
+      "Ablation: the principal-axes input frame as it is, not turned onto the cloud's dominant "
+      "surface normals");
   train
       ->add_flag("--face-aligned-frame", train_args->face_aligned_frame,
-                 "Variant: turn the principal-axes input frame onto the cloud's dominant surface "
-                 "normals (a box bus's faces), so that it is not arbitrary in a plane of equal "
-                 "spread (docs/TRFE.md)")
-      ->excludes(raw_frame);
+                 "The default, kept for earlier command lines: the principal-axes input frame "
+                 "turned onto the cloud's dominant surface normals (a box bus's faces), so that "
+                 "it is not arbitrary in a plane of equal spread (docs/TRFE.md)")
+      ->excludes(raw_frame)
+      ->excludes(principal_axes);
   train
       ->add_option("--keypoints", o.net.keypoints,
                    "Keypoint pooling: learned attention maps that each pool the centres' "
@@ -237,9 +245,14 @@ void AddTrfeCommand(CLI::App& app) {
                    "(0: none; docs/TRFE.md)")
       ->check(CLI::Range(0, 64))
       ->capture_default_str();
-  train->add_flag("--z-direction", train_args->z_direction,
-                  "Variant: a third direction decision, for Z, and the ways of X and Y chosen "
-                  "with it (Z = X x Y), so an axis with a weak cue follows the other two");
+  auto* no_z = train->add_flag(
+      "--no-z-direction", train_args->no_z_direction,
+      "Ablation: decide the ways of X and Y each on its own, without the third direction "
+      "decision for Z (Z = X x Y) that lets an axis with a weak cue follow the other two");
+  train
+      ->add_flag("--z-direction", train_args->z_direction,
+                 "The default, kept for earlier command lines: the Z direction decision")
+      ->excludes(no_z);
   train->add_flag("--flip-views", train_args->flip_views,
                   "Variant: turn each training cloud's principal-axes frame by a random one of "
                   "its four sign flips, and combine all four at inference (measured worse than "

@@ -96,12 +96,24 @@ TEST_F(TrfeCommandTest, AblationFlagsChangeTheTrainedNetwork) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(Contains(r.stdout_only, "raw input frame")) << r.stdout_only;
   EXPECT_FALSE(Contains(r.stdout_only, "flip views")) << r.stdout_only;
-  r = RunNcslam(tiny + " --face-aligned-frame");
+  // The face-aligned frame and the Z decision are the defaults; the old flags still run.
+  for (const char* flags : {"", " --face-aligned-frame --z-direction"}) {
+    r = RunNcslam(tiny + flags);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(Contains(r.stdout_only, "face-aligned principal-axes input frame"))
+        << r.stdout_only;
+    EXPECT_TRUE(Contains(r.stdout_only, "direction head (X, Y, Z)")) << r.stdout_only;
+  }
+  r = RunNcslam(tiny + " --principal-axes-frame --no-z-direction");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_TRUE(Contains(r.stdout_only, "face-aligned principal-axes input frame")) << r.stdout_only;
+  EXPECT_FALSE(Contains(r.stdout_only, "face-aligned")) << r.stdout_only;
+  EXPECT_TRUE(Contains(r.stdout_only, "principal-axes input frame")) << r.stdout_only;
+  EXPECT_FALSE(Contains(r.stdout_only, "(X, Y, Z)")) << r.stdout_only;
   r = RunNcslam(tiny + " --face-aligned-frame --raw-frame");  // it turns the principal axes
   EXPECT_NE(r.exit_code, 0);
   EXPECT_TRUE(Contains(r.output, "--raw-frame excludes --face-aligned-frame")) << r.output;
+  r = RunNcslam(tiny + " --z-direction --no-z-direction");
+  EXPECT_NE(r.exit_code, 0);
   r = RunNcslam(tiny + " --keypoints 4");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(Contains(r.stdout_only, ", 4 keypoints")) << r.stdout_only;
