@@ -207,6 +207,12 @@ void AddTrfeCommand(CLI::App& app) {
       ->capture_default_str();
   train->add_option("--batch", o.batch_size, "Clouds per step")->capture_default_str();
   train->add_option("--lr", o.learning_rate, "Adam learning rate")->capture_default_str();
+  train
+      ->add_option("--direction-weight", o.loss.direction_weight,
+                   "Weight of the direction decisions' cross-entropy in the loss (eq. 16 + the "
+                   "direction head's term)")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
   train->add_option("--seed", o.seed, "Random seed (same seed, same weights)")
       ->capture_default_str();
   train->add_option("--threads", o.threads, "CPU threads")->capture_default_str();
