@@ -12,10 +12,10 @@
 namespace ncslam::trfe {
 namespace {
 
-// Measured on these 48 clouds (four categories) with the committed weights (recipe 2, one
-// network; 2026-12-24): accuracy 0.94, median 0.35 deg, mean 12.8 deg (PCA baseline: mean
-// 65.7 deg). The previous default (models/trfe_net_3cat.pt, two networks, three categories):
-// accuracy 1.00, median 0.39 deg, mean 8.2 deg on its 36 clouds.
+// Measured on these 48 clouds (four categories) with the committed weights (recipe 3, one
+// network; 2026-12-24): accuracy 0.92, median 0.48 deg, mean 12.5 deg (PCA baseline: mean
+// 65.5 deg). Recipe 2 (models/trfe_net_recipe2.pt, the default before it) on the same clouds:
+// accuracy 0.94, median 0.35 deg, mean 9.1 deg.
 constexpr double kMinAccuracy = 0.85;
 constexpr double kMaxMedianErrorDeg = 3.0;
 constexpr double kMaxMeanErrorDeg = 20.0;
