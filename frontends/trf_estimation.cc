@@ -107,7 +107,7 @@ const TrfEstimate& TrfFusion::Predict(const MemoryPool& pool, const trfe::TrfePr
   }
   record.prediction = predictor.Predict(cloud);
   origin_points_ = AreaUniformPoints(cloud, std::max(1e-6, record.prediction.scale / 20.0));
-  record.origin = SymmetricOrigin(origin_points_, Eigen::Matrix3d::Identity(), {});
+  record.origin = SymmetricOrigin(origin_points_, Eigen::Matrix3d::Identity(), {});  // centroid
   last_keyframe_frame_ = pool.keyframes().back()->frame_index;
   return Add(std::move(record));
 }
