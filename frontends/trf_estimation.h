@@ -91,7 +91,6 @@ struct TrfPrediction {
   int cloud_points = 0;             // merged points (before resampling to the network's size)
   trfe::TrfePrediction prediction;  // in the SRF (R_cloud_trf = R_srf_trf as predicted)
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // area-uniform centroid of its cloud, SRF
-  std::string origin_source;                         // how `origin` was made (run.yaml)
   // How much the input counts, against a prediction on the pool's merged cloud (1): set by the
   // caller (trfe.model_weight for a prediction on the model mesh).
   double input_weight = 1.0;
