@@ -48,8 +48,11 @@ void RunTrain(TrainArgs args) {
   o.checkpoint = args.out;
   std::cout << fmt::format(
       "Training TRFE-Net on {} procedural shapes per category ({} + {} epochs, batch {}, seed "
-      "{})\n  network: {}\n  weights: {} (written after every epoch)\n",
+      "{}{})\n  network: {}\n  weights: {} (written after every epoch)\n",
       o.train_shapes_per_category, o.pretrain_epochs, o.epochs, o.batch_size, o.seed,
+      o.telescope_share >= 0
+          ? fmt::format(", {:.0f}% of the nosym shapes telescopes", 100 * o.telescope_share)
+          : "",
       trfe::DescribeOptions(o.net), args.out);
   // One bar per epoch, started when the previous epoch ends (so its rate counts whole steps).
   auto bar = std::make_unique<ProgressBar>("epoch 1");
@@ -201,6 +204,11 @@ void AddTrfeCommand(CLI::App& app) {
       ->add_option("--shapes", o.train_shapes_per_category,
                    "Training shapes per category (one fresh cloud each per epoch)")
       ->capture_default_str();
+  train
+      ->add_option("--telescope-share", o.telescope_share,
+                   "Share of the no-symmetry training shapes that are telescopes, 0..1 "
+                   "(default: the generator's mix, one in three)")
+      ->check(CLI::Range(0.0, 1.0));
   train
       ->add_option("--validation-shapes", o.validation_shapes_per_category,
                    "Validation shapes per category (another split than the training shapes)")

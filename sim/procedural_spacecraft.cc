@@ -166,6 +166,10 @@ SpacecraftModel MakeGaofenLike() {
   return b.Build("gaofen", {SE3()});
 }
 
+bool IsRandomTelescope(ShapeCategory category, unsigned seed) {
+  return category == ShapeCategory::kNoSymmetry && seed % 3 == 0;
+}
+
 SpacecraftModel MakeRandomSpacecraft(ShapeCategory category, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -216,7 +220,7 @@ SpacecraftModel MakeRandomSpacecraft(ShapeCategory category, unsigned seed) {
     return b.Build(name, SquarePrismSymmetries());
   }
 
-  if (category == ShapeCategory::kNoSymmetry && seed % 3 == 0) {
+  if (IsRandomTelescope(category, seed)) {
     // A telescope (Hubble-like; a third of the nosym shapes, by seed so that the others keep
     // their draws): an open tube along X with its aperture at +X, the aperture door hinged at
     // the +Z rim (what tells +Z, hence Y, apart), an aft shroud, two wings along +-Y (equal or

@@ -41,6 +41,9 @@ SpacecraftModel MakeCubeSat(const CubeSatSpec& spec);
 SpacecraftModel MakeHubbleLike();
 SpacecraftModel MakeGaofenLike();
 SpacecraftModel MakeRandomSpacecraft(ShapeCategory category, unsigned seed);
+// Whether MakeRandomSpacecraft(category, seed) is a telescope (tube, aperture door, wings): a
+// third of the `nosym` seeds (seed % 3 == 0), no other category.
+bool IsRandomTelescope(ShapeCategory category, unsigned seed);
 
 // The built-in names above (random ones as a pattern); MakeProceduralModel throws
 // std::invalid_argument for an unknown name, listing the valid ones.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <utility>
 
 #include "ncslam/io/ply_writer.h"
 
@@ -39,12 +40,17 @@ void Deform(const TrfeShape& shape, const TrfeCloudOptions& options,
   }
 }
 
+// [first, end) of a split's shape seeds.
+std::pair<unsigned, unsigned> SplitRange(TrfeSplit split) {
+  if (split == TrfeSplit::kValidation) return {500000, 900000};
+  if (split == TrfeSplit::kTest) return {900000, 1000000};
+  return {1, 500000};
+}
+
 }  // namespace
 
 std::vector<unsigned> TrfeSplitSeeds(TrfeSplit split, int count) {
-  unsigned first = 1, end = 500000;
-  if (split == TrfeSplit::kValidation) first = 500000, end = 900000;
-  if (split == TrfeSplit::kTest) first = 900000, end = 1000000;
+  const auto [first, end] = SplitRange(split);
   if (count < 0 || static_cast<unsigned>(count) > end - first) {
     throw std::invalid_argument("TrfeSplitSeeds: the " + TrfeSplitName(split) +
                                 " split holds 0 .. " + std::to_string(end - first) +
@@ -52,6 +58,36 @@ std::vector<unsigned> TrfeSplitSeeds(TrfeSplit split, int count) {
   }
   std::vector<unsigned> seeds(count);
   for (int k = 0; k < count; ++k) seeds[k] = first + static_cast<unsigned>(k);
+  return seeds;
+}
+
+std::vector<unsigned> TrfeSplitSeeds(TrfeSplit split, int count, ShapeCategory category,
+                                     double telescope_share) {
+  if (!(telescope_share <= 1.0)) {
+    throw std::invalid_argument("TrfeSplitSeeds: the telescope share must be at most 1, not " +
+                                std::to_string(telescope_share));
+  }
+  std::vector<unsigned> seeds = TrfeSplitSeeds(split, count);
+  if (category != ShapeCategory::kNoSymmetry || telescope_share < 0.0) return seeds;
+  const int telescopes = static_cast<int>(std::lround(telescope_share * count));
+  const auto [first, end] = SplitRange(split);
+  seeds.clear();
+  int picked_telescopes = 0, picked_others = 0;
+  for (unsigned seed = first; seed < end && picked_telescopes + picked_others < count; ++seed) {
+    const bool telescope = IsRandomTelescope(category, seed);
+    if (telescope && picked_telescopes < telescopes) {
+      ++picked_telescopes;
+      seeds.push_back(seed);
+    } else if (!telescope && picked_others < count - telescopes) {
+      ++picked_others;
+      seeds.push_back(seed);
+    }
+  }
+  if (static_cast<int>(seeds.size()) < count) {
+    throw std::invalid_argument("TrfeSplitSeeds: the " + TrfeSplitName(split) + " split has " +
+                                "too few shapes for " + std::to_string(telescopes) +
+                                " telescopes among " + std::to_string(count));
+  }
   return seeds;
 }
 

@@ -44,6 +44,15 @@ namespace ncslam::sim {
 // of the split's range. Throws std::invalid_argument when count is negative or exceeds the range.
 enum class TrfeSplit { kTrain, kValidation, kTest };
 std::vector<unsigned> TrfeSplitSeeds(TrfeSplit split, int count);
+// The same with the telescopes (IsRandomTelescope) making up `telescope_share` of the `nosym`
+// seeds (rounded to whole shapes): the first seeds of the split's range that are telescopes and
+// the first that are not, in increasing order. For another category, or a negative share, the
+// seeds of TrfeSplitSeeds(split, count) (a third of those are telescopes). Why: the telescope's
+// X direction (aperture or aft end) is the decision the network gets wrong most, and it sees
+// one telescope per three `nosym` shapes. Throws std::invalid_argument for a share above 1 and
+// as TrfeSplitSeeds.
+std::vector<unsigned> TrfeSplitSeeds(TrfeSplit split, int count, ShapeCategory category,
+                                     double telescope_share);
 std::string TrfeSplitName(TrfeSplit split);  // "train", "validation", "test"
 
 struct TrfeDropoutOptions {

@@ -13,13 +13,19 @@
 
 namespace ncslam::trfe {
 
-std::vector<sim::TrfeShape> MakeTrfeShapes(sim::TrfeSplit split, int shapes_per_category) {
-  const std::vector<unsigned> seeds = sim::TrfeSplitSeeds(split, shapes_per_category);
-  std::vector<sim::TrfeShape> shapes(kNumCategories * seeds.size());
+std::vector<sim::TrfeShape> MakeTrfeShapes(sim::TrfeSplit split, int shapes_per_category,
+                                           double telescope_share) {
+  std::vector<std::vector<unsigned>> seeds;
+  for (int c = 0; c < kNumCategories; ++c) {
+    seeds.push_back(sim::TrfeSplitSeeds(split, shapes_per_category,
+                                        static_cast<sim::ShapeCategory>(c), telescope_share));
+  }
+  const size_t n = static_cast<size_t>(shapes_per_category);
+  std::vector<sim::TrfeShape> shapes(kNumCategories * n);
   at::parallel_for(0, shapes.size(), 1, [&](int64_t begin, int64_t end) {
     for (int64_t i = begin; i < end; ++i) {
-      shapes[i] = sim::MakeTrfeShape(static_cast<sim::ShapeCategory>(i / seeds.size()),
-                                     seeds[i % seeds.size()], {});
+      shapes[i] =
+          sim::MakeTrfeShape(static_cast<sim::ShapeCategory>(i / n), seeds[i / n][i % n], {});
     }
   });
   return shapes;

@@ -15,8 +15,10 @@
 
 namespace ncslam::trfe {
 
-// The first shapes_per_category shapes of each category of a split, category by category.
-std::vector<sim::TrfeShape> MakeTrfeShapes(sim::TrfeSplit split, int shapes_per_category);
+// The first shapes_per_category shapes of each category of a split, category by category;
+// with telescope_share >= 0, that share of the `nosym` shapes are telescopes (TrfeSplitSeeds).
+std::vector<sim::TrfeShape> MakeTrfeShapes(sim::TrfeSplit split, int shapes_per_category,
+                                           double telescope_share = -1.0);
 
 // clouds_per_shape clouds of each of shapes_per_category shapes per category of a split.
 std::vector<sim::TrfeCloud> MakeTrfeClouds(sim::TrfeSplit split, int shapes_per_category,

@@ -62,7 +62,7 @@ TrfeNet TrainTrfeNet(const TrfeTrainOptions& o, const TrfeTrainCallbacks& callba
 
   // Shapes are built once (a few ms each); clouds are drawn from them every epoch.
   const std::vector<sim::TrfeShape> shapes =
-      MakeTrfeShapes(sim::TrfeSplit::kTrain, o.train_shapes_per_category);
+      MakeTrfeShapes(sim::TrfeSplit::kTrain, o.train_shapes_per_category, o.telescope_share);
   sim::TrfeCloudOptions validation_cloud = o.cloud;
   validation_cloud.augment = false;
   const std::vector<sim::TrfeCloud> validation =

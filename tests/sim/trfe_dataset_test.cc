@@ -197,6 +197,37 @@ TEST(TrfeSplit, SeedRangesAreDisjoint) {
   EXPECT_EQ(TrfeSplitName(TrfeSplit::kValidation), "validation");
 }
 
+TEST(TrfeSplit, TelescopeShareSetsTheTelescopesAmongTheNoSymmetryShapes) {
+  const auto telescopes = [](const std::vector<unsigned>& seeds) {
+    return std::count_if(seeds.begin(), seeds.end(), [](unsigned seed) {
+      return IsRandomTelescope(ShapeCategory::kNoSymmetry, seed);
+    });
+  };
+  // The generator's own mix: one in three.
+  EXPECT_EQ(telescopes(TrfeSplitSeeds(TrfeSplit::kTrain, 300)), 100);
+  const std::vector<unsigned> half =
+      TrfeSplitSeeds(TrfeSplit::kTrain, 300, ShapeCategory::kNoSymmetry, 0.5);
+  ASSERT_EQ(half.size(), 300u);
+  EXPECT_EQ(telescopes(half), 150);
+  EXPECT_TRUE(std::is_sorted(half.begin(), half.end()));
+  EXPECT_EQ(std::set<unsigned>(half.begin(), half.end()).size(), 300u);
+  for (unsigned seed : half) EXPECT_LT(seed, 500000u);  // inside the training range
+  EXPECT_EQ(telescopes(TrfeSplitSeeds(TrfeSplit::kTest, 40, ShapeCategory::kNoSymmetry, 1.0)), 40);
+  EXPECT_EQ(telescopes(TrfeSplitSeeds(TrfeSplit::kTest, 40, ShapeCategory::kNoSymmetry, 0.0)), 0);
+  EXPECT_EQ(TrfeSplitSeeds(TrfeSplit::kValidation, 2, ShapeCategory::kNoSymmetry, 1.0),
+            (std::vector<unsigned>{500001, 500004}));  // 500001 = 3 x 166667
+  // Other categories and a negative share keep the plain seeds.
+  EXPECT_EQ(TrfeSplitSeeds(TrfeSplit::kTrain, 30, ShapeCategory::kAxial, 0.5),
+            TrfeSplitSeeds(TrfeSplit::kTrain, 30));
+  EXPECT_EQ(TrfeSplitSeeds(TrfeSplit::kTrain, 30, ShapeCategory::kNoSymmetry, -1.0),
+            TrfeSplitSeeds(TrfeSplit::kTrain, 30));
+  EXPECT_THROW(TrfeSplitSeeds(TrfeSplit::kTrain, 30, ShapeCategory::kNoSymmetry, 1.5),
+               std::invalid_argument);
+  EXPECT_THROW(TrfeSplitSeeds(TrfeSplit::kTest, 50000, ShapeCategory::kNoSymmetry, 1.0),
+               std::invalid_argument);  // 33334 telescopes in the test range
+  EXPECT_FALSE(IsRandomTelescope(ShapeCategory::kTwoFold, 3));
+}
+
 TEST(TrfeCloud, WritesAPlyWithTheAxes) {
   const TrfeShape shape = MakeTrfeShape(ShapeCategory::kNoSymmetry, 38, {});
   const TrfeCloud cloud = MakeTrfeCloud(shape, {}, 1);

@@ -135,7 +135,9 @@ TEST(EvaluatePcaBaseline, IsNearZeroWhereTheSignHeuristicIsRight) {
   EXPECT_NEAR(s.per_category[kAxial].mean_error_deg, 90.0, tolerance_deg);
   EXPECT_NEAR(s.per_category[kAxial].within_10deg, 0.5, 1e-12);
   for (const TrfeScore& score : s.per_category) {
-    if (score.count > 0) EXPECT_EQ(score.accuracy, 1.0);
+    if (score.count > 0) {
+      EXPECT_EQ(score.accuracy, 1.0);
+    }
   }
   EXPECT_EQ(s.all.count, 6);
 
@@ -207,6 +209,17 @@ TEST(MakeTrfeClouds, OrdersCategoryThenShapeThenCloud) {
   // Seeded.
   const auto again = MakeTrfeClouds(sim::TrfeSplit::kTest, 2, 2, options, 4);
   EXPECT_EQ(again[5].points_normals, clouds[5].points_normals);
+}
+
+TEST(MakeTrfeShapes, TelescopeShareChangesOnlyTheNoSymmetryShapes) {
+  const auto plain = MakeTrfeShapes(sim::TrfeSplit::kValidation, 3);
+  const auto telescopes = MakeTrfeShapes(sim::TrfeSplit::kValidation, 3, 1.0);
+  ASSERT_EQ(telescopes.size(), 3u * kNumCategories);
+  // nosym: seeds 500001, 500004, 500007 (the telescopes) instead of 500000 .. 500002.
+  EXPECT_EQ(telescopes[0].name, "random_nosym_500001");
+  EXPECT_EQ(telescopes[2].name, "random_nosym_500007");
+  EXPECT_EQ(plain[0].name, "random_nosym_500000");
+  for (size_t i = 3; i < telescopes.size(); ++i) EXPECT_EQ(telescopes[i].name, plain[i].name);
 }
 
 }  // namespace
