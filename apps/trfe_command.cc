@@ -13,11 +13,35 @@
 #include "ncslam/frontends/trfe/trfe_inference.h"
 #include "ncslam/frontends/trfe/trfe_predictor.h"
 #include "ncslam/frontends/trfe/trfe_weights.h"
+#include "ncslam/sim/procedural_spacecraft.h"
 #include "ncslam/training/trfe_evaluation.h"
 #include "ncslam/training/trfe_trainer.h"
 
 namespace ncslam::apps {
 namespace {
+
+// "a, b, c".
+std::string Join(const std::vector<std::string>& names) {
+  std::string joined;
+  for (const std::string& name : names) joined += (joined.empty() ? "" : ", ") + name;
+  return joined;
+}
+
+std::string FamilyList() { return Join(sim::RandomSpacecraftFamilies()); }
+
+// ", 50% of the nosym shapes telescopes, without hex_bus" or "" for the default selection.
+std::string DescribeSelection(const sim::TrfeShapeSelection& selection) {
+  std::string text;
+  if (selection.telescope_share >= 0) {
+    text +=
+        fmt::format(", {:.0f}% of the nosym shapes telescopes", 100 * selection.telescope_share);
+  }
+  if (!selection.excluded_families.empty()) {
+    text += ", without " + Join(selection.excluded_families);
+  }
+  if (!selection.only_families.empty()) text += ", only " + Join(selection.only_families);
+  return text;
+}
 
 struct TrainArgs {
   std::string out;
@@ -50,10 +74,7 @@ void RunTrain(TrainArgs args) {
       "Training TRFE-Net on {} procedural shapes per category ({} + {} epochs, batch {}, seed "
       "{}{})\n  network: {}\n  weights: {} (written after every epoch)\n",
       o.train_shapes_per_category, o.pretrain_epochs, o.epochs, o.batch_size, o.seed,
-      o.telescope_share >= 0
-          ? fmt::format(", {:.0f}% of the nosym shapes telescopes", 100 * o.telescope_share)
-          : "",
-      trfe::DescribeOptions(o.net), args.out);
+      DescribeSelection(o.selection), trfe::DescribeOptions(o.net), args.out);
   // One bar per epoch, started when the previous epoch ends (so its rate counts whole steps).
   auto bar = std::make_unique<ProgressBar>("epoch 1");
   trfe::TrfeTrainCallbacks callbacks;
@@ -96,6 +117,7 @@ struct EvalArgs {
   int views = 0;
   bool ensemble = false;
   std::string per_cloud;
+  std::vector<std::string> families;
 };
 
 void RunEval(const EvalArgs& args) {
@@ -104,11 +126,13 @@ void RunEval(const EvalArgs& args) {
   if (weights.empty()) weights.push_back(WeightsOrDefault(""));
   sim::TrfeCloudOptions cloud;
   cloud.augment = args.augment;
+  sim::TrfeShapeSelection selection;
+  selection.only_families = args.families;
   std::cout << fmt::format(
-      "Test clouds: {} held-out shapes per category x {} clouds each, {} augmentation\n",
-      args.shapes, args.clouds, args.augment ? "with" : "without");
-  const auto clouds =
-      trfe::MakeTrfeClouds(sim::TrfeSplit::kTest, args.shapes, args.clouds, cloud, args.seed);
+      "Test clouds: {} held-out shapes per category x {} clouds each, {} augmentation{}\n",
+      args.shapes, args.clouds, args.augment ? "with" : "without", DescribeSelection(selection));
+  const auto clouds = trfe::MakeTrfeClouds(sim::TrfeSplit::kTest, args.shapes, args.clouds, cloud,
+                                           args.seed, selection);
   std::vector<TrfeTableRow> rows;
   // Every network of every file (an ensemble file holds several), and the file of each.
   std::vector<trfe::TrfeNet> nets;
@@ -205,10 +229,14 @@ void AddTrfeCommand(CLI::App& app) {
                    "Training shapes per category (one fresh cloud each per epoch)")
       ->capture_default_str();
   train
-      ->add_option("--telescope-share", o.telescope_share,
+      ->add_option("--telescope-share", o.selection.telescope_share,
                    "Share of the no-symmetry training shapes that are telescopes, 0..1 "
                    "(default: the generator's mix, one in three)")
       ->check(CLI::Range(0.0, 1.0));
+  train->add_option("--hold-out-family", o.selection.excluded_families,
+                    "Leave this shape family out of the training and validation shapes, to score "
+                    "the weights on it with 'trfe eval --family' (repeatable; the families: " +
+                        FamilyList() + ")");
   train
       ->add_option("--validation-shapes", o.validation_shapes_per_category,
                    "Validation shapes per category (another split than the training shapes)")
@@ -286,6 +314,10 @@ void AddTrfeCommand(CLI::App& app) {
       ->capture_default_str();
   eval->add_option("--clouds", eval_args->clouds, "Clouds (random views) per shape")
       ->capture_default_str();
+  eval->add_option("--family", eval_args->families,
+                   "Only the test shapes of this family, e.g. one the weights were trained "
+                   "without ('trfe train --hold-out-family'; repeatable; the families: " +
+                       FamilyList() + ")");
   eval->add_flag("--augment", eval_args->augment,
                  "Augment the test clouds too (jitter, scaling, panels, crops, dropout)");
   eval->add_option("--seed", eval_args->seed, "Seed of the test clouds")->capture_default_str();

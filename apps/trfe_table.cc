@@ -18,6 +18,7 @@ void PrintTrfeTable(std::ostream& out, const std::vector<TrfeTableRow>& rows) {
                      "method", "nosym", "twofold", "axial", "square", "all", "<10 deg", ">90 deg",
                      "lines", "class", "ms/cloud");
   auto cell = [](const trfe::TrfeScore& s) {
+    if (s.count == 0) return std::string("-");  // no test cloud of the category (eval --family)
     return fmt::format("{:.2f} / {:.2f}", s.mean_error_deg, s.median_error_deg);
   };
   for (const TrfeTableRow& row : rows) {

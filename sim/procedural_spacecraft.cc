@@ -166,6 +166,30 @@ SpacecraftModel MakeGaofenLike() {
   return b.Build("gaofen", {SE3()});
 }
 
+std::vector<std::string> RandomSpacecraftFamilies(ShapeCategory category) {
+  switch (category) {
+    case ShapeCategory::kNoSymmetry:
+      return {"telescope", "box_bus", "hex_bus"};
+    case ShapeCategory::kTwoFold:
+      return {"box_bus", "hex_bus", "bare_box"};
+    case ShapeCategory::kAxial:
+      return {"cylinder"};
+    case ShapeCategory::kSquare:
+      return {"square_prism", "square_slab"};
+  }
+  return {};
+}
+
+std::vector<std::string> RandomSpacecraftFamilies() {
+  std::vector<std::string> all;
+  for (ShapeCategory category : AllShapeCategories()) {
+    for (const std::string& family : RandomSpacecraftFamilies(category)) {
+      if (std::find(all.begin(), all.end(), family) == all.end()) all.push_back(family);
+    }
+  }
+  return all;
+}
+
 bool IsRandomTelescope(ShapeCategory category, unsigned seed) {
   return category == ShapeCategory::kNoSymmetry && seed % 3 == 0;
 }
@@ -183,6 +207,11 @@ SpacecraftModel MakeRandomSpacecraft(ShapeCategory category, unsigned seed) {
   const int cells = b.AddMaterial(Material::Of(SurfaceKind::kSolarCell));
   const int black = b.AddMaterial(Material::Of(SurfaceKind::kBlack));
   const std::string name = "random_" + ShapeCategoryName(category) + "_" + std::to_string(seed);
+  const auto build = [&](const char* family, const std::vector<SE3>& symmetries) {
+    SpacecraftModel model = b.Build(name, symmetries);
+    model.family = family;
+    return model;
+  };
 
   if (category == ShapeCategory::kSquare) {
     // A CubeSat-like square prism along X: rails on the four long edges, the same body-mounted
@@ -217,7 +246,7 @@ SpacecraftModel MakeRandomSpacecraft(ShapeCategory category, unsigned seed) {
       b.AddBox(At(Eigen::Vector3d(sx * (0.5 * size.x() + 0.01 * side), 0, 0)),
                Eigen::Vector3d(0.02 * side, size.y() - 2 * rail, size.z() - 2 * rail), metal);
     }
-    return b.Build(name, SquarePrismSymmetries());
+    return build(ratio > 1.0 ? "square_prism" : "square_slab", SquarePrismSymmetries());
   }
 
   if (IsRandomTelescope(category, seed)) {
@@ -257,7 +286,7 @@ SpacecraftModel MakeRandomSpacecraft(ShapeCategory category, unsigned seed) {
                   white);
       }
     }
-    return b.Build(name, {SE3()});
+    return build("telescope", {SE3()});
   }
 
   if (category == ShapeCategory::kAxial) {
@@ -270,7 +299,7 @@ SpacecraftModel MakeRandomSpacecraft(ShapeCategory category, unsigned seed) {
       b.AddDish(At(Eigen::Vector3d(-0.5 * length, 0, 0), kY, M_PI), 0.5 * radius, 0.6 * radius, 72,
                 3, black);  // engine bell at -X
     }
-    return b.Build(name, AxialSymmetries(360));
+    return build("cylinder", AxialSymmetries(360));
   }
 
   // A box or hexagonal-prism bus. (The draws keep their order: a seed gives the same shape as
@@ -306,7 +335,7 @@ SpacecraftModel MakeRandomSpacecraft(ShapeCategory category, unsigned seed) {
     if (wings) {
       for (double sign : {1.0, -1.0}) AddWing(b, sign, half_y, yoke, panels, panel, cells, metal);
     }
-    return b.Build(name, TwoFoldSymmetries());
+    return build(!wings ? "bare_box" : hexagonal ? "hex_bus" : "box_bus", TwoFoldSymmetries());
   }
   // No symmetry: one wing along +Y, or two unequal ones, and a payload on +X.
   AddWing(b, 1.0, half_y, yoke, panels, panel, cells, metal);
@@ -316,7 +345,7 @@ SpacecraftModel MakeRandomSpacecraft(ShapeCategory category, unsigned seed) {
                 range(0.3, 1.0), 24, white);
   b.AddDish(At(Eigen::Vector3d(0.0, 0.0, -0.5 * bus.z() - 0.3), kY, M_PI / 2), range(0.3, 0.6),
             0.15, 24, 3, white);
-  return b.Build(name, {SE3()});
+  return build(hexagonal ? "hex_bus" : "box_bus", {SE3()});
 }
 
 std::vector<std::string> ProceduralModelNames() {

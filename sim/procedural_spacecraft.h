@@ -41,6 +41,17 @@ SpacecraftModel MakeCubeSat(const CubeSatSpec& spec);
 SpacecraftModel MakeHubbleLike();
 SpacecraftModel MakeGaofenLike();
 SpacecraftModel MakeRandomSpacecraft(ShapeCategory category, unsigned seed);
+// The shape families of MakeRandomSpacecraft (SpacecraftModel::family), by category:
+//   nosym    telescope (a third of the seeds), box_bus, hex_bus (a box or hexagonal-prism bus
+//            with one wing or two unequal ones, a payload on +X and a dish on -Z)
+//   twofold  box_bus, hex_bus (two equal wings), bare_box (no wings, a box bus only)
+//   axial    cylinder (a docking ring at +X, sometimes an engine bell at -X)
+//   square   square_prism (longer along X than across), square_slab (shorter along X)
+// A family can be held out of the training data (trfe train --hold-out-family) and scored
+// alone (trfe eval --family).
+std::vector<std::string> RandomSpacecraftFamilies();
+// Those of one category, in the order above.
+std::vector<std::string> RandomSpacecraftFamilies(ShapeCategory category);
 // Whether MakeRandomSpacecraft(category, seed) is a telescope (tube, aperture door, wings): a
 // third of the `nosym` seeds (seed % 3 == 0), no other category.
 bool IsRandomTelescope(ShapeCategory category, unsigned seed);

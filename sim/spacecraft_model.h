@@ -19,6 +19,9 @@ struct SpacecraftModel {
   std::vector<int> triangle_material;  // one index into `materials` per triangle
   std::vector<Material> materials;
   std::vector<SE3> symmetries;  // T_obj_objsym, identity first
+  // The shape family of a random procedural spacecraft (RandomSpacecraftFamilies()), empty for
+  // every other model.
+  std::string family;
 
   // Throws std::invalid_argument when sizes disagree or an index is out of range.
   void Validate() const;

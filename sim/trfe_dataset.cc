@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "ncslam/io/ply_writer.h"
+#include "ncslam/sim/procedural_spacecraft.h"
 
 namespace ncslam::sim {
 namespace {
@@ -61,32 +62,83 @@ std::vector<unsigned> TrfeSplitSeeds(TrfeSplit split, int count) {
   return seeds;
 }
 
-std::vector<unsigned> TrfeSplitSeeds(TrfeSplit split, int count, ShapeCategory category,
-                                     double telescope_share) {
+void TrfeShapeSelection::Validate() const {
   if (!(telescope_share <= 1.0)) {
-    throw std::invalid_argument("TrfeSplitSeeds: the telescope share must be at most 1, not " +
+    throw std::invalid_argument("the telescope share must be at most 1, not " +
                                 std::to_string(telescope_share));
   }
+  if (!excluded_families.empty() && !only_families.empty()) {
+    throw std::invalid_argument("families can be excluded or selected, not both");
+  }
+  const std::vector<std::string> known = RandomSpacecraftFamilies();
+  for (const auto* list : {&excluded_families, &only_families}) {
+    for (const std::string& family : *list) {
+      if (std::find(known.begin(), known.end(), family) == known.end()) {
+        std::string names;
+        for (const std::string& k : known) names += (names.empty() ? "" : ", ") + k;
+        throw std::invalid_argument("unknown shape family '" + family +
+                                    "' (the families: " + names + ")");
+      }
+    }
+  }
+}
+
+std::vector<unsigned> TrfeSplitSeeds(TrfeSplit split, int count, ShapeCategory category,
+                                     const TrfeShapeSelection& selection) {
+  selection.Validate();
   std::vector<unsigned> seeds = TrfeSplitSeeds(split, count);
-  if (category != ShapeCategory::kNoSymmetry || telescope_share < 0.0) return seeds;
-  const int telescopes = static_cast<int>(std::lround(telescope_share * count));
+  if (selection.Default()) return seeds;
+  const auto listed = [](const std::vector<std::string>& list, const std::string& family) {
+    return std::find(list.begin(), list.end(), family) != list.end();
+  };
+  std::vector<std::string> families;  // those of the category that may be taken
+  for (const std::string& family : RandomSpacecraftFamilies(category)) {
+    const bool excluded =
+        listed(selection.excluded_families, family) ||
+        (!selection.only_families.empty() && !listed(selection.only_families, family));
+    if (!excluded) families.push_back(family);
+  }
+  if (families.empty()) {
+    if (!selection.only_families.empty()) return {};
+    throw std::invalid_argument("every shape family of " + ShapeCategoryName(category) +
+                                " is excluded");
+  }
+  const bool filter = families.size() < RandomSpacecraftFamilies(category).size();
+  const bool share = category == ShapeCategory::kNoSymmetry && selection.telescope_share >= 0.0;
+  const int telescopes =
+      share ? static_cast<int>(std::lround(selection.telescope_share * count)) : 0;
+  const bool telescopes_allowed = listed(families, "telescope");
+  const bool others_allowed = families.size() > (telescopes_allowed ? 1u : 0u);
+  if (share &&
+      ((telescopes > 0 && !telescopes_allowed) || (telescopes < count && !others_allowed))) {
+    throw std::invalid_argument(
+        "a telescope share of " + std::to_string(selection.telescope_share) +
+        " needs telescopes and other nosym shapes that the families leave in");
+  }
   const auto [first, end] = SplitRange(split);
   seeds.clear();
   int picked_telescopes = 0, picked_others = 0;
   for (unsigned seed = first; seed < end && picked_telescopes + picked_others < count; ++seed) {
     const bool telescope = IsRandomTelescope(category, seed);
-    if (telescope && picked_telescopes < telescopes) {
-      ++picked_telescopes;
-      seeds.push_back(seed);
-    } else if (!telescope && picked_others < count - telescopes) {
-      ++picked_others;
-      seeds.push_back(seed);
+    // The quota first, then the family: a telescope's is known from its seed, another's needs
+    // its model.
+    if (share &&
+        (telescope ? picked_telescopes >= telescopes : picked_others >= count - telescopes)) {
+      continue;
     }
+    if (filter &&
+        !(telescope
+              ? telescopes_allowed
+              : others_allowed && listed(families, MakeRandomSpacecraft(category, seed).family))) {
+      continue;
+    }
+    ++(share && telescope ? picked_telescopes : picked_others);
+    seeds.push_back(seed);
   }
   if (static_cast<int>(seeds.size()) < count) {
     throw std::invalid_argument("TrfeSplitSeeds: the " + TrfeSplitName(split) + " split has " +
-                                "too few shapes for " + std::to_string(telescopes) +
-                                " telescopes among " + std::to_string(count));
+                                std::to_string(seeds.size()) + " " + ShapeCategoryName(category) +
+                                " shapes of the selection, not " + std::to_string(count));
   }
   return seeds;
 }

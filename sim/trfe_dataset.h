@@ -44,15 +44,31 @@ namespace ncslam::sim {
 // of the split's range. Throws std::invalid_argument when count is negative or exceeds the range.
 enum class TrfeSplit { kTrain, kValidation, kTest };
 std::vector<unsigned> TrfeSplitSeeds(TrfeSplit split, int count);
-// The same with the telescopes (IsRandomTelescope) making up `telescope_share` of the `nosym`
-// seeds (rounded to whole shapes): the first seeds of the split's range that are telescopes and
-// the first that are not, in increasing order. For another category, or a negative share, the
-// seeds of TrfeSplitSeeds(split, count) (a third of those are telescopes). Why: the telescope's
-// X direction (aperture or aft end) is the decision the network gets wrong most, and it sees
-// one telescope per three `nosym` shapes. Throws std::invalid_argument for a share above 1 and
-// as TrfeSplitSeeds.
+// Which shapes of a split a data set takes (the first of the split's range that pass):
+struct TrfeShapeSelection {
+  // The share of the `nosym` shapes that are telescopes (IsRandomTelescope), rounded to whole
+  // shapes; negative: the generator's own mix (one in three). Why: the telescope's X direction
+  // (aperture or aft end) is the decision the network gets wrong most.
+  double telescope_share = -1.0;
+  // Families (RandomSpacecraftFamilies()) left out, e.g. of the training and validation data...
+  std::vector<std::string> excluded_families;
+  // ... or the only ones taken (a held-out family's test set); a category with none of them
+  // gets no shapes. Empty: every family.
+  std::vector<std::string> only_families;
+
+  bool Default() const {
+    return telescope_share < 0.0 && excluded_families.empty() && only_families.empty();
+  }
+  // Throws std::invalid_argument for a share above 1, an unknown family, or both lists set.
+  void Validate() const;
+};
+
+// The seeds of `category` that `selection` takes from a split, in increasing order: those of
+// TrfeSplitSeeds(split, count) for the default selection. Families are read from the models
+// (MakeRandomSpacecraft, a few ms each). Throws std::invalid_argument for a bad selection, a
+// category whose families are all excluded, or a range with too few shapes that pass.
 std::vector<unsigned> TrfeSplitSeeds(TrfeSplit split, int count, ShapeCategory category,
-                                     double telescope_share);
+                                     const TrfeShapeSelection& selection);
 std::string TrfeSplitName(TrfeSplit split);  // "train", "validation", "test"
 
 struct TrfeDropoutOptions {

@@ -14,18 +14,18 @@
 namespace ncslam::trfe {
 
 std::vector<sim::TrfeShape> MakeTrfeShapes(sim::TrfeSplit split, int shapes_per_category,
-                                           double telescope_share) {
-  std::vector<std::vector<unsigned>> seeds;
+                                           const sim::TrfeShapeSelection& selection) {
+  std::vector<std::pair<sim::ShapeCategory, unsigned>> instances;
   for (int c = 0; c < kNumCategories; ++c) {
-    seeds.push_back(sim::TrfeSplitSeeds(split, shapes_per_category,
-                                        static_cast<sim::ShapeCategory>(c), telescope_share));
+    const auto category = static_cast<sim::ShapeCategory>(c);
+    for (unsigned seed : sim::TrfeSplitSeeds(split, shapes_per_category, category, selection)) {
+      instances.emplace_back(category, seed);
+    }
   }
-  const size_t n = static_cast<size_t>(shapes_per_category);
-  std::vector<sim::TrfeShape> shapes(kNumCategories * n);
+  std::vector<sim::TrfeShape> shapes(instances.size());
   at::parallel_for(0, shapes.size(), 1, [&](int64_t begin, int64_t end) {
     for (int64_t i = begin; i < end; ++i) {
-      shapes[i] =
-          sim::MakeTrfeShape(static_cast<sim::ShapeCategory>(i / n), seeds[i / n][i % n], {});
+      shapes[i] = sim::MakeTrfeShape(instances[i].first, instances[i].second, {});
     }
   });
   return shapes;
@@ -33,9 +33,9 @@ std::vector<sim::TrfeShape> MakeTrfeShapes(sim::TrfeSplit split, int shapes_per_
 
 std::vector<sim::TrfeCloud> MakeTrfeClouds(sim::TrfeSplit split, int shapes_per_category,
                                            int clouds_per_shape,
-                                           const sim::TrfeCloudOptions& options,
-                                           std::uint64_t seed) {
-  const std::vector<sim::TrfeShape> shapes = MakeTrfeShapes(split, shapes_per_category);
+                                           const sim::TrfeCloudOptions& options, std::uint64_t seed,
+                                           const sim::TrfeShapeSelection& selection) {
+  const std::vector<sim::TrfeShape> shapes = MakeTrfeShapes(split, shapes_per_category, selection);
   std::vector<sim::TrfeCloud> clouds(shapes.size() * clouds_per_shape);
   at::parallel_for(0, clouds.size(), 1, [&](int64_t begin, int64_t end) {
     for (int64_t index = begin; index < end; ++index) {

@@ -15,16 +15,17 @@
 
 namespace ncslam::trfe {
 
-// The first shapes_per_category shapes of each category of a split, category by category;
-// with telescope_share >= 0, that share of the `nosym` shapes are telescopes (TrfeSplitSeeds).
+// The first shapes_per_category shapes of each category of a split that `selection` takes
+// (sim::TrfeSplitSeeds), category by category; a category none of whose families are selected
+// has none.
 std::vector<sim::TrfeShape> MakeTrfeShapes(sim::TrfeSplit split, int shapes_per_category,
-                                           double telescope_share = -1.0);
+                                           const sim::TrfeShapeSelection& selection = {});
 
-// clouds_per_shape clouds of each of shapes_per_category shapes per category of a split.
+// clouds_per_shape clouds of each shape of MakeTrfeShapes, in its order.
 std::vector<sim::TrfeCloud> MakeTrfeClouds(sim::TrfeSplit split, int shapes_per_category,
                                            int clouds_per_shape,
-                                           const sim::TrfeCloudOptions& options,
-                                           std::uint64_t seed);
+                                           const sim::TrfeCloudOptions& options, std::uint64_t seed,
+                                           const sim::TrfeShapeSelection& selection = {});
 
 // Scores from per-cloud errors and line errors (LineRotationError; radians) and whether the
 // category was right.

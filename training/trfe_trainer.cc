@@ -27,6 +27,14 @@ void Validate(const TrfeTrainOptions& o) {
         "be positive");
   }
   o.cloud.Validate();
+  o.selection.Validate();
+}
+
+sim::TrfeShapeSelection ValidationSelection(const sim::TrfeShapeSelection& training) {
+  sim::TrfeShapeSelection validation;
+  validation.excluded_families = training.excluded_families;
+  validation.only_families = training.only_families;
+  return validation;
 }
 
 torch::Tensor Rows(const std::vector<Eigen::Vector3d>& v) {
@@ -62,12 +70,12 @@ TrfeNet TrainTrfeNet(const TrfeTrainOptions& o, const TrfeTrainCallbacks& callba
 
   // Shapes are built once (a few ms each); clouds are drawn from them every epoch.
   const std::vector<sim::TrfeShape> shapes =
-      MakeTrfeShapes(sim::TrfeSplit::kTrain, o.train_shapes_per_category, o.telescope_share);
+      MakeTrfeShapes(sim::TrfeSplit::kTrain, o.train_shapes_per_category, o.selection);
   sim::TrfeCloudOptions validation_cloud = o.cloud;
   validation_cloud.augment = false;
-  const std::vector<sim::TrfeCloud> validation =
-      MakeTrfeClouds(sim::TrfeSplit::kValidation, o.validation_shapes_per_category,
-                     o.validation_clouds_per_shape, validation_cloud, o.seed + 7);
+  const std::vector<sim::TrfeCloud> validation = MakeTrfeClouds(
+      sim::TrfeSplit::kValidation, o.validation_shapes_per_category, o.validation_clouds_per_shape,
+      validation_cloud, o.seed + 7, ValidationSelection(o.selection));
 
   torch::optim::Adam optimizer(
       net->parameters(), torch::optim::AdamOptions(o.learning_rate).weight_decay(o.weight_decay));

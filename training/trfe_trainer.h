@@ -21,9 +21,10 @@ struct TrfeTrainOptions {
   TrfeLossOptions loss;
   sim::TrfeCloudOptions cloud;
   int train_shapes_per_category = 300;
-  // Share of the `nosym` training shapes that are telescopes (sim::TrfeSplitSeeds); negative:
-  // the generator's own mix (one in three). Validation shapes keep the generator's mix.
-  double telescope_share = -1.0;
+  // Which training shapes (sim::TrfeShapeSelection: the telescopes' share, families held out).
+  // The validation shapes leave out the same families, with the generator's own mix of
+  // telescopes.
+  sim::TrfeShapeSelection selection;
   int validation_shapes_per_category = 20;
   int validation_clouds_per_shape = 2;
   int pretrain_epochs = 5;  // classification only

@@ -168,6 +168,39 @@ TEST_F(TrfeCommandTest, EvalPrintsTheTableWithThePcaBaseline) {
   EXPECT_NE(RunNcslam("trfe eval --views 5 --weights " + Weights()).exit_code, 0);
 }
 
+// A held-out family: trained without it, scored on it alone.
+TEST_F(TrfeCommandTest, FamiliesAreHeldOutOfTrainingAndScoredAlone) {
+  TempDir tmp;
+  const CommandResult trained = RunNcslam(
+      "trfe train --shapes 2 --validation-shapes 1 --pretrain-epochs 0 --epochs 1 --batch 2 "
+      "--max-steps 1 --hold-out-family hex_bus --telescope-share 0.5 --out " +
+      (tmp / "h.pt").string());
+  ASSERT_EQ(trained.exit_code, 0) << trained.output;
+  EXPECT_TRUE(Contains(trained.stdout_only, "50% of the nosym shapes telescopes, without hex_bus"))
+      << trained.stdout_only;
+  const CommandResult r =
+      RunNcslam("trfe eval --shapes 2 --clouds 1 --family hex_bus --per-cloud " +
+                (tmp / "c.csv").string() + " --weights " + (tmp / "h.pt").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // Hexagonal buses are nosym and twofold shapes: 4 clouds, the other columns empty.
+  EXPECT_TRUE(Contains(r.stdout_only, "only hex_bus")) << r.stdout_only;
+  EXPECT_TRUE(Contains(r.stdout_only, "(4 test clouds")) << r.stdout_only;
+  std::ifstream in(tmp / "c.csv");
+  int rows = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (Contains(line, "h.pt\"")) {
+      ++rows;
+      EXPECT_TRUE(Contains(line, ",nosym,") || Contains(line, ",twofold,")) << line;
+    }
+  }
+  EXPECT_EQ(rows, 4);
+  const CommandResult unknown =
+      RunNcslam("trfe eval --shapes 1 --clouds 1 --family dish --weights " + Weights());
+  EXPECT_NE(unknown.exit_code, 0);
+  EXPECT_TRUE(Contains(unknown.output, "unknown shape family 'dish'")) << unknown.output;
+  EXPECT_TRUE(Contains(unknown.output, "telescope, box_bus, hex_bus")) << unknown.output;
+}
+
 TEST_F(TrfeCommandTest, PredictsOnACloudWithNormalsAndOnAMesh) {
   ASSERT_EQ(train_->exit_code, 0) << train_->output;
   TempDir tmp;

@@ -7,6 +7,7 @@
 
 #include "ncslam/eval/nearest_neighbour_index.h"
 #include "ncslam/io/mesh_io.h"
+#include "ncslam/sim/procedural_spacecraft.h"
 
 namespace ncslam::sim {
 namespace {
@@ -197,6 +198,12 @@ TEST(TrfeSplit, SeedRangesAreDisjoint) {
   EXPECT_EQ(TrfeSplitName(TrfeSplit::kValidation), "validation");
 }
 
+TrfeShapeSelection TelescopeShare(double share) {
+  TrfeShapeSelection selection;
+  selection.telescope_share = share;
+  return selection;
+}
+
 TEST(TrfeSplit, TelescopeShareSetsTheTelescopesAmongTheNoSymmetryShapes) {
   const auto telescopes = [](const std::vector<unsigned>& seeds) {
     return std::count_if(seeds.begin(), seeds.end(), [](unsigned seed) {
@@ -206,26 +213,87 @@ TEST(TrfeSplit, TelescopeShareSetsTheTelescopesAmongTheNoSymmetryShapes) {
   // The generator's own mix: one in three.
   EXPECT_EQ(telescopes(TrfeSplitSeeds(TrfeSplit::kTrain, 300)), 100);
   const std::vector<unsigned> half =
-      TrfeSplitSeeds(TrfeSplit::kTrain, 300, ShapeCategory::kNoSymmetry, 0.5);
+      TrfeSplitSeeds(TrfeSplit::kTrain, 300, ShapeCategory::kNoSymmetry, TelescopeShare(0.5));
   ASSERT_EQ(half.size(), 300u);
   EXPECT_EQ(telescopes(half), 150);
   EXPECT_TRUE(std::is_sorted(half.begin(), half.end()));
   EXPECT_EQ(std::set<unsigned>(half.begin(), half.end()).size(), 300u);
   for (unsigned seed : half) EXPECT_LT(seed, 500000u);  // inside the training range
-  EXPECT_EQ(telescopes(TrfeSplitSeeds(TrfeSplit::kTest, 40, ShapeCategory::kNoSymmetry, 1.0)), 40);
-  EXPECT_EQ(telescopes(TrfeSplitSeeds(TrfeSplit::kTest, 40, ShapeCategory::kNoSymmetry, 0.0)), 0);
-  EXPECT_EQ(TrfeSplitSeeds(TrfeSplit::kValidation, 2, ShapeCategory::kNoSymmetry, 1.0),
-            (std::vector<unsigned>{500001, 500004}));  // 500001 = 3 x 166667
-  // Other categories and a negative share keep the plain seeds.
-  EXPECT_EQ(TrfeSplitSeeds(TrfeSplit::kTrain, 30, ShapeCategory::kAxial, 0.5),
+  EXPECT_EQ(telescopes(TrfeSplitSeeds(TrfeSplit::kTest, 40, ShapeCategory::kNoSymmetry,
+                                      TelescopeShare(1.0))),
+            40);
+  EXPECT_EQ(telescopes(TrfeSplitSeeds(TrfeSplit::kTest, 40, ShapeCategory::kNoSymmetry,
+                                      TelescopeShare(0.0))),
+            0);
+  EXPECT_EQ(
+      TrfeSplitSeeds(TrfeSplit::kValidation, 2, ShapeCategory::kNoSymmetry, TelescopeShare(1.0)),
+      (std::vector<unsigned>{500001, 500004}));  // 500001 = 3 x 166667
+  // Other categories and the default selection keep the plain seeds.
+  EXPECT_EQ(TrfeSplitSeeds(TrfeSplit::kTrain, 30, ShapeCategory::kAxial, TelescopeShare(0.5)),
             TrfeSplitSeeds(TrfeSplit::kTrain, 30));
-  EXPECT_EQ(TrfeSplitSeeds(TrfeSplit::kTrain, 30, ShapeCategory::kNoSymmetry, -1.0),
+  EXPECT_EQ(TrfeSplitSeeds(TrfeSplit::kTrain, 30, ShapeCategory::kNoSymmetry, {}),
             TrfeSplitSeeds(TrfeSplit::kTrain, 30));
-  EXPECT_THROW(TrfeSplitSeeds(TrfeSplit::kTrain, 30, ShapeCategory::kNoSymmetry, 1.5),
-               std::invalid_argument);
-  EXPECT_THROW(TrfeSplitSeeds(TrfeSplit::kTest, 50000, ShapeCategory::kNoSymmetry, 1.0),
-               std::invalid_argument);  // 33334 telescopes in the test range
+  EXPECT_THROW(
+      TrfeSplitSeeds(TrfeSplit::kTrain, 30, ShapeCategory::kNoSymmetry, TelescopeShare(1.5)),
+      std::invalid_argument);
+  EXPECT_THROW(
+      TrfeSplitSeeds(TrfeSplit::kTest, 50000, ShapeCategory::kNoSymmetry, TelescopeShare(1.0)),
+      std::invalid_argument);  // 33334 telescopes in the test range
   EXPECT_FALSE(IsRandomTelescope(ShapeCategory::kTwoFold, 3));
+}
+
+TEST(TrfeSplit, FamiliesCanBeHeldOutAndSelected) {
+  const auto families = [](ShapeCategory category, const std::vector<unsigned>& seeds) {
+    std::set<std::string> found;
+    for (unsigned seed : seeds) found.insert(MakeRandomSpacecraft(category, seed).family);
+    return found;
+  };
+  // Every family of a category shows up in its first 60 test shapes, and only those.
+  for (ShapeCategory category : AllShapeCategories()) {
+    const std::vector<std::string> listed = RandomSpacecraftFamilies(category);
+    EXPECT_EQ(families(category, TrfeSplitSeeds(TrfeSplit::kTest, 60)),
+              std::set<std::string>(listed.begin(), listed.end()))
+        << ShapeCategoryName(category);
+  }
+  TrfeShapeSelection without_hex;
+  without_hex.excluded_families = {"hex_bus"};
+  for (ShapeCategory category : {ShapeCategory::kNoSymmetry, ShapeCategory::kTwoFold}) {
+    const std::vector<unsigned> seeds =
+        TrfeSplitSeeds(TrfeSplit::kTrain, 40, category, without_hex);
+    ASSERT_EQ(seeds.size(), 40u);
+    EXPECT_EQ(families(category, seeds).count("hex_bus"), 0u);
+  }
+  // The axial shapes have no hex_bus: unchanged.
+  EXPECT_EQ(TrfeSplitSeeds(TrfeSplit::kTrain, 20, ShapeCategory::kAxial, without_hex),
+            TrfeSplitSeeds(TrfeSplit::kTrain, 20));
+  TrfeShapeSelection only_hex;
+  only_hex.only_families = {"hex_bus"};
+  const std::vector<unsigned> hex =
+      TrfeSplitSeeds(TrfeSplit::kTest, 10, ShapeCategory::kTwoFold, only_hex);
+  ASSERT_EQ(hex.size(), 10u);
+  EXPECT_EQ(families(ShapeCategory::kTwoFold, hex), std::set<std::string>{"hex_bus"});
+  EXPECT_TRUE(TrfeSplitSeeds(TrfeSplit::kTest, 10, ShapeCategory::kSquare, only_hex).empty());
+  // Held out and shared with the telescopes' share.
+  TrfeShapeSelection mixed = without_hex;
+  mixed.telescope_share = 0.5;
+  const std::vector<unsigned> seeds =
+      TrfeSplitSeeds(TrfeSplit::kTrain, 20, ShapeCategory::kNoSymmetry, mixed);
+  EXPECT_EQ(families(ShapeCategory::kNoSymmetry, seeds),
+            (std::set<std::string>{"box_bus", "telescope"}));
+  // Errors.
+  TrfeShapeSelection bad;
+  bad.excluded_families = {"dish"};
+  EXPECT_THROW(bad.Validate(), std::invalid_argument);
+  bad.excluded_families = {"cylinder"};
+  EXPECT_THROW(TrfeSplitSeeds(TrfeSplit::kTrain, 5, ShapeCategory::kAxial, bad),
+               std::invalid_argument);  // the category's only family
+  bad.only_families = {"hex_bus"};
+  EXPECT_THROW(bad.Validate(), std::invalid_argument);  // both lists
+  TrfeShapeSelection no_telescopes;
+  no_telescopes.excluded_families = {"telescope"};
+  no_telescopes.telescope_share = 0.5;
+  EXPECT_THROW(TrfeSplitSeeds(TrfeSplit::kTrain, 5, ShapeCategory::kNoSymmetry, no_telescopes),
+               std::invalid_argument);
 }
 
 TEST(TrfeCloud, WritesAPlyWithTheAxes) {

@@ -211,15 +211,25 @@ TEST(MakeTrfeClouds, OrdersCategoryThenShapeThenCloud) {
   EXPECT_EQ(again[5].points_normals, clouds[5].points_normals);
 }
 
-TEST(MakeTrfeShapes, TelescopeShareChangesOnlyTheNoSymmetryShapes) {
+TEST(MakeTrfeShapes, SelectionChangesOnlyTheShapesItNames) {
   const auto plain = MakeTrfeShapes(sim::TrfeSplit::kValidation, 3);
-  const auto telescopes = MakeTrfeShapes(sim::TrfeSplit::kValidation, 3, 1.0);
+  sim::TrfeShapeSelection selection;
+  selection.telescope_share = 1.0;
+  const auto telescopes = MakeTrfeShapes(sim::TrfeSplit::kValidation, 3, selection);
   ASSERT_EQ(telescopes.size(), 3u * kNumCategories);
   // nosym: seeds 500001, 500004, 500007 (the telescopes) instead of 500000 .. 500002.
   EXPECT_EQ(telescopes[0].name, "random_nosym_500001");
   EXPECT_EQ(telescopes[2].name, "random_nosym_500007");
   EXPECT_EQ(plain[0].name, "random_nosym_500000");
   for (size_t i = 3; i < telescopes.size(); ++i) EXPECT_EQ(telescopes[i].name, plain[i].name);
+  // A category with none of the selected families has no shapes.
+  selection = {};
+  selection.only_families = {"cylinder"};
+  const auto cylinders = MakeTrfeShapes(sim::TrfeSplit::kValidation, 3, selection);
+  ASSERT_EQ(cylinders.size(), 3u);
+  for (const sim::TrfeShape& shape : cylinders) {
+    EXPECT_EQ(static_cast<int>(shape.category), static_cast<int>(sim::ShapeCategory::kAxial));
+  }
 }
 
 }  // namespace
