@@ -15,6 +15,15 @@ Eigen::Vector3d CameraCentre(const SE3& T_cam_srf) { return T_cam_srf.Inverse().
 
 }  // namespace
 
+OrientedCloud KeyframeCloud(const PreprocessedFrame& pre, const MemoryPoolConfig& pool) {
+  int stride = pool.cloud_stride;
+  while (stride > 1 &&
+         pre.stats.with_normal < static_cast<double>(pool.min_cloud_points) * stride * stride) {
+    --stride;
+  }
+  return ExtractCloud(pre, stride);
+}
+
 MemoryPool::MemoryPool(const MemoryPoolConfig& config) : config_(config) {
   if (config.max_keyframes < 2) throw std::invalid_argument("memory pool: max_keyframes >= 2");
   if (config.cloud_stride < 1) throw std::invalid_argument("memory pool: cloud_stride >= 1");

@@ -19,6 +19,7 @@
 
 #include "ncslam/core/se3.h"
 #include "ncslam/frontends/feature_extraction.h"
+#include "ncslam/frontends/preprocess.h"
 
 namespace ncslam {
 
@@ -45,6 +46,13 @@ struct Keyframe {
   double far_depth_noise = 0.0;
   double focal = 0.0;  // pixels, fx of the frame's camera
 };
+
+// A keyframe's target cloud for visibility and the dense term: every cloud_stride-th pixel, or
+// denser where that would keep fewer than min_cloud_points (why: a 1U CubeSat at 3 m covers
+// about 900 pixels, and at stride 8 its keyframes kept 13 points, too few for the dense term
+// to hold a frame whose features fail). The tracker keeps it in Keyframe::p_cam / n_cam; the
+// TRFE training data makes its rendered keyframes' clouds the same way.
+OrientedCloud KeyframeCloud(const PreprocessedFrame& pre, const MemoryPoolConfig& pool);
 
 class MemoryPool {
  public:

@@ -24,19 +24,6 @@ std::vector<PointMatch> Select(const std::vector<PointMatch>& matches,
   return out;
 }
 
-// The keyframe's target cloud for visibility and the dense term: every cloud_stride-th pixel, or
-// denser where that would keep fewer than min_cloud_points (why: a 1U CubeSat at 3 m covers
-// about 900 pixels, and at stride 8 its keyframes kept 13 points, too few for the dense term
-// to hold a frame whose features fail).
-OrientedCloud KeyframeCloud(const PreprocessedFrame& pre, const MemoryPoolConfig& pool) {
-  int stride = pool.cloud_stride;
-  while (stride > 1 &&
-         pre.stats.with_normal < static_cast<double>(pool.min_cloud_points) * stride * stride) {
-    --stride;
-  }
-  return ExtractCloud(pre, stride);
-}
-
 }  // namespace
 
 std::string TrackingStateName(TrackingState state) {

@@ -4,7 +4,9 @@
 ncslam_add_library(ncslam_training training SOURCES
   trfe_evaluation.cc
   trfe_loss.cc
+  trfe_rendered_cloud.cc
   trfe_trainer.cc
 )
 target_link_libraries(ncslam_training PUBLIC ncslam_trfe ncslam_sim ${TORCH_LIBRARIES}
+                      PRIVATE ncslam_frontends opencv_core opencv_imgproc
                       PRIVATE fmt::fmt)
