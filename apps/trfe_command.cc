@@ -78,6 +78,19 @@ void RunTrain(TrainArgs args) {
   // One bar per epoch, started when the previous epoch ends (so its rate counts whole steps).
   auto bar = std::make_unique<ProgressBar>("epoch 1");
   trfe::TrfeTrainCallbacks callbacks;
+  std::unique_ptr<ProgressBar> render_bar;
+  if (o.rendered_share > 0.0) {
+    std::cout << fmt::format(
+                     "  rendered clouds: {} per training shape, {:.0f}% of the training clouds "
+                     "(rendered once, before the first epoch)",
+                     o.rendered_clouds_per_shape, 100 * o.rendered_share)
+              << std::endl;
+    render_bar = std::make_unique<ProgressBar>("render");
+    callbacks.on_render = [&](int done, int total) {
+      render_bar->Update(done, total);
+      if (done == total) render_bar->Finish();
+    };
+  }
   callbacks.on_step = [&](int step, int steps) { bar->Update(step, steps); };
   callbacks.on_epoch = [&](const trfe::TrfeEpochReport& r) {
     bar->Finish();
@@ -111,7 +124,7 @@ struct EvalArgs {
   std::vector<std::string> weights;
   int shapes = 40;
   int clouds = 3;
-  bool augment = false;
+  bool augment = false, rendered = false;
   std::uint64_t seed = 1;
   int threads = 2;
   int views = 0;
@@ -128,11 +141,24 @@ void RunEval(const EvalArgs& args) {
   cloud.augment = args.augment;
   sim::TrfeShapeSelection selection;
   selection.only_families = args.families;
-  std::cout << fmt::format(
-      "Test clouds: {} held-out shapes per category x {} clouds each, {} augmentation{}\n",
-      args.shapes, args.clouds, args.augment ? "with" : "without", DescribeSelection(selection));
-  const auto clouds = trfe::MakeTrfeClouds(sim::TrfeSplit::kTest, args.shapes, args.clouds, cloud,
-                                           args.seed, selection);
+  std::cout << fmt::format("Test clouds: {} held-out shapes per category x {} clouds each, {}{}\n",
+                           args.shapes, args.clouds,
+                           args.rendered
+                               ? "rendered through the sensors and the tracker's preprocessing"
+                               : (args.augment ? "with augmentation" : "without augmentation"),
+                           DescribeSelection(selection))
+            << std::flush;
+  std::vector<sim::TrfeCloud> clouds;
+  if (args.rendered) {
+    ProgressBar bar("render");
+    clouds = trfe::MakeRenderedTrfeClouds(sim::TrfeSplit::kTest, args.shapes, args.clouds, {},
+                                          args.seed, selection, args.threads,
+                                          [&](int done, int total) { bar.Update(done, total); });
+    bar.Finish();
+  } else {
+    clouds = trfe::MakeTrfeClouds(sim::TrfeSplit::kTest, args.shapes, args.clouds, cloud, args.seed,
+                                  selection);
+  }
   std::vector<TrfeTableRow> rows;
   // Every network of every file (an ensemble file holds several), and the file of each.
   std::vector<trfe::TrfeNet> nets;
@@ -299,6 +325,19 @@ void AddTrfeCommand(CLI::App& app) {
                   "Variant: turn each training cloud's principal-axes frame by a random one of "
                   "its four sign flips, and combine all four at inference (measured worse than "
                   "the default, docs/TRFE.md)");
+  train
+      ->add_option("--rendered-share", o.rendered_share,
+                   "Share of the training clouds rendered through the generator's depth sensors "
+                   "(stereo, lidar) along partial trajectories and merged from the tracker's "
+                   "keyframe clouds, 0..1 (docs/TRFE.md; 0: surface samples only)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  train
+      ->add_option("--rendered-clouds", o.rendered_clouds_per_shape,
+                   "Rendered merged clouds per training shape (rendered once before the first "
+                   "epoch, about 0.3 s each per thread)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   train->add_flag("--no-sensor-model", train_args->no_sensor_model,
                   "Ablation: train on clean surface samples only, not on clouds made the way "
                   "the tracker sees a target (pixel density, lidar rows, range and normal noise, "
@@ -318,8 +357,14 @@ void AddTrfeCommand(CLI::App& app) {
                    "Only the test shapes of this family, e.g. one the weights were trained "
                    "without ('trfe train --hold-out-family'; repeatable; the families: " +
                        FamilyList() + ")");
-  eval->add_flag("--augment", eval_args->augment,
-                 "Augment the test clouds too (jitter, scaling, panels, crops, dropout)");
+  auto* augment =
+      eval->add_flag("--augment", eval_args->augment,
+                     "Augment the test clouds too (jitter, scaling, panels, crops, dropout)");
+  eval->add_flag("--rendered", eval_args->rendered,
+                 "Render the test clouds as the tracker would see them (the generator's depth "
+                 "sensors along partial trajectories, the tracker's preprocessing, keyframe "
+                 "clouds merged; docs/TRFE.md) instead of sampling the surface")
+      ->excludes(augment);
   eval->add_option("--seed", eval_args->seed, "Seed of the test clouds")->capture_default_str();
   eval->add_option("--threads", eval_args->threads, "CPU threads")->capture_default_str();
   eval->add_option("--views", eval_args->views,

@@ -17,6 +17,7 @@
 #include "ncslam/frontends/trfe/trfe_predictor.h"
 #include "ncslam/sim/procedural_spacecraft.h"
 #include "ncslam/sim/trfe_augment.h"
+#include "ncslam/training/trfe_evaluation.h"
 
 namespace ncslam::trfe {
 namespace {
@@ -230,6 +231,23 @@ std::vector<std::vector<TrfeMergedCloud>> RenderMergedClouds(
   for (auto& thread : pool) thread.join();
   if (error) std::rethrow_exception(error);
   return out;
+}
+
+std::vector<sim::TrfeCloud> MakeRenderedTrfeClouds(
+    sim::TrfeSplit split, int shapes_per_category, int clouds_per_shape,
+    const TrfeRenderOptions& options, std::uint64_t seed, const sim::TrfeShapeSelection& selection,
+    int threads, const std::function<void(int done, int total)>& progress) {
+  const std::vector<sim::TrfeShape> shapes = MakeTrfeShapes(split, shapes_per_category, selection);
+  const auto merged =
+      RenderMergedClouds(shapes, clouds_per_shape, options, seed, threads, progress);
+  std::vector<sim::TrfeCloud> clouds;
+  for (size_t i = 0; i < shapes.size(); ++i) {
+    for (size_t j = 0; j < merged[i].size(); ++j) {
+      clouds.push_back(
+          ToTrfeCloud(merged[i][j], shapes[i], kTrfeCloudPoints, seed + 7919ull * i + j));
+    }
+  }
+  return clouds;
 }
 
 }  // namespace ncslam::trfe

@@ -85,4 +85,13 @@ std::vector<std::vector<TrfeMergedCloud>> RenderMergedClouds(
     const TrfeRenderOptions& options, std::uint64_t seed, int threads,
     const std::function<void(int done, int total)>& progress = {});
 
+// Test (or validation) clouds: clouds_per_shape rendered clouds of each shape of
+// MakeTrfeShapes(split, shapes_per_category, selection), in its order, each cloud a fresh
+// trajectory (RenderMergedClouds with `seed`) and rotation.
+std::vector<sim::TrfeCloud> MakeRenderedTrfeClouds(
+    sim::TrfeSplit split, int shapes_per_category, int clouds_per_shape,
+    const TrfeRenderOptions& options, std::uint64_t seed,
+    const sim::TrfeShapeSelection& selection = {}, int threads = 1,
+    const std::function<void(int done, int total)>& progress = {});
+
 }  // namespace ncslam::trfe

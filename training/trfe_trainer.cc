@@ -21,12 +21,14 @@ void Validate(const TrfeTrainOptions& o) {
   if (o.train_shapes_per_category < 1 || o.validation_shapes_per_category < 1 ||
       o.validation_clouds_per_shape < 1 || o.pretrain_epochs < 0 || o.epochs < 0 ||
       o.pretrain_epochs + o.epochs < 1 || o.batch_size < 2 || !(o.learning_rate > 0) ||
-      o.weight_decay < 0 || o.threads < 1 || o.max_steps_per_epoch < 0) {
+      o.weight_decay < 0 || o.threads < 1 || o.max_steps_per_epoch < 0 ||
+      !(o.rendered_share >= 0.0 && o.rendered_share <= 1.0) || o.rendered_clouds_per_shape < 1) {
     throw std::invalid_argument(
-        "trfe train: shapes, clouds, batch size (>= 2), epochs, learning rate and threads must "
-        "be positive");
+        "trfe train: shapes, clouds, batch size (>= 2), epochs, learning rate, threads and "
+        "rendered clouds per shape must be positive, the rendered share in [0, 1]");
   }
   o.cloud.Validate();
+  if (o.rendered_share > 0.0) o.render.Validate();
   o.selection.Validate();
 }
 
@@ -77,6 +79,12 @@ TrfeNet TrainTrfeNet(const TrfeTrainOptions& o, const TrfeTrainCallbacks& callba
       sim::TrfeSplit::kValidation, o.validation_shapes_per_category, o.validation_clouds_per_shape,
       validation_cloud, o.seed + 7, ValidationSelection(o.selection));
 
+  std::vector<std::vector<TrfeMergedCloud>> rendered;
+  if (o.rendered_share > 0.0) {
+    rendered = RenderMergedClouds(shapes, o.rendered_clouds_per_shape, o.render, o.seed + 11,
+                                  o.threads, callbacks.on_render);
+  }
+
   torch::optim::Adam optimizer(
       net->parameters(), torch::optim::AdamOptions(o.learning_rate).weight_decay(o.weight_decay));
   std::mt19937_64 rng(o.seed);
@@ -110,8 +118,16 @@ TrfeNet TrainTrfeNet(const TrfeTrainOptions& o, const TrfeTrainCallbacks& callba
       const std::uint64_t batch_seed = rng();
       at::parallel_for(0, o.batch_size, 1, [&](int64_t begin, int64_t end) {
         for (int64_t i = begin; i < end; ++i) {
-          batch[i] =
-              sim::MakeTrfeCloud(shapes[order[step * o.batch_size + i]], o.cloud, batch_seed + i);
+          const size_t shape = order[step * o.batch_size + i];
+          // The rendered or sampled choice and the bank entry from the cloud's own seed.
+          std::mt19937_64 pick(batch_seed + i);
+          if (!rendered.empty() && sim::TrfeUniform(pick) < o.rendered_share) {
+            const auto& bank = rendered[shape];
+            batch[i] =
+                ToTrfeCloud(bank[pick() % bank.size()], shapes[shape], o.cloud.num_points, pick());
+          } else {
+            batch[i] = sim::MakeTrfeCloud(shapes[shape], o.cloud, batch_seed + i);
+          }
         }
       });
       std::vector<CloudMatrix6f> clouds;

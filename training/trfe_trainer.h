@@ -13,6 +13,7 @@
 #include "ncslam/frontends/trfe/trfe_net.h"
 #include "ncslam/sim/trfe_dataset.h"
 #include "ncslam/training/trfe_loss.h"
+#include "ncslam/training/trfe_rendered_cloud.h"
 
 namespace ncslam::trfe {
 
@@ -25,6 +26,14 @@ struct TrfeTrainOptions {
   // The validation shapes leave out the same families, with the generator's own mix of
   // telescopes.
   sim::TrfeShapeSelection selection;
+  // The share of the training clouds rendered through the generator's sensors and the
+  // tracker's preprocessing (trfe_rendered_cloud.h) instead of made from surface samples:
+  // rendered_clouds_per_shape merged clouds of every training shape are rendered once, before
+  // the first epoch (on `threads` threads), and each epoch takes one of them at random, with a
+  // fresh rotation and subset. 0: none (the earlier recipes).
+  double rendered_share = 0.0;
+  int rendered_clouds_per_shape = 2;
+  TrfeRenderOptions render;
   int validation_shapes_per_category = 20;
   int validation_clouds_per_shape = 2;
   int pretrain_epochs = 5;  // classification only
@@ -57,6 +66,7 @@ struct TrfeEpochReport {
 struct TrfeTrainCallbacks {
   std::function<void(int step, int steps)> on_step;  // within the epoch
   std::function<void(const TrfeEpochReport&)> on_epoch;
+  std::function<void(int done, int total)> on_render;  // shapes rendered, before the epochs
 };
 
 // Throws std::invalid_argument for inconsistent options.

@@ -201,6 +201,33 @@ TEST_F(TrfeCommandTest, FamiliesAreHeldOutOfTrainingAndScoredAlone) {
   EXPECT_TRUE(Contains(unknown.output, "telescope, box_bus, hex_bus")) << unknown.output;
 }
 
+// Clouds rendered as the tracker sees them, for training and for the test table.
+TEST_F(TrfeCommandTest, TrainsAndScoresOnRenderedClouds) {
+  TempDir tmp;
+  const CommandResult trained = RunNcslam(
+      "trfe train --shapes 2 --validation-shapes 1 --pretrain-epochs 0 --epochs 1 --batch 2 "
+      "--max-steps 1 --rendered-share 0.5 --rendered-clouds 1 --out " +
+      (tmp / "r.pt").string());
+  ASSERT_EQ(trained.exit_code, 0) << trained.output;
+  EXPECT_TRUE(Contains(trained.stdout_only, "rendered clouds: 1 per training shape, 50%"))
+      << trained.stdout_only;
+  EXPECT_TRUE(Contains(trained.output, "render: 8/8 (100%)")) << trained.output;
+  const CommandResult r =
+      RunNcslam("trfe eval --shapes 1 --clouds 1 --rendered --weights " + (tmp / "r.pt").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(Contains(r.stdout_only, "rendered through the sensors")) << r.stdout_only;
+  EXPECT_TRUE(Contains(r.stdout_only, "(4 test clouds")) << r.stdout_only;
+  // Rendered clouds are not augmented; asking for both is an error, as is a share above 1.
+  const CommandResult both =
+      RunNcslam("trfe eval --shapes 1 --clouds 1 --rendered --augment --weights " + Weights());
+  EXPECT_NE(both.exit_code, 0);
+  EXPECT_TRUE(Contains(both.output, "--augment")) << both.output;
+  const CommandResult share =
+      RunNcslam("trfe train --rendered-share 2 --out " + (tmp / "x.pt").string());
+  EXPECT_NE(share.exit_code, 0);
+  EXPECT_TRUE(Contains(share.output, "--rendered-share")) << share.output;
+}
+
 TEST_F(TrfeCommandTest, PredictsOnACloudWithNormalsAndOnAMesh) {
   ASSERT_EQ(train_->exit_code, 0) << train_->output;
   TempDir tmp;

@@ -138,6 +138,34 @@ TEST(TrainTrfeNet, FlipViewsChangeTheInputsAndAreRecordedInTheWeights) {
   EXPECT_EQ(DefaultViews(loaded->options()), 4);
 }
 
+// Rendered clouds: a bank of every training shape is rendered once, before the first epoch, and
+// a share of the training clouds comes from it: the same seed then trains other weights.
+TEST(TrainTrfeNet, RenderedCloudsAreRenderedOnceAndChangeTheTraining) {
+  TrfeTrainOptions plain = TinyRun();
+  plain.epochs = 1;
+  TrfeTrainOptions rendered = plain;
+  rendered.rendered_share = 1.0;
+  rendered.rendered_clouds_per_shape = 2;
+  rendered.render.width = 160, rendered.render.height = 120;
+  rendered.render.max_keyframes = 3;
+  std::vector<std::pair<int, int>> progress;
+  TrfeTrainCallbacks callbacks;
+  callbacks.on_render = [&](int done, int total) { progress.emplace_back(done, total); };
+  int epochs = 0;
+  callbacks.on_epoch = [&](const TrfeEpochReport&) {
+    EXPECT_EQ(progress.size(), 32u) << "every shape rendered before the first epoch";
+    ++epochs;
+  };
+  TrfeNet a = TrainTrfeNet(plain);
+  TrfeNet b = TrainTrfeNet(rendered, callbacks);
+  EXPECT_EQ(epochs, 2);
+  ASSERT_EQ(progress.size(), 32u);  // 8 shapes x 4 categories
+  EXPECT_EQ(progress.back(), std::make_pair(32, 32));
+  torch::NoGradGuard no_grad;
+  auto cloud = torch::randn({2, 256, 6});
+  EXPECT_FALSE(torch::allclose(a->forward(cloud).raw, b->forward(cloud).raw));
+}
+
 TEST(TrainTrfeNet, RejectsInconsistentOptions) {
   auto expect_rejected = [](const TrfeTrainOptions& o, const char* what) {
     EXPECT_THROW(TrainTrfeNet(o), std::invalid_argument) << what;
@@ -161,6 +189,16 @@ TEST(TrainTrfeNet, RejectsInconsistentOptions) {
   o = TinyRun();
   o.cloud.num_points = 0;
   expect_rejected(o, "empty clouds");
+  o = TinyRun();
+  o.rendered_share = 1.5;
+  expect_rejected(o, "a rendered share above 1");
+  o = TinyRun();
+  o.rendered_clouds_per_shape = 0;
+  expect_rejected(o, "no rendered clouds per shape");
+  o = TinyRun();
+  o.rendered_share = 0.5;
+  o.render.min_range = -1.0;
+  expect_rejected(o, "bad render options");
 }
 
 TEST(MakeTargets, GivesTheBodyAxesInTheNetworksInputFrame) {
