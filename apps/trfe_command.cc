@@ -71,10 +71,12 @@ void RunTrain(TrainArgs args) {
   o.net.num_categories = trfe::kNumCategories;  // as the trainer sets it (for the log line)
   o.checkpoint = args.out;
   std::cout << fmt::format(
-      "Training TRFE-Net on {} procedural shapes per category ({} + {} epochs, batch {}, seed "
-      "{}{})\n  network: {}\n  weights: {} (written after every epoch)\n",
-      o.train_shapes_per_category, o.pretrain_epochs, o.epochs, o.batch_size, o.seed,
-      DescribeSelection(o.selection), trfe::DescribeOptions(o.net), args.out);
+                   "Training TRFE-Net on {} procedural shapes per category ({} + {} epochs, batch "
+                   "{}, seed "
+                   "{}{})\n  network: {}\n  weights: {} (written after every epoch)\n",
+                   o.train_shapes_per_category, o.pretrain_epochs, o.epochs, o.batch_size, o.seed,
+                   DescribeSelection(o.selection), trfe::DescribeOptions(o.net), args.out)
+            << std::flush;  // before the progress bars (stderr) when both go to one file
   // One bar per epoch, started when the previous epoch ends (so its rate counts whole steps).
   auto bar = std::make_unique<ProgressBar>("epoch 1");
   trfe::TrfeTrainCallbacks callbacks;
@@ -216,9 +218,11 @@ struct PredictArgs {
   std::string cloud;
   std::string weights;
   int views = 0;
+  int threads = 0;
 };
 
 void RunPredict(const PredictArgs& args) {
+  if (args.threads > 0) torch::set_num_threads(args.threads);
   const std::string weights = WeightsOrDefault(args.weights);
   const trfe::CloudMatrix6f cloud = ReadCloudWithNormals(args.cloud);
   const trfe::TrfePredictor predictor(weights, args.views);
@@ -407,6 +411,11 @@ void AddTrfeCommand(CLI::App& app) {
                    "Principal-axes flips to predict from and combine, 1..4 (0: 4 for weights "
                    "trained with flip views, else 1)")
       ->check(CLI::Range(0, 4))
+      ->capture_default_str();
+  predict
+      ->add_option("--threads", predict_args->threads,
+                   "CPU threads for the network (0: Torch's default, every core)")
+      ->check(CLI::Range(0, 256))
       ->capture_default_str();
   predict->callback([predict_args] { RunPredict(*predict_args); });
 }

@@ -246,6 +246,25 @@ TEST_F(TrfeCommandTest, PredictsOnACloudWithNormalsAndOnAMesh) {
                                       " --cloud " + (tmp / "cloud.ply").string());
   ASSERT_EQ(two.exit_code, 0) << two.output;
   EXPECT_TRUE(Contains(two.stdout_only, "2 views")) << two.stdout_only;
+  // --threads changes the speed, not the answer.
+  const auto axes = [](const std::string& out) {
+    std::istringstream lines(out);
+    std::string text;
+    for (std::string line; std::getline(lines, line);) {
+      if (Contains(line, "X (payload)") || Contains(line, "category")) text += line + "\n";
+    }
+    return text;
+  };
+  const std::string cloud = (tmp / "cloud.ply").string();
+  const CommandResult all = RunNcslam("trfe predict --weights " + Weights() + " --cloud " + cloud);
+  const CommandResult one =
+      RunNcslam("trfe predict --threads 1 --weights " + Weights() + " --cloud " + cloud);
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  EXPECT_FALSE(axes(one.stdout_only).empty()) << one.stdout_only;
+  EXPECT_EQ(axes(one.stdout_only), axes(all.stdout_only));
+  EXPECT_NE(
+      RunNcslam("trfe predict --threads -1 --weights " + Weights() + " --cloud " + cloud).exit_code,
+      0);
 }
 
 // `trfe ensemble` writes one file of several networks; eval scores it as one row and predict
