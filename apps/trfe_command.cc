@@ -71,9 +71,9 @@ void RunTrain(TrainArgs args) {
   o.net.num_categories = trfe::kNumCategories;  // as the trainer sets it (for the log line)
   o.checkpoint = args.out;
   std::cout << fmt::format(
-                   "Training TRFE-Net on {} procedural shapes per category ({} + {} epochs, batch "
-                   "{}, seed "
-                   "{}{})\n  network: {}\n  weights: {} (written after every epoch)\n",
+                   "Training TRFE-Net on {} procedural shapes per category ({} + {} epochs, "
+                   "batch {}, seed {}{})\n  network: {}\n  weights: {} (written after every "
+                   "epoch)\n",
                    o.train_shapes_per_category, o.pretrain_epochs, o.epochs, o.batch_size, o.seed,
                    DescribeSelection(o.selection), trfe::DescribeOptions(o.net), args.out)
             << std::flush;  // before the progress bars (stderr) when both go to one file
@@ -90,7 +90,9 @@ void RunTrain(TrainArgs args) {
     render_bar = std::make_unique<ProgressBar>("render");
     callbacks.on_render = [&](int done, int total) {
       render_bar->Update(done, total);
-      if (done == total) render_bar->Finish();
+      if (done < total) return;
+      render_bar->Finish();
+      bar = std::make_unique<ProgressBar>("epoch 1");  // its rate from the first step
     };
   }
   callbacks.on_step = [&](int step, int steps) { bar->Update(step, steps); };
@@ -339,7 +341,7 @@ void AddTrfeCommand(CLI::App& app) {
   train
       ->add_option("--rendered-clouds", o.rendered_clouds_per_shape,
                    "Rendered merged clouds per training shape (rendered once before the first "
-                   "epoch, about 0.3 s each per thread)")
+                   "epoch, about 0.2 s each per thread)")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   train->add_flag("--no-sensor-model", train_args->no_sensor_model,
