@@ -11,6 +11,7 @@
 #include <string>
 #include <thread>
 
+#include "ncslam/core/se3.h"
 #include "ncslam/frontends/memory_pool.h"
 #include "ncslam/frontends/preprocess.h"
 #include "ncslam/frontends/tracker_config.h"
@@ -38,14 +39,6 @@ Eigen::Vector3d Orthogonal(const Eigen::Vector3d& v, std::mt19937_64& rng) {
   const Eigen::Vector3d b = v.cross(a);
   const double t = sim::TrfeUniform(rng, 0.0, 2.0 * M_PI);
   return std::cos(t) * a + std::sin(t) * b;
-}
-
-Eigen::Matrix3d SmallRotation(double sigma_rad, std::mt19937_64& rng) {
-  const Eigen::Vector3d w(sigma_rad * sim::TrfeGaussian(rng), sigma_rad * sim::TrfeGaussian(rng),
-                          sigma_rad * sim::TrfeGaussian(rng));
-  const double angle = w.norm();
-  if (angle == 0.0) return Eigen::Matrix3d::Identity();
-  return Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
 }
 
 // A camera at `centre` (body frame) looking at `aim`, rolled by a random angle: T_cam_obj.
@@ -80,8 +73,9 @@ void AddKeyframe(const sim::Renderer& renderer, const sim::PinholeCamera& camera
   frame.K = camera.K;
   const cv::Mat rgb(camera.height, camera.width, CV_8UC3, rendered->rgb.data());
   cv::cvtColor(rgb, frame.rgb, cv::COLOR_RGB2BGR);
-  frame.depth = cv::Mat(camera.height, camera.width, CV_32FC1, depth.data()).clone();
-  frame.mask = cv::Mat(camera.height, camera.width, CV_8UC1, rendered->mask.data()).clone();
+  // Views of the buffers, which outlive Preprocess (it reads them only).
+  frame.depth = cv::Mat(camera.height, camera.width, CV_32FC1, depth.data());
+  frame.mask = cv::Mat(camera.height, camera.width, CV_8UC1, rendered->mask.data());
   const TrackerConfig defaults;
   const PreprocessedFrame pre = Preprocess(frame, defaults.preprocess);
   if (pre.num_points == 0) return;
@@ -128,7 +122,11 @@ TrfeMergedCloud RenderOnce(const sim::Renderer& renderer, double radius, const T
     const Eigen::Vector3d dt(sigma_t * sim::TrfeGaussian(rng), sigma_t * sim::TrfeGaussian(rng),
                              sigma_t * sim::TrfeGaussian(rng));
     const SE3 T_cam_obj_tracked =
-        SE3(Eigen::Quaterniond(SmallRotation(o.pose_noise_deg * kDeg, rng)), dt) * T_cam_obj;
+        SE3(SO3Exp(Eigen::Vector3d(sim::TrfeGaussian(rng), sim::TrfeGaussian(rng),
+                                   sim::TrfeGaussian(rng)) *
+                   (o.pose_noise_deg * kDeg)),
+            dt) *
+        T_cam_obj;
     // The sun: from behind the camera, up to max_sun_angle_deg off.
     const double sun_angle = sim::TrfeUniform(rng, 0.0, o.max_sun_angle_deg) * kDeg;
     const Eigen::Vector3d back(0.0, 0.0, -1.0);
