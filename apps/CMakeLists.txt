@@ -6,6 +6,7 @@ add_executable(ncslam
   progress_bar.cc
   track_command.cc
   trfe_command.cc
+  trfe_origin_command.cc
   trfe_table.cc
 )
 target_include_directories(ncslam PRIVATE ${PROJECT_SOURCE_DIR})

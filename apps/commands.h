@@ -15,5 +15,7 @@ void AddEvalCommand(CLI::App& app);
 void AddGenerateCommand(CLI::App& app);
 void AddTrackCommand(CLI::App& app);
 void AddTrfeCommand(CLI::App& app);
+// `trfe fit-origin`, registered on the `trfe` subcommand by AddTrfeCommand.
+void AddTrfeFitOriginCommand(CLI::App& trfe);
 
 }  // namespace ncslam::apps

@@ -420,6 +420,8 @@ void AddTrfeCommand(CLI::App& app) {
       ->check(CLI::Range(0, 256))
       ->capture_default_str();
   predict->callback([predict_args] { RunPredict(*predict_args); });
+
+  AddTrfeFitOriginCommand(*trfe);
 }
 
 }  // namespace ncslam::apps

@@ -81,6 +81,13 @@ void PrintTrfePrediction(std::ostream& out, const std::string& source,
   if (p.category == trfe::kSquare) {
     out << "(square prism: X or -X, and Y any of +-Y, +-Z, are equally valid)\n";
   }
+  out << fmt::format("centroid    {: .5f} {: .5f} {: .5f} (of the cloud as given)\n",
+                     p.centroid.x(), p.centroid.y(), p.centroid.z());
+  if (p.has_origin) {
+    out << fmt::format(
+        "origin      {: .5f} {: .5f} {: .5f} (learned: the whole target's surface centroid)\n",
+        p.origin.x(), p.origin.y(), p.origin.z());
+  }
   out << fmt::format("inference   {:.1f} ms\n", p.milliseconds);
 }
 

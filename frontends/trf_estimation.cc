@@ -107,7 +107,10 @@ const TrfEstimate& TrfFusion::Predict(const MemoryPool& pool, const trfe::TrfePr
   }
   record.prediction = predictor.Predict(cloud);
   origin_points_ = AreaUniformPoints(cloud, std::max(1e-6, record.prediction.scale / 20.0));
-  record.origin = SymmetricOrigin(origin_points_, Eigen::Matrix3d::Identity(), {});  // centroid
+  origin_learned_ = config_.learned_origin && record.prediction.has_origin;
+  record.origin = origin_learned_
+                      ? record.prediction.origin
+                      : SymmetricOrigin(origin_points_, Eigen::Matrix3d::Identity(), {});
   last_keyframe_frame_ = pool.keyframes().back()->frame_index;
   return Add(std::move(record));
 }
@@ -137,7 +140,7 @@ const TrfEstimate& TrfFusion::Add(TrfPrediction record) {
     const TrfPrediction& latest = estimate_.predictions.back();
     ReplaceOriginFactor(latest.origin,
                         std::max(1e-6, config_.sigma_translation_ratio * latest.prediction.scale));
-    estimate_.origin_source = "area-uniform centroid of the merged keyframe cloud";
+    estimate_.origin_source = OriginBase();
   }
   Solve();
   if (config_.symmetric_origin && !origin_set_ && !origin_points_.empty()) CentreOrigin();
@@ -179,12 +182,18 @@ void TrfFusion::CentreOrigin() {
   if (axes.empty()) return;
   const TrfPrediction& latest = estimate_.predictions.back();
   ReplaceOriginFactor(
-      SymmetricOrigin(origin_points_, estimate_.T_srf_trf.rotation().toRotationMatrix(), centred),
+      SymmetricOrigin(origin_points_, estimate_.T_srf_trf.rotation().toRotationMatrix(), centred,
+                      latest.origin),
       std::max(1e-6, config_.sigma_translation_ratio * latest.prediction.scale));
   Solve();
-  estimate_.origin_source = "area-uniform centroid of the merged keyframe cloud, centred along " +
-                            axes + " (symmetries of the supporting predictions: " + categories +
-                            ")";
+  estimate_.origin_source = OriginBase() + ", centred along " + axes +
+                            " (symmetries of the supporting predictions: " + categories + ")";
+}
+
+std::string TrfFusion::OriginBase() const {
+  return origin_learned_ ? "learned origin of the merged keyframe cloud (the network's surface "
+                           "centroid estimate)"
+                         : "area-uniform centroid of the merged keyframe cloud";
 }
 
 void TrfFusion::ReplaceOriginFactor(const Eigen::Vector3d& p_srf, double sigma) {

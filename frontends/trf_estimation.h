@@ -19,9 +19,11 @@
 // predictions lie within agree_deg of it and their weights sum to min_support or more and to at
 // least half of all weights.
 //
-// Origin: the surface centroid of the target, estimated as the centroid of the merged cloud
-// taken area-uniformly (one point per occupied voxel of 1/20 of the cloud's radius, so that
-// parts seen by many keyframes or from near do not weigh more), the latest prediction's, and
+// Origin: the surface centroid of the target: with learned_origin and weights that have one,
+// the network's learned origin of the latest prediction's cloud (trfe_origin_regressor.h), else
+// the centroid of the merged cloud taken area-uniformly (one point per occupied voxel of 1/20
+// of the cloud's radius, so that parts seen by many keyframes or from near do not weigh more),
+// the latest prediction's, and
 // with symmetric_origin centred on that cloud's extent along the fused frame's body axes that
 // the supporting predictions' symmetries reverse (trf_origin.h); or,
 // with origin_from_model, the reconstruction's mesh's area-weighted surface centroid once it
@@ -66,6 +68,10 @@ struct TrfeConfig {
   // reverse (by weight), the origin is the middle of the cloud's extent instead of its centroid
   // (SymmetricOrigin, trf_origin.h).
   bool symmetric_origin = true;
+  // The origin from the weights' learned origin (trfe_origin_regressor.h: the whole target's
+  // surface centroid regressed from the seen part) where the weights have one, instead of the
+  // seen cloud's centroid; symmetric_origin still centres it along the symmetric axes.
+  bool learned_origin = true;
   // One more prediction after the reconstruction, on area-uniform samples of the model mesh
   // (with its normals): the seen surface without the keyframe clouds' uneven density, holes and
   // rows, closer to the network's training clouds (docs/TRFE.md). Its weight counts
@@ -144,6 +150,7 @@ class TrfFusion {
   // symmetric_origin: the origin centred along the supporting predictions' symmetric axes, from
   // the latest pool cloud and the fused rotation, re-solved.
   void CentreOrigin();
+  std::string OriginBase() const;  // where the uncentred origin comes from, for run.yaml
 
   TrfeConfig config_;
   FactorGraph& graph_;
@@ -153,6 +160,7 @@ class TrfFusion {
   bool has_origin_factor_ = false;
   bool origin_set_ = false;                     // by SetOrigin
   std::vector<Eigen::Vector3d> origin_points_;  // the latest pool cloud, area-uniform (SRF)
+  bool origin_learned_ = false;                 // the latest pool prediction's origin is learned
   int last_keyframe_frame_ = -1;
 };
 

@@ -11,17 +11,10 @@
 
 #include <Eigen/Core>
 
+#include "ncslam/frontends/trfe/area_uniform_points.h"
 #include "ncslam/frontends/trfe/trfe_predictor.h"
 
 namespace ncslam {
-
-// The cloud's points taken one per occupied voxel of edge `voxel` (the mean of the points in
-// it): the surface seen, whatever its sampling density. Throws std::invalid_argument for an
-// empty cloud or a voxel that is not positive.
-std::vector<Eigen::Vector3d> AreaUniformPoints(const trfe::CloudMatrix6f& cloud, double voxel);
-
-// The centroid of AreaUniformPoints (same errors).
-Eigen::Vector3d AreaUniformCentroid(const trfe::CloudMatrix6f& cloud, double voxel);
 
 // For each body axis (X, Y, Z): whether the category's symmetries average it to zero (some
 // accepted answer reverses it or turns it onto another axis), so that a symmetric target's
@@ -35,5 +28,12 @@ std::array<bool, 3> CentredAxes(int category);
 Eigen::Vector3d SymmetricOrigin(const std::vector<Eigen::Vector3d>& points,
                                 const Eigen::Matrix3d& R_srf_trf,
                                 const std::array<bool, 3>& centred);
+
+// The same with the origin along the axes not centred taken from `uncentred` (SRF; e.g. the
+// learned origin of trfe_origin_regressor.h) instead of the points' centroid.
+Eigen::Vector3d SymmetricOrigin(const std::vector<Eigen::Vector3d>& points,
+                                const Eigen::Matrix3d& R_srf_trf,
+                                const std::array<bool, 3>& centred,
+                                const Eigen::Vector3d& uncentred);
 
 }  // namespace ncslam

@@ -222,6 +222,7 @@ TrfeCloud MakeTrfeCloud(const TrfeShape& shape, const TrfeCloudOptions& options,
   cloud.category = shape.category;
   cloud.symmetries = shape.symmetries;
   cloud.shape_name = shape.name;
+  cloud.shape_radius = shape.radius;
   cloud.R_cloud_trf = TrfeUniformRotation(rng);
   const io::PointMatrix rotated = samples.points * cloud.R_cloud_trf.transpose();
   cloud.centroid = rotated.colwise().mean().transpose();

@@ -111,6 +111,7 @@ struct TrfeCloud {
   std::string shape_name;
   double scale = 1.0;                                  // metres per normalised unit
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // subtracted, rotated frame, metres
+  double shape_radius = 0.0;  // TrfeShape::radius (before any scaling augmentation), metres
 };
 
 // Throws std::invalid_argument for bad options (see Validate) or a shape without samples.

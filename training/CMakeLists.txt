@@ -4,6 +4,7 @@
 ncslam_add_library(ncslam_training training SOURCES
   trfe_evaluation.cc
   trfe_loss.cc
+  trfe_origin_fit.cc
   trfe_rendered_cloud.cc
   trfe_trainer.cc
 )

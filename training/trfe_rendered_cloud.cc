@@ -184,6 +184,7 @@ sim::TrfeCloud ToTrfeCloud(const TrfeMergedCloud& merged, const sim::TrfeShape& 
   cloud.category = shape.category;
   cloud.symmetries = shape.symmetries;
   cloud.shape_name = shape.name;
+  cloud.shape_radius = shape.radius;
   cloud.R_cloud_trf = sim::TrfeUniformRotation(rng);
   const CloudMatrix6f rotated = RotateCloud(merged.points_normals, cloud.R_cloud_trf.transpose());
   cloud.points_normals = NormaliseCloud(rotated, num_points, rng(), &cloud.centroid, &cloud.scale);

@@ -2,11 +2,13 @@
 # categories, weights files and prediction. The Torch headers stay inside this folder: users
 # include trfe_predictor.h (Torch-free). Training and evaluation are in training/.
 ncslam_add_library(ncslam_trfe trfe FOLDER frontends/trfe SOURCES
+  area_uniform_points.cc
   pca_frame.cc
   point_grouping.cc
   trfe_categories.cc
   trfe_inference.cc
   trfe_net.cc
+  trfe_origin_regressor.cc
   trfe_predictor.cc
   trfe_views.cc
   trfe_weights.cc

@@ -132,6 +132,8 @@ std::vector<TrfePrediction> PredictEnsemble(const std::vector<TrfeNetImpl*>& net
   probabilities /= double(members.size());
   auto category = probabilities.argmax(1);
   std::vector<std::vector<TrfeView>> cloud_views(clouds.size());
+  std::vector<Eigen::Vector3d> origin_sum(clouds.size(), Eigen::Vector3d::Zero());
+  int origin_members = 0;
   bool direction_head = true;
   for (size_t i = 0; i < members.size(); ++i) {
     const TrfeNetImpl& net = *nets[i];
@@ -151,6 +153,21 @@ std::vector<TrfePrediction> PredictEnsemble(const std::vector<TrfeNetImpl*>& net
       open_strength = magnitude(open_expert);
     }
     direction_head = direction_head && strength.defined();
+    if (!net.origin_regressor().empty()) {
+      // The learned origin from each cloud's first view, with the chosen category's weights.
+      ++origin_members;
+      const torch::Tensor feature = m.output.feature.to(torch::kDouble).contiguous();
+      for (int64_t b = 0; b < batch; ++b) {
+        const int64_t row = b * m.views;
+        const Eigen::Matrix3d& R_cloud_input = m.R_cloud_input[row];
+        const OriginGeometry geometry = MakeOriginGeometry(RotateCloud(clouds[b], R_cloud_input));
+        const Eigen::VectorXd f =
+            Eigen::Map<const Eigen::VectorXd>(feature[row].data_ptr<double>(), feature.size(1));
+        origin_sum[b] += R_cloud_input * net.origin_regressor().Predict(
+                                             static_cast<int>(category[b].item<int64_t>()),
+                                             OriginFeatures(f, geometry), geometry);
+      }
+    }
     for (int64_t b = 0; b < batch; ++b) {
       for (int v = 0; v < m.views; ++v) {
         const int64_t row = b * m.views + v;
@@ -175,6 +192,10 @@ std::vector<TrfePrediction> PredictEnsemble(const std::vector<TrfeNetImpl*>& net
       p.probabilities.push_back(probabilities[b][c].item<double>());
     }
     p.confidence = p.probabilities[p.category];
+    if (origin_members > 0) {
+      p.has_origin = true;
+      p.origin = origin_sum[b] / static_cast<double>(origin_members);
+    }
     const TrfeCombinedView combined = CombineViews(cloud_views[b], p.category);
     p.R_cloud_trf = combined.R_cloud_trf;
     for (int axis = 0; axis < 2 && direction_head; ++axis) {

@@ -148,6 +148,7 @@ torch::Tensor TrfeNetImpl::Encode(const torch::Tensor& cloud) {
 TrfeNetOutput TrfeNetImpl::forward(const torch::Tensor& cloud) {
   auto global = Encode(cloud);
   TrfeNetOutput out;
+  out.feature = global;
   out.logits = classifier_->forward(global);
   std::vector<torch::Tensor> raw;
   for (const auto& module : *experts_) {

@@ -28,6 +28,9 @@
 #include <torch/torch.h>
 
 #include <string>
+#include <utility>
+
+#include "ncslam/frontends/trfe/trfe_origin_regressor.h"
 
 namespace ncslam::trfe {
 
@@ -91,6 +94,7 @@ struct TrfeNetOutput {
   // (B, experts, width): unnormalised X, Y (6), then the direction logits of X and Y (2) with
   // the direction head, and of Z (1) with z_direction; or a quaternion x y z w (4).
   torch::Tensor raw;
+  torch::Tensor feature;  // (B, FeatureWidth()): the encoder's global feature (Encode)
 };
 
 class TrfeNetImpl : public torch::nn::Module {
@@ -108,8 +112,16 @@ class TrfeNetImpl : public torch::nn::Module {
   int64_t NumExperts() const { return options_.two_stage ? options_.num_categories : 1; }
   int64_t ExpertWidth() const;
 
+  // The learned origin fitted on this network's features (trfe_origin_regressor.h; empty for
+  // weights without one). Not a Torch parameter: stored beside them in the weights file.
+  const TrfeOriginRegressor& origin_regressor() const { return origin_regressor_; }
+  void set_origin_regressor(TrfeOriginRegressor regressor) {
+    origin_regressor_ = std::move(regressor);
+  }
+
  private:
   TrfeNetOptions options_;
+  TrfeOriginRegressor origin_regressor_;
   torch::nn::Sequential embedding_{nullptr};
   torch::nn::Sequential group1_mlp_{nullptr}, group2_mlp_{nullptr};
   torch::nn::ModuleList attention_{nullptr};

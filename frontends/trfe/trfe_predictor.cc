@@ -82,6 +82,7 @@ TrfePrediction TrfePredictor::Predict(const CloudMatrix6f& cloud) const {
   TrfePrediction prediction = PredictEnsemble(impl_->members, {input}, impl_->views).front();
   prediction.centroid = centroid;
   prediction.scale = scale;
+  if (prediction.has_origin) prediction.origin = centroid + scale * prediction.origin;
   prediction.milliseconds =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return prediction;

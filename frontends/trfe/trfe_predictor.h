@@ -31,6 +31,11 @@ struct TrfePrediction {
   // used them; zero for batch predictions of already normalised clouds.
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   double scale = 0.0;
+  // The learned TRF origin (trfe_origin_regressor.h): where the whole target's surface centroid
+  // lies, in the input cloud's frame and units (the normalised frame for batch predictions).
+  // Only for weights with a learned origin; an ensemble averages the members that have one.
+  bool has_origin = false;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
 };
 
 // Centres a cloud on its centroid, scales it to unit maximum radius and resamples it to

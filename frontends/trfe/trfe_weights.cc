@@ -10,11 +10,43 @@ namespace {
 
 const char* const kOptionsKey = "ncslam_trfe_options";
 const char* const kMembersKey = "ncslam_trfe_members";  // ensemble files only
+// The learned origin (trfe_origin_regressor.h), when fitted: weights (categories, rows, 3) and
+// [lambda, clouds per category], both double.
+const char* const kOriginKey = "ncslam_trfe_origin";
+const char* const kOriginInfoKey = "ncslam_trfe_origin_info";
 
 std::string ShapeText(const std::vector<int64_t>& sizes) {
   std::string text;
   for (size_t i = 0; i < sizes.size(); ++i) text += (i ? " x " : "") + std::to_string(sizes[i]);
   return text;
+}
+
+void WriteNetwork(torch::serialize::OutputArchive& archive, TrfeNet& net) {
+  archive.write(kOptionsKey, EncodeOptions(net->options()));
+  net->save(archive);
+  const TrfeOriginRegressor& origin = net->origin_regressor();
+  if (origin.empty()) return;
+  const auto categories = static_cast<int64_t>(origin.weights.size());
+  const int64_t rows = origin.weights.front().rows();
+  for (const Eigen::MatrixXd& W : origin.weights) {
+    if (W.rows() != rows || W.cols() != 3) {
+      throw std::invalid_argument(
+          "the learned origin's weights differ in shape between categories");
+    }
+  }
+  auto weights = torch::empty({categories, rows, 3}, torch::kDouble);
+  auto info = torch::empty({categories + 1}, torch::kDouble);
+  auto w = weights.accessor<double, 3>();
+  auto i = info.accessor<double, 1>();
+  i[0] = origin.lambda;
+  for (int64_t k = 0; k < categories; ++k) {
+    for (int64_t r = 0; r < rows; ++r) {
+      for (int64_t c = 0; c < 3; ++c) w[k][r][c] = origin.weights[k](r, c);
+    }
+    i[k + 1] = k < static_cast<int64_t>(origin.clouds.size()) ? origin.clouds[k] : 0.0;
+  }
+  archive.write(kOriginKey, weights);
+  archive.write(kOriginInfoKey, info);
 }
 
 }  // namespace
@@ -23,8 +55,7 @@ void SaveTrfeWeights(TrfeNet& net, const std::filesystem::path& path) {
   try {
     if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
     torch::serialize::OutputArchive archive;
-    archive.write(kOptionsKey, EncodeOptions(net->options()));
-    net->save(archive);
+    WriteNetwork(archive, net);
     archive.save_to(path.string());
   } catch (const std::exception& e) {
     throw std::runtime_error("cannot write TRFE weights " + path.string() + ": " + e.what());
@@ -39,8 +70,7 @@ void SaveTrfeEnsemble(std::vector<TrfeNet>& nets, const std::filesystem::path& p
     archive.write(kMembersKey, torch::tensor(static_cast<int64_t>(nets.size())));
     for (size_t i = 0; i < nets.size(); ++i) {
       torch::serialize::OutputArchive member;
-      member.write(kOptionsKey, EncodeOptions(nets[i]->options()));
-      nets[i]->save(member);
+      WriteNetwork(member, nets[i]);
       archive.write("member" + std::to_string(i), member);
     }
     archive.save_to(path.string());
@@ -77,6 +107,33 @@ TrfeNet LoadMember(torch::serialize::InputArchive& archive) {
       throw std::runtime_error(name + " has shape " + ShapeText(loaded->sizes().vec()) +
                                ", the options record describes " + ShapeText(sizes));
     }
+  }
+  torch::Tensor origin, info;
+  if (archive.try_read(kOriginKey, origin)) {
+    const int64_t rows = net->FeatureWidth() + kOriginQuantileFeatures + 1;
+    if (!archive.try_read(kOriginInfoKey, info) || origin.dim() != 3 ||
+        origin.size(0) != net->options().num_categories || origin.size(1) != rows ||
+        origin.size(2) != 3 || info.numel() != origin.size(0) + 1) {
+      throw std::runtime_error("the learned origin (" + std::string(kOriginKey) + ") has shape " +
+                               ShapeText(origin.sizes().vec()) + ", the network needs " +
+                               std::to_string(net->options().num_categories) + " x " +
+                               std::to_string(rows) + " x 3 and its info record");
+    }
+    origin = origin.to(torch::kDouble).contiguous();
+    info = info.to(torch::kDouble).contiguous();
+    auto w = origin.accessor<double, 3>();
+    auto i = info.accessor<double, 1>();
+    TrfeOriginRegressor regressor;
+    regressor.lambda = i[0];
+    for (int64_t k = 0; k < origin.size(0); ++k) {
+      Eigen::MatrixXd W(rows, 3);
+      for (int64_t r = 0; r < rows; ++r) {
+        for (int64_t c = 0; c < 3; ++c) W(r, c) = w[k][r][c];
+      }
+      regressor.weights.push_back(W);
+      regressor.clouds.push_back(static_cast<int>(i[k + 1]));
+    }
+    net->set_origin_regressor(std::move(regressor));
   }
   net->eval();
   return net;

@@ -4,11 +4,13 @@ find_package(Torch REQUIRED)
 
 ncslam_add_test_suite(ncslam_trfe_tests
   SOURCES
+    area_uniform_points_test.cc
     pca_frame_test.cc
     point_grouping_test.cc
     trfe_categories_test.cc
     trfe_inference_test.cc
     trfe_net_test.cc
+    trfe_origin_regressor_test.cc
     trfe_predictor_test.cc
     trfe_views_test.cc
     trfe_weights_test.cc

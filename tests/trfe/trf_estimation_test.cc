@@ -306,6 +306,42 @@ TEST(TrfFusion, SymmetricPredictionsCentreTheOriginOnTheExtent) {
   EXPECT_LT((fusion.estimate().T_srf_trf.translation() - centroid).norm(), 1e-3);
 }
 
+// learned_origin: with weights that have a learned origin the fused origin is the prediction's
+// (here a known offset from the seen centroid, from a regressor's bias alone); off, or with
+// weights without one, the area-uniform centroid.
+TEST(TrfFusion, TheLearnedOriginIsUsedWhereTheWeightsHaveOne) {
+  test::ScopedTempDir dir;
+  trfe::TrfeNet net(test::SmallNetOptions());
+  trfe::TrfeOriginRegressor r;
+  const int rows = static_cast<int>(net->FeatureWidth()) + trfe::kOriginQuantileFeatures + 1;
+  for (int k = 0; k < net->options().num_categories; ++k) {
+    r.weights.push_back(Eigen::MatrixXd::Zero(rows, 3));
+    r.weights.back()(rows - 1, 0) = 0.4;  // 0.4 radii along the input frame's first axis
+  }
+  net->set_origin_regressor(r);
+  trfe::SaveTrfeWeights(net, dir.path() / "w.pt");
+  const trfe::TrfePredictor predictor(dir.path() / "w.pt");
+  const MemoryPool pool = BoxPool();
+  TrfeConfig config;
+  config.symmetric_origin = false;  // whatever category the untrained network answers
+  FactorGraph graph;
+  TrfFusion fusion(config, graph);
+  const TrfEstimate e = fusion.Predict(pool, predictor, 41, "coverage");
+  ASSERT_TRUE(e.latest().prediction.has_origin);
+  EXPECT_LT((e.latest().origin - e.latest().prediction.origin).norm(), 1e-12);
+  EXPECT_LT((e.T_srf_trf.translation() - e.latest().prediction.origin).norm(), 1e-3);
+  const double scale = e.latest().prediction.scale;
+  EXPECT_NEAR(e.T_srf_trf.translation().norm(), 0.4 * scale, 0.05 * scale);  // box centre: 0
+  EXPECT_EQ(e.origin_source.rfind("learned origin", 0), 0u) << e.origin_source;
+
+  config.learned_origin = false;
+  FactorGraph graph_off;
+  TrfFusion off(config, graph_off);
+  const TrfEstimate e_off = off.Predict(pool, predictor, 41, "coverage");
+  EXPECT_LT(e_off.T_srf_trf.translation().norm(), 0.05);
+  EXPECT_EQ(e_off.origin_source, "area-uniform centroid of the merged keyframe cloud");
+}
+
 // The schedule: the first prediction needs min_keyframes and min_coverage; the next one
 // rerun_keyframes new keyframes.
 TEST(TrfFusion, PredictsAgainAfterNewKeyframes) {

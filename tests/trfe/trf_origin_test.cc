@@ -10,16 +10,6 @@
 namespace ncslam {
 namespace {
 
-TEST(AreaUniformCentroid, CountsEachOccupiedVoxelOnce) {
-  // 1000 points piled at x = 0 and one at x = 1: per voxel, the centroid is halfway.
-  trfe::CloudMatrix6f cloud = trfe::CloudMatrix6f::Zero(1001, 6);
-  cloud(1000, 0) = 1.0f;
-  EXPECT_NEAR(AreaUniformCentroid(cloud, 0.1).x(), 0.5, 1e-6);
-  EXPECT_EQ(AreaUniformPoints(cloud, 0.1).size(), 2u);
-  EXPECT_THROW(AreaUniformCentroid(cloud, 0.0), std::invalid_argument);
-  EXPECT_THROW(AreaUniformCentroid(trfe::CloudMatrix6f(0, 6), 0.1), std::invalid_argument);
-}
-
 TEST(CentredAxes, FollowTheCategorysSymmetries) {
   using Axes = std::array<bool, 3>;
   EXPECT_EQ(CentredAxes(trfe::kNoSymmetry), (Axes{false, false, false}));
@@ -70,6 +60,22 @@ TEST(SymmetricOrigin, ASymmetricBoxSeenFromOneCornerGetsItsCentre) {
   EXPECT_LT(axial.tail<2>().norm(), 0.05);
   EXPECT_GT(centroid_body.tail<2>().norm(), 0.1);
   EXPECT_THROW(SymmetricOrigin({}, R, {true, true, true}), std::invalid_argument);
+}
+
+// With an uncentred origin given (the learned one), the axes not centred take its coordinates
+// and the centred ones the extent's middle, whatever it says along them.
+TEST(SymmetricOrigin, TheGivenOriginHoldsAlongTheAxesNotCentred) {
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(-0.4, Eigen::Vector3d(0.3, 1, -1).normalized()).toRotationMatrix();
+  const Eigen::Vector3d t(-1.0, 0.5, 3.0);
+  const std::vector<Eigen::Vector3d> points = AreaUniformPoints(OneSidedBox(R, t), 0.05);
+  const Eigen::Vector3d given = t + R * Eigen::Vector3d(0.2, -0.7, 0.9);
+  EXPECT_LT((SymmetricOrigin(points, R, {false, false, false}, given) - given).norm(), 1e-12);
+  const Eigen::Vector3d axial_body =
+      R.transpose() * (SymmetricOrigin(points, R, CentredAxes(trfe::kAxial), given) - t);
+  EXPECT_NEAR(axial_body.x(), 0.2, 1e-9);
+  EXPECT_LT(axial_body.tail<2>().norm(), 0.05);
+  EXPECT_LT((SymmetricOrigin(points, R, CentredAxes(trfe::kSquare), given) - t).norm(), 0.05);
 }
 
 }  // namespace

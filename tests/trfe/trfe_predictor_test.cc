@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "ncslam/frontends/trfe/area_uniform_points.h"
 #include "ncslam/frontends/trfe/trfe_categories.h"
 #include "ncslam/frontends/trfe/trfe_weights.h"
 #include "tests/trfe/trfe_test_util.h"
@@ -182,6 +183,45 @@ TEST(TrfePredictor, WithThePrincipalAxesFrameThePredictionTurnsWithTheCloud) {
     EXPECT_TRUE(q.R_cloud_trf.isApprox(R * p.R_cloud_trf, 1e-3)) << q.R_cloud_trf << "\nvs\n"
                                                                  << R * p.R_cloud_trf;
   }
+}
+
+// The learned origin: none without a regressor; with zero weights the seen surface's
+// area-uniform centroid; with a bias, a point that turns and moves with the cloud.
+TEST(TrfePredictor, TheLearnedOriginTurnsAndMovesWithTheCloud) {
+  test::ScopedTempDir temp;
+  const CloudMatrix6f cloud = RawCloud(2500, 13);
+  const std::filesystem::path plain = SaveFreshNet(temp.path(), /*pca_input_frame=*/true);
+  EXPECT_FALSE(TrfePredictor(plain).Predict(cloud).has_origin);
+
+  TrfeNet net = LoadTrfeWeights(plain);
+  TrfeOriginRegressor zero;
+  const int rows = static_cast<int>(net->FeatureWidth()) + kOriginQuantileFeatures + 1;
+  for (int k = 0; k < net->options().num_categories; ++k) {
+    zero.weights.push_back(Eigen::MatrixXd::Zero(rows, 3));
+  }
+  net->set_origin_regressor(zero);
+  SaveTrfeWeights(net, temp.path() / "zero.pt");
+  const TrfePrediction p0 = TrfePredictor(temp.path() / "zero.pt").Predict(cloud);
+  ASSERT_TRUE(p0.has_origin);
+  // (The reference is taken on the network's 2048-row subset in its input frame, whose voxels
+  // are not those of the cloud's frame, hence the tolerance.)
+  EXPECT_LT((p0.origin - AreaUniformCentroid(cloud, kOriginVoxel * p0.scale)).norm(),
+            0.05 * p0.scale);
+
+  TrfeOriginRegressor biased = zero;
+  for (Eigen::MatrixXd& W : biased.weights) W.row(rows - 1) << 0.3, -0.2, 0.1;
+  net->set_origin_regressor(biased);
+  SaveTrfeWeights(net, temp.path() / "biased.pt");
+  const TrfePredictor predictor(temp.path() / "biased.pt");
+  const TrfePrediction p = predictor.Predict(cloud);
+  EXPECT_NEAR((p.origin - p0.origin).norm(), std::sqrt(0.14) * p.scale, 1e-3 * p.scale);
+  std::mt19937 rng(14);
+  const Eigen::Matrix3d R = test::RandomRotation(rng);
+  const Eigen::Vector3d t(-3.0, 7.0, 1.5);
+  CloudMatrix6f moved = RotateCloud(cloud, R.transpose());
+  moved.leftCols<3>().rowwise() += t.transpose().cast<float>();
+  const TrfePrediction q = predictor.Predict(moved);
+  EXPECT_LT((q.origin - (R * p.origin + t)).norm(), 1e-3 * p.scale);
 }
 
 INSTANTIATE_TEST_SUITE_P(InputFrame, Predictor, ::testing::Bool(),

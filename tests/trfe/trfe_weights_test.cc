@@ -156,6 +156,53 @@ TEST_F(TrfeWeights, ParametersOfAnotherArchitectureAreRejectedAtLoad) {
   ExpectLoadErrorNaming(path, "embedding.0.weight");
 }
 
+// A random learned origin of the right shape for `net`.
+TrfeOriginRegressor RandomOrigin(const TrfeNetImpl& net) {
+  TrfeOriginRegressor r;
+  r.lambda = 0.25;
+  const int rows = static_cast<int>(net.FeatureWidth()) + kOriginQuantileFeatures + 1;
+  for (int k = 0; k < net.options().num_categories; ++k) {
+    r.weights.push_back(Eigen::MatrixXd::Random(rows, 3));
+    r.clouds.push_back(10 + k);
+  }
+  return r;
+}
+
+// The learned origin travels with the weights (plain files and ensemble members); a file
+// without one loads without one.
+TEST_F(TrfeWeights, TheLearnedOriginRoundTrips) {
+  TrfeNet plain(test::SmallNetOptions());
+  SaveTrfeWeights(plain, dir_ / "plain.pt");
+  EXPECT_TRUE(LoadTrfeWeights(dir_ / "plain.pt")->origin_regressor().empty());
+
+  TrfeNet net(test::SmallNetOptions());
+  net->set_origin_regressor(RandomOrigin(*net));
+  SaveTrfeWeights(net, dir_ / "origin.pt");
+  const TrfeNet loaded = LoadTrfeWeights(dir_ / "origin.pt");
+  const TrfeOriginRegressor& a = net->origin_regressor();
+  const TrfeOriginRegressor& b = loaded->origin_regressor();
+  ASSERT_EQ(b.weights.size(), a.weights.size());
+  for (size_t k = 0; k < a.weights.size(); ++k) EXPECT_EQ(b.weights[k], a.weights[k]);
+  EXPECT_EQ(b.clouds, a.clouds);
+  EXPECT_EQ(b.lambda, a.lambda);
+
+  std::vector<TrfeNet> members{net, plain};
+  SaveTrfeEnsemble(members, dir_ / "ensemble.pt");
+  const std::vector<TrfeNet> back = LoadTrfeEnsemble(dir_ / "ensemble.pt");
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0]->origin_regressor().weights[1], a.weights[1]);
+  EXPECT_TRUE(back[1]->origin_regressor().empty());
+}
+
+TEST_F(TrfeWeights, ALearnedOriginOfTheWrongShapeIsRejectedAtLoad) {
+  TrfeNet net(test::SmallNetOptions());
+  TrfeOriginRegressor r = RandomOrigin(*net);
+  for (Eigen::MatrixXd& W : r.weights) W.conservativeResize(W.rows() - 1, 3);
+  net->set_origin_regressor(r);
+  SaveTrfeWeights(net, dir_ / "short.pt");
+  ExpectLoadErrorNaming(dir_ / "short.pt", "learned origin");
+}
+
 TEST_F(TrfeWeights, AnUnwritablePathNamesTheFile) {
   TrfeNet net(test::SmallNetOptions());
   const fs::path blocker = dir_ / "file";

@@ -1,0 +1,116 @@
+#include "ncslam/training/trfe_origin_fit.h"
+
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "ncslam/frontends/trf_origin.h"
+#include "ncslam/frontends/trfe/area_uniform_points.h"
+#include "ncslam/frontends/trfe/trfe_inference.h"
+
+namespace ncslam::trfe {
+namespace {
+
+// The true TRF origin in a cloud's normalised frame.
+Eigen::Vector3d TrueOrigin(const sim::TrfeCloud& cloud) { return -cloud.centroid / cloud.scale; }
+
+// The batches [begin, end) of `count` items.
+template <typename F>
+void ForBatches(size_t count, int batch_size, const F& f,
+                const std::function<void(int, int)>& progress) {
+  const size_t step = static_cast<size_t>(std::max(1, batch_size));
+  for (size_t begin = 0; begin < count; begin += step) {
+    const size_t end = std::min(count, begin + step);
+    f(begin, end);
+    if (progress) progress(static_cast<int>(end), static_cast<int>(count));
+  }
+}
+
+}  // namespace
+
+TrfeOriginRegressor FitTrfeOrigin(TrfeNetImpl& net, const std::vector<sim::TrfeCloud>& clouds,
+                                  double lambda, int batch_size,
+                                  const std::function<void(int done, int total)>& progress) {
+  if (clouds.empty()) throw std::invalid_argument("FitTrfeOrigin: no clouds");
+  std::vector<Eigen::VectorXd> features;
+  std::vector<Eigen::Vector3d> offsets;
+  std::vector<int> categories;
+  torch::NoGradGuard no_grad;
+  net.eval();
+  ForBatches(
+      clouds.size(), batch_size,
+      [&](size_t begin, size_t end) {
+        std::vector<CloudMatrix6f> batch;
+        for (size_t i = begin; i < end; ++i) batch.push_back(clouds[i].points_normals);
+        std::vector<Eigen::Matrix3d> R_cloud_input;
+        const torch::Tensor input = StackInput(batch, InputFrameOf(net.options()), &R_cloud_input);
+        const torch::Tensor f = net.Encode(input).to(torch::kDouble).contiguous();
+        for (size_t i = begin; i < end; ++i) {
+          const Eigen::Matrix3d& R = R_cloud_input[i - begin];
+          const OriginGeometry geometry = MakeOriginGeometry(RotateCloud(batch[i - begin], R));
+          const Eigen::VectorXd feature = Eigen::Map<const Eigen::VectorXd>(
+              f[static_cast<int64_t>(i - begin)].data_ptr<double>(), f.size(1));
+          features.push_back(OriginFeatures(feature, geometry));
+          offsets.push_back(R.transpose() * TrueOrigin(clouds[i]) - geometry.reference);
+          categories.push_back(static_cast<int>(clouds[i].category));
+        }
+      },
+      progress);
+  TrfeOriginRegressor regressor = FitOriginRegressor(
+      features, offsets, categories, static_cast<int>(net.options().num_categories), lambda);
+  net.set_origin_regressor(regressor);
+  return regressor;
+}
+
+TrfeOriginScores ScoreTrfeOrigin(const std::vector<TrfeNetImpl*>& nets,
+                                 const std::vector<sim::TrfeCloud>& clouds, int batch_size,
+                                 const std::function<void(int done, int total)>& progress) {
+  TrfeOriginScores scores;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto add = [](TrfeOriginScore& s, double seen, double seen_centred, double learned,
+                double learned_centred) {
+    s.seen += seen, s.seen_centred += seen_centred, s.learned += learned;
+    s.learned_centred += learned_centred, ++s.clouds;
+  };
+  ForBatches(
+      clouds.size(), batch_size,
+      [&](size_t begin, size_t end) {
+        std::vector<CloudMatrix6f> batch;
+        for (size_t i = begin; i < end; ++i) batch.push_back(clouds[i].points_normals);
+        const std::vector<TrfePrediction> predictions = PredictEnsemble(nets, batch);
+        for (size_t i = begin; i < end; ++i) {
+          const sim::TrfeCloud& cloud = clouds[i];
+          const TrfePrediction& p = predictions[i - begin];
+          // The tracker's voxel: 1/20 of the cloud's radius, which is 1 here.
+          const std::vector<Eigen::Vector3d> points =
+              AreaUniformPoints(cloud.points_normals, kOriginVoxel);
+          const std::array<bool, 3> centred = CentredAxes(p.category);
+          const Eigen::Vector3d seen = SymmetricOrigin(points, p.R_cloud_trf, {});
+          const Eigen::Vector3d seen_centred = SymmetricOrigin(points, p.R_cloud_trf, centred);
+          const Eigen::Vector3d truth = TrueOrigin(cloud);
+          const double radii = cloud.scale / cloud.shape_radius;  // normalised units to radii
+          auto error = [&](const Eigen::Vector3d& o) { return (o - truth).norm() * radii; };
+          const double learned = p.has_origin ? error(p.origin) : nan;
+          const double learned_centred =
+              p.has_origin ? error(SymmetricOrigin(points, p.R_cloud_trf, centred, p.origin)) : nan;
+          for (TrfeOriginScore* s :
+               {&scores.per_category[static_cast<int>(cloud.category)], &scores.all}) {
+            add(*s, error(seen), error(seen_centred), learned, learned_centred);
+          }
+        }
+      },
+      progress);
+  for (TrfeOriginScore* s : {&scores.per_category[0], &scores.per_category[1],
+                             &scores.per_category[2], &scores.per_category[3], &scores.all}) {
+    if (s->clouds == 0) continue;
+    for (double* v : {&s->seen, &s->seen_centred, &s->learned, &s->learned_centred}) {
+      *v /= s->clouds;
+    }
+  }
+  return scores;
+}
+
+}  // namespace ncslam::trfe
