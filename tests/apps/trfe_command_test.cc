@@ -267,6 +267,45 @@ TEST_F(TrfeCommandTest, PredictsOnACloudWithNormalsAndOnAMesh) {
       0);
 }
 
+// `trfe fit-origin` fits the learned origin on rendered clouds, prints the origin table and
+// writes weights that carry it: predict then reports the origin. Bad values are clear errors.
+TEST_F(TrfeCommandTest, FitsTheLearnedOriginAndPredictReportsIt) {
+  ASSERT_EQ(train_->exit_code, 0) << train_->output;
+  TempDir tmp;
+  const std::string out = (tmp / "o.pt").string();
+  const CommandResult r = RunNcslam(
+      "trfe fit-origin --shapes 2 --clouds 1 --test-shapes 1 "
+      "--test-clouds 1 --weights " +
+      Weights() + " --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* text : {"Origin error on 4 rendered test clouds", "learned centred", "nosym",
+                           "square", "render training clouds: 8/8 (100%)", "written to"}) {
+    EXPECT_TRUE(Contains(r.output, text)) << text << "\n" << r.output;
+  }
+  io::WritePly(tmp / "cloud.ply", BoxCloud());
+  const CommandResult with =
+      RunNcslam("trfe predict --weights " + out + " --cloud " + (tmp / "cloud.ply").string());
+  ASSERT_EQ(with.exit_code, 0) << with.output;
+  EXPECT_TRUE(Contains(with.stdout_only, "(learned: the whole target's surface centroid)"))
+      << with.stdout_only;
+  const CommandResult without =
+      RunNcslam("trfe predict --weights " + Weights() + " --cloud " + (tmp / "cloud.ply").string());
+  EXPECT_FALSE(Contains(without.stdout_only, "learned")) << without.stdout_only;
+  // Fitting again prints the origin the file had beside the new one.
+  const CommandResult again =
+      RunNcslam("trfe fit-origin --shapes 1 --clouds 1 --test-shapes 1 --test-clouds 1 --weights " +
+                out + " --out " + (tmp / "o2.pt").string());
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_TRUE(Contains(again.stdout_only, "The learned origin the file had")) << again.output;
+  EXPECT_NE(
+      RunNcslam("trfe fit-origin --lambda 0 --weights " + Weights() + " --out " + out).exit_code,
+      0);
+  const CommandResult missing =
+      RunNcslam("trfe fit-origin --weights " + (tmp / "absent.pt").string() + " --out " + out);
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_TRUE(Contains(missing.output, "absent.pt")) << missing.output;
+}
+
 // `trfe ensemble` writes one file of several networks; eval scores it as one row and predict
 // uses every member, as --ensemble does for separate files.
 TEST_F(TrfeCommandTest, EnsembleFilesAreScoredAndUsedAsOne) {
