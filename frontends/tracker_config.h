@@ -240,7 +240,8 @@ void VisitTrackerConfig(TrackerConfig& c, Visitor&& visit) {
       "trfe.symmetric_origin", trfe.symmetric_origin,
       "TRF origin centred on the cloud's extent along the axes the category's symmetries reverse");
   visit("trfe.learned_origin", trfe.learned_origin,
-        "TRF origin from the weights' learned origin (whole-target centroid) where they have one");
+        "TRF origin from the weights' learned origin (whole-target centroid) where they have one "
+        "(off: measured worse on the presets)");
   visit("trfe.predict_on_model", trfe.predict_on_model,
         "one more prediction on samples of the model mesh after the reconstruction");
   visit("trfe.model_weight", trfe.model_weight,

@@ -70,8 +70,9 @@ struct TrfeConfig {
   bool symmetric_origin = true;
   // The origin from the weights' learned origin (trfe_origin_regressor.h: the whole target's
   // surface centroid regressed from the seen part) where the weights have one, instead of the
-  // seen cloud's centroid; symmetric_origin still centres it along the symmetric axes.
-  bool learned_origin = true;
+  // seen cloud's centroid; symmetric_origin still centres it along the symmetric axes. Off by
+  // default: better on rendered test clouds, worse on the presets (docs/TRFE.md).
+  bool learned_origin = false;
   // One more prediction after the reconstruction, on area-uniform samples of the model mesh
   // (with its normals): the seen surface without the keyframe clouds' uneven density, holes and
   // rows, closer to the network's training clouds (docs/TRFE.md). Its weight counts

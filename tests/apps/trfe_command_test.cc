@@ -291,6 +291,18 @@ TEST_F(TrfeCommandTest, FitsTheLearnedOriginAndPredictReportsIt) {
   const CommandResult without =
       RunNcslam("trfe predict --weights " + Weights() + " --cloud " + (tmp / "cloud.ply").string());
   EXPECT_FALSE(Contains(without.stdout_only, "learned")) << without.stdout_only;
+  // With trfe.learned_origin the tracker takes its origin from such weights; run.yaml says so.
+  CommandResult run =
+      RunNcslam("generate --preset demo --frames 12 --out " + (tmp / "seq").string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  std::ofstream(tmp / "learned.yaml") << "trfe: {learned_origin: true}\n";
+  run = RunNcslam("track --no-plot --no-recon --trfe-weights " + out + " --config " +
+                  (tmp / "learned.yaml").string() + " --data " + (tmp / "seq").string() +
+                  " --out " + (tmp / "run").string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::string yaml = test::ReadFile(tmp / "run" / "run.yaml");
+  EXPECT_TRUE(Contains(yaml, "  origin: \"learned origin of the merged keyframe cloud")) << yaml;
+  EXPECT_TRUE(Contains(yaml, "learned_origin: true")) << yaml;
   // Fitting again prints the origin the file had beside the new one.
   const CommandResult again =
       RunNcslam("trfe fit-origin --shapes 1 --clouds 1 --test-shapes 1 --test-clouds 1 --weights " +

@@ -323,6 +323,8 @@ TEST(TrfFusion, TheLearnedOriginIsUsedWhereTheWeightsHaveOne) {
   const trfe::TrfePredictor predictor(dir.path() / "w.pt");
   const MemoryPool pool = BoxPool();
   TrfeConfig config;
+  EXPECT_FALSE(config.learned_origin);  // off by default
+  config.learned_origin = true;
   config.symmetric_origin = false;  // whatever category the untrained network answers
   FactorGraph graph;
   TrfFusion fusion(config, graph);
