@@ -25,9 +25,30 @@ std::filesystem::path Weights() {
   return path;
 }
 
+// The same weights with a learned origin (zero regressions: the cost does not depend on them),
+// written once to a temporary file.
+std::filesystem::path WeightsWithOrigin() {
+  static const std::filesystem::path path = [] {
+    ncslam::trfe::TrfeNet net = ncslam::trfe::LoadTrfeEnsemble(Weights()).front();
+    ncslam::trfe::TrfeOriginRegressor origin;
+    const auto rows = net->FeatureWidth() + ncslam::trfe::kOriginQuantileFeatures + 1;
+    for (int64_t k = 0; k < net->options().num_categories; ++k) {
+      origin.weights.push_back(Eigen::MatrixXd::Zero(rows, 3));
+    }
+    net->set_origin_regressor(origin);
+    const auto out = std::filesystem::temp_directory_path() / "ncslam_bench_trfe_origin.pt";
+    ncslam::trfe::SaveTrfeWeights(net, out);
+    return out;
+  }();
+  return path;
+}
+
+// Arguments: threads, views, and 1 for weights with a learned origin (its extra cost: the
+// input-frame cloud's area-uniform centroid and quantiles, and one small product).
 void BM_TrfePredict(benchmark::State& state) {
   torch::set_num_threads(static_cast<int>(state.range(0)));
-  const ncslam::trfe::TrfePredictor predictor(Weights(), static_cast<int>(state.range(1)));
+  const ncslam::trfe::TrfePredictor predictor(state.range(2) ? WeightsWithOrigin() : Weights(),
+                                              static_cast<int>(state.range(1)));
   const auto shape = ncslam::sim::MakeTrfeShape(ncslam::sim::ShapeCategory::kNoSymmetry, 900001,
                                                 ncslam::sim::TrfeShapeOptions{});
   ncslam::sim::TrfeCloudOptions options;
@@ -38,8 +59,8 @@ void BM_TrfePredict(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_TrfePredict)
-    ->ArgsProduct({{1, 2}, {1, 2, 4}})
-    ->ArgNames({"threads", "views"})
+    ->ArgsProduct({{1, 2}, {1, 2, 4}, {0, 1}})
+    ->ArgNames({"threads", "views", "origin"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
