@@ -49,6 +49,9 @@ TrfeOriginRegressor FitTrfeOrigin(TrfeNetImpl& net, const std::vector<sim::TrfeC
         const torch::Tensor input = StackInput(batch, InputFrameOf(net.options()), &R_cloud_input);
         const torch::Tensor f = net.Encode(input).to(torch::kDouble).contiguous();
         for (size_t i = begin; i < end; ++i) {
+          // A network of fewer categories (an older three-category one) has no regression for
+          // the others' clouds.
+          if (static_cast<int64_t>(clouds[i].category) >= net.options().num_categories) continue;
           const Eigen::Matrix3d& R = R_cloud_input[i - begin];
           const OriginGeometry geometry = MakeOriginGeometry(RotateCloud(batch[i - begin], R));
           const Eigen::VectorXd feature = Eigen::Map<const Eigen::VectorXd>(

@@ -15,9 +15,11 @@
 namespace ncslam::trfe {
 
 // Fits `net`'s learned origin on `clouds` (each with its true category, centroid and scale:
-// the true origin is -centroid / scale in the normalised frame) and sets it on the network.
-// lambda: the ridge weight per cloud (trfe_origin_regressor.h). progress(done, total) per
-// batch. Throws std::invalid_argument for no clouds or a lambda that is not positive.
+// the true origin is -centroid / scale in the normalised frame) and sets it on the network;
+// clouds of a category the network does not have are left out. lambda: the ridge weight per
+// cloud (trfe_origin_regressor.h). progress(done, total) per batch. Throws
+// std::invalid_argument for no clouds (of the network's categories) or a lambda that is not
+// positive.
 TrfeOriginRegressor FitTrfeOrigin(TrfeNetImpl& net, const std::vector<sim::TrfeCloud>& clouds,
                                   double lambda, int batch_size = 32,
                                   const std::function<void(int done, int total)>& progress = {});

@@ -51,6 +51,14 @@ TEST(FitTrfeOrigin, InterpolatesItsTrainingCloudsThroughTheInferencePath) {
   if (after.per_category[0].clouds > 0) {  // nosym centres no axis: centring changes nothing
     EXPECT_NEAR(after.per_category[0].learned_centred, after.per_category[0].learned, 1e-12);
   }
+  // A three-category network (no `square`) leaves the square clouds out.
+  TrfeNetOptions three = test::SmallNetOptions();
+  three.num_categories = 3;
+  TrfeNet net3(three);
+  const std::vector<sim::TrfeCloud> truth =
+      MakeRenderedTrfeClouds(sim::TrfeSplit::kTrain, 3, 1, {}, /*seed=*/4);
+  const TrfeOriginRegressor r3 = FitTrfeOrigin(*net3, truth, 1e-3);
+  EXPECT_EQ(r3.clouds, (std::vector<int>{3, 3, 3}));
   EXPECT_THROW(FitTrfeOrigin(*net, {}, 1e-3), std::invalid_argument);
   EXPECT_THROW(FitTrfeOrigin(*net, clouds, 0.0), std::invalid_argument);
 }
