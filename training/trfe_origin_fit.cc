@@ -47,17 +47,16 @@ TrfeOriginRegressor FitTrfeOrigin(TrfeNetImpl& net, const std::vector<sim::TrfeC
         for (size_t i = begin; i < end; ++i) batch.push_back(clouds[i].points_normals);
         std::vector<Eigen::Matrix3d> R_cloud_input;
         const torch::Tensor input = StackInput(batch, InputFrameOf(net.options()), &R_cloud_input);
-        const torch::Tensor f = net.Encode(input).to(torch::kDouble).contiguous();
+        const torch::Tensor encoded = net.Encode(input);
         for (size_t i = begin; i < end; ++i) {
           // A network of fewer categories (an older three-category one) has no regression for
           // the others' clouds.
           if (static_cast<int64_t>(clouds[i].category) >= net.options().num_categories) continue;
           const Eigen::Matrix3d& R = R_cloud_input[i - begin];
-          const OriginGeometry geometry = MakeOriginGeometry(RotateCloud(batch[i - begin], R));
-          const Eigen::VectorXd feature = Eigen::Map<const Eigen::VectorXd>(
-              f[static_cast<int64_t>(i - begin)].data_ptr<double>(), f.size(1));
-          features.push_back(OriginFeatures(feature, geometry));
-          offsets.push_back(R.transpose() * TrueOrigin(clouds[i]) - geometry.reference);
+          const OriginInput in =
+              MakeOriginInput(batch[i - begin], R, encoded, static_cast<int64_t>(i - begin));
+          features.push_back(in.features);
+          offsets.push_back(R.transpose() * TrueOrigin(clouds[i]) - in.geometry.reference);
           categories.push_back(static_cast<int>(clouds[i].category));
         }
       },
@@ -106,13 +105,12 @@ TrfeOriginScores ScoreTrfeOrigin(const std::vector<TrfeNetImpl*>& nets,
         }
       },
       progress);
-  for (TrfeOriginScore* s : {&scores.per_category[0], &scores.per_category[1],
-                             &scores.per_category[2], &scores.per_category[3], &scores.all}) {
-    if (s->clouds == 0) continue;
-    for (double* v : {&s->seen, &s->seen_centred, &s->learned, &s->learned_centred}) {
-      *v /= s->clouds;
-    }
-  }
+  auto mean = [](TrfeOriginScore& s) {
+    if (s.clouds == 0) return;
+    for (double* v : {&s.seen, &s.seen_centred, &s.learned, &s.learned_centred}) *v /= s.clouds;
+  };
+  for (TrfeOriginScore& s : scores.per_category) mean(s);
+  mean(scores.all);
   return scores;
 }
 

@@ -38,6 +38,16 @@ torch::Tensor StackInput(const std::vector<CloudMatrix6f>& clouds, InputFrame fr
   return batch;
 }
 
+OriginInput MakeOriginInput(const CloudMatrix6f& cloud, const Eigen::Matrix3d& R_cloud_input,
+                            const torch::Tensor& encoded, int64_t row) {
+  const torch::Tensor f = encoded[row].to(torch::kDouble).contiguous();
+  OriginInput input;
+  input.geometry = MakeOriginGeometry(RotateCloud(cloud, R_cloud_input));
+  input.features = OriginFeatures(
+      Eigen::Map<const Eigen::VectorXd>(f.data_ptr<double>(), f.numel()), input.geometry);
+  return input;
+}
+
 std::vector<Eigen::Matrix3d> ToMatrices(const torch::Tensor& R) {
   auto r = R.to(torch::kDouble).contiguous();
   std::vector<Eigen::Matrix3d> out(r.size(0));
@@ -156,16 +166,13 @@ std::vector<TrfePrediction> PredictEnsemble(const std::vector<TrfeNetImpl*>& net
     if (!net.origin_regressor().empty()) {
       // The learned origin from each cloud's first view, with the chosen category's weights.
       ++origin_members;
-      const torch::Tensor feature = m.output.feature.to(torch::kDouble).contiguous();
       for (int64_t b = 0; b < batch; ++b) {
         const int64_t row = b * m.views;
         const Eigen::Matrix3d& R_cloud_input = m.R_cloud_input[row];
-        const OriginGeometry geometry = MakeOriginGeometry(RotateCloud(clouds[b], R_cloud_input));
-        const Eigen::VectorXd f =
-            Eigen::Map<const Eigen::VectorXd>(feature[row].data_ptr<double>(), feature.size(1));
+        const OriginInput in = MakeOriginInput(clouds[b], R_cloud_input, m.output.feature, row);
         origin_sum[b] += R_cloud_input * net.origin_regressor().Predict(
                                              static_cast<int>(category[b].item<int64_t>()),
-                                             OriginFeatures(f, geometry), geometry);
+                                             in.features, in.geometry);
       }
     }
     for (int64_t b = 0; b < batch; ++b) {

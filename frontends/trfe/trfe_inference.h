@@ -57,6 +57,16 @@ std::vector<TrfePrediction> PredictEnsemble(const std::vector<TrfeNetImpl*>& net
                                             const std::vector<CloudMatrix6f>& clouds,
                                             int views = 0);
 
+// The learned origin's input of one cloud (trfe_origin_regressor.h): its geometry in the input
+// frame R_cloud_input and the features [feature ; quantiles ; 1], the feature being row `row` of
+// the encoder's (B, FeatureWidth()) output. Inference and the fit both build it here.
+struct OriginInput {
+  OriginGeometry geometry;
+  Eigen::VectorXd features;
+};
+OriginInput MakeOriginInput(const CloudMatrix6f& cloud, const Eigen::Matrix3d& R_cloud_input,
+                            const torch::Tensor& encoded, int64_t row);
+
 // (B, 3, 3) float tensor to Eigen matrices.
 std::vector<Eigen::Matrix3d> ToMatrices(const torch::Tensor& R);
 
