@@ -150,7 +150,9 @@ Eigen::Vector2d DrawPanelAngles(const std::vector<SE3>& symmetries,
   }
   const double max_angle = DegToRad(options.max_angle_deg);
   const double plus = TrfeUniform(rng, -max_angle, max_angle);
-  return {plus, opposite ? -plus : TrfeUniform(rng, -max_angle, max_angle)};
+  if (opposite) return {plus, -plus};
+  const double other = TrfeUniform(rng, -max_angle, max_angle);  // drawn either way
+  return {plus, TrfeUniform(rng, 0.0, 1.0) < options.same_angle_share ? plus : other};
 }
 
 void ArticulatePanels(const std::array<Eigen::Vector3d, 2>& panel_centroids,

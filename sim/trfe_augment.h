@@ -84,12 +84,16 @@ std::vector<int> SelectSamples(const TrfeShape& shape,
 struct TrfeArticulationOptions {
   bool enabled = true;
   double max_angle_deg = 45.0;  // each wing turned by an angle uniform in [-max, max]
+  // Where the wings may turn independently (every symmetry keeps +Y), the share of clouds in
+  // which both take the same angle, as sun-tracking arrays on one drive axis do (Hubble's,
+  // Landsat's): their panels then tilt the cloud's dominant surface normal by the full angle.
+  double same_angle_share = 0.5;
 };
 
 // Angles (radians) about +Y of the +Y wing ([0]) and the -Y wing ([1]), tied so that the
-// symmetries still hold: independent when every symmetry keeps +Y; opposite when one maps +Y to
-// -Y (two-fold: the half turns about X and Z swap the wings and reverse the angle); zero when
-// one moves Y off its axis (axial, cube).
+// symmetries still hold: independent (or, in the share `same_angle_share`, equal) when every
+// symmetry keeps +Y; opposite when one maps +Y to -Y (two-fold: the half turns about X and Z swap
+// the wings and reverse the angle); zero when one moves Y off its axis (axial, cube).
 Eigen::Vector2d DrawPanelAngles(const std::vector<SE3>& symmetries,
                                 const TrfeArticulationOptions& options, std::mt19937_64& rng);
 // Turns each wing's panel samples (and normals) by its angle about the axis parallel to body Y

@@ -173,6 +173,8 @@ void TrfeCloudOptions::Validate() const {
   Require(InRange(dropout.max_fraction, 0.0, 0.99), "dropout max_fraction must be in [0, 0.99]");
   Require(InRange(articulation.max_angle_deg, 0.0, 180.0),
           "articulation max_angle_deg must be in [0, 180]");
+  Require(InRange(articulation.same_angle_share, 0.0, 1.0),
+          "articulation same_angle_share must be in [0, 1]");
   Require(scaling.min_factor > 0.0 && scaling.max_factor >= scaling.min_factor &&
               std::isfinite(scaling.max_factor),
           "scaling needs 0 < min_factor <= max_factor");

@@ -178,9 +178,22 @@ TEST(TrfeArticulation, OnlyPanelSamplesMoveRigidlyAboutTheirWingAxis) {
 TEST(TrfeArticulation, AnglesAreTiedByTheSymmetries) {
   TrfeArticulationOptions options;
   std::mt19937_64 rng(8);
+  options.same_angle_share = 0.0;
   const Eigen::Vector2d free = DrawPanelAngles({SE3()}, options, rng);
   EXPECT_NE(free[0], free[1]);
   EXPECT_LE(free.cwiseAbs().maxCoeff(), M_PI / 4);
+  options.same_angle_share = 1.0;
+  const Eigen::Vector2d same = DrawPanelAngles({SE3()}, options, rng);
+  EXPECT_NE(same[0], 0.0);
+  EXPECT_EQ(same[1], same[0]);
+  // The default: about half of the free pairs equal (the sun-tracking drive), the others not.
+  options = TrfeArticulationOptions();
+  int equal = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Vector2d a = DrawPanelAngles({SE3()}, options, rng);
+    equal += a[0] == a[1];
+  }
+  EXPECT_NEAR(equal / 2000.0, options.same_angle_share, 0.05);
   const Eigen::Vector2d two_fold = DrawPanelAngles(TwoFoldSymmetries(), options, rng);
   EXPECT_NE(two_fold[0], 0.0);
   EXPECT_EQ(two_fold[1], -two_fold[0]);

@@ -177,6 +177,9 @@ TEST(TrfeCloud, BadOptionsAreClearErrors) {
   options = {};
   options.scaling.min_factor = 0.0;
   EXPECT_THROW(MakeTrfeCloud(shape, options, 0), std::invalid_argument);
+  options = {};
+  options.articulation.same_angle_share = 1.5;
+  EXPECT_THROW(MakeTrfeCloud(shape, options, 0), std::invalid_argument);
   EXPECT_THROW(MakeTrfeCloud(TrfeShape(), {}, 0), std::invalid_argument);
 }
 
