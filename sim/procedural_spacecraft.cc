@@ -256,9 +256,10 @@ SpacecraftModel MakeRandomSpacecraft(ShapeCategory category, unsigned seed) {
     // not), sometimes high-gain antennas on booms along +-Z and, sometimes, a docking fixture
     // (a neck and a ring) on the aft bulkhead. The proportions span those of real telescopes:
     // up to 8 radii long (Hubble: 6.3), an aft shroud up to 1.45 times the tube's radius
-    // (Hubble: 1.4), wings up to 6.5 radii long (Hubble: 5.8) mounted anywhere from the aft
-    // shroud to a little forward of the middle (Hubble's are near the middle): where the wings
-    // sit must not tell the aperture's end, the open tube and its door must.
+    // (Hubble: 1.4), wings up to 6.5 radii long (Hubble: 5.8) mounted anywhere along the tube
+    // (Hubble's are near the middle): where the wings sit must not tell the aperture's end (a
+    // network trained on wings always near the aft end took it for its cue and reversed a
+    // Hubble whose wings are a little forward of the middle); the open tube and its door must.
     const double radius = range(0.5, 2.2), length = range(2.5, 8.0) * radius;
     const double x0 = -0.5 * length, x1 = 0.5 * length;
     const double aft = range(0.2, 0.4) * length;
@@ -272,8 +273,10 @@ SpacecraftModel MakeRandomSpacecraft(ShapeCategory category, unsigned seed) {
         At(Eigen::Vector3d(x1, 0, radius), kY, -(door)) * At(Eigen::Vector3d(0, 0, -radius)),
         radius, 0.05 * radius, 48, white);
     const Eigen::Vector2d panel(range(0.4, 1.2) * aft, range(2.0, 6.5) * radius);
-    // One draw, as before, over a wider span (it was x0 + (0.3..0.7) * aft, always aft).
-    const double wing_x = x0 + range(0.06, 0.62) * length, yoke = range(0.1, 0.4) * radius;
+    // One draw, as before, uniform over the span that keeps the panels on the tube (it was
+    // x0 + (0.3..0.7) * aft, always aft).
+    const double wing_x = x0 + 0.5 * panel.x() + range(0.0, 1.0) * (length - panel.x());
+    const double yoke = range(0.1, 0.4) * radius;
     const int panels = 1 + static_cast<int>(rng() % 2);
     AddWing(b, 1.0, radius, yoke, panels, panel, cells, metal, wing_x);
     const bool equal = u(rng) < 0.7;
@@ -293,10 +296,10 @@ SpacecraftModel MakeRandomSpacecraft(ShapeCategory category, unsigned seed) {
     if (u(rng) < 0.4) {
       // A docking fixture on the aft bulkhead (Hubble's soft-capture ring): a narrow neck and a
       // ring wider than it, along -X. Drawn last, so the draws above keep their values.
-      const double neck = range(0.25, 0.5) * radius, neck_length = range(0.15, 0.5) * radius;
+      const double neck = range(0.25, 0.5) * radius, neck_length = range(0.15, 1.5) * radius;
       b.AddCylinder(At(Eigen::Vector3d(x0 - neck_length, 0, 0)), neck, neck_length, 24, metal);
       b.AddCylinder(At(Eigen::Vector3d(x0 - neck_length - 0.05 * radius, 0, 0)),
-                    range(1.4, 2.2) * neck, 0.05 * radius, 24, metal);
+                    range(1.3, 1.9) * neck, 0.05 * radius, 24, metal);
     }
     return build("telescope", {SE3()});
   }

@@ -50,8 +50,8 @@ INSTANTIATE_TEST_SUITE_P(Library, ProceduralModelTest,
 
 // Every third nosym seed is a telescope whose aperture door (hinged at the +Z rim) breaks the
 // half turn about X that its tube and equal wings would have: a small part of the surface, so the
-// defect is above a symmetry's (< 0.7, above) by less than a large part's (0.99 for seed 9, whose
-// aft docking fixture adds surface that the half turn keeps); square prisms are not cubes.
+// defect is above a symmetry's (< 0.7, above) by less than a large part's (down to about 1 where
+// an aft docking fixture adds surface that the half turn keeps); square prisms are not cubes.
 TEST(ProceduralSpacecraft, TelescopesAndSquarePrismsHaveNoExtraSymmetry) {
   for (unsigned seed : {3u, 6u, 9u, 12u}) {
     const SpacecraftModel telescope = MakeRandomSpacecraft(ShapeCategory::kNoSymmetry, seed);
