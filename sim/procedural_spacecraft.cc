@@ -268,7 +268,10 @@ SpacecraftModel MakeRandomSpacecraft(ShapeCategory category, unsigned seed) {
                   false);
     b.AddCylinder(At(Eigen::Vector3d(x0 + aft + 0.05 * length, 0, 0)), 0.95 * radius,
                   0.9 * (length - aft), 48, black, true, false);  // baffle
-    const double door = range(60.0, 120.0) * M_PI / 180.0;        // added below, unless left out
+    const double door = range(60.0, 120.0) * M_PI / 180.0;
+    b.AddCylinder(
+        At(Eigen::Vector3d(x1, 0, radius), kY, -(door)) * At(Eigen::Vector3d(0, 0, -radius)),
+        radius, 0.05 * radius, 48, white);
     const Eigen::Vector2d panel(range(0.4, 1.2) * aft, range(2.0, 6.5) * radius);
     // One draw, as before, uniform over the span that keeps the panels on the tube (it was
     // x0 + (0.3..0.7) * aft, always aft).
@@ -277,10 +280,9 @@ SpacecraftModel MakeRandomSpacecraft(ShapeCategory category, unsigned seed) {
     const int panels = 1 + static_cast<int>(rng() % 2);
     AddWing(b, 1.0, radius, yoke, panels, panel, cells, metal, wing_x);
     const bool equal = u(rng) < 0.7;
-    const int short_panels = equal ? panels : std::max(1, panels - 1);
-    const double short_ratio = equal ? 1.0 : range(0.5, 1.0);
-    AddWing(b, -1.0, radius, yoke, short_panels,
-            Eigen::Vector2d(panel.x(), short_ratio * panel.y()), cells, metal, wing_x);
+    AddWing(b, -1.0, radius, yoke, equal ? panels : std::max(1, panels - 1),
+            equal ? panel : Eigen::Vector2d(panel.x(), range(0.5, 1.0) * panel.y()), cells, metal,
+            wing_x);
     if (u(rng) < 0.6) {
       const double boom = range(0.8, 1.6) * radius, dish = range(0.15, 0.35) * radius;
       const double ax = range(-0.3, 0.1) * length;
@@ -298,15 +300,6 @@ SpacecraftModel MakeRandomSpacecraft(ShapeCategory category, unsigned seed) {
       b.AddCylinder(At(Eigen::Vector3d(x0 - neck_length, 0, 0)), neck, neck_length, 24, metal);
       b.AddCylinder(At(Eigen::Vector3d(x0 - neck_length - 0.05 * radius, 0, 0)),
                     range(1.3, 1.9) * neck, 0.05 * radius, 24, metal);
-    }
-    // The aperture door, hinged at the +Z rim. Where the wings are clearly unequal (they then tell
-    // +Y from -Y), half of the telescopes have none (a mesh may leave it out, or the door may be
-    // hidden): the open end alone must then tell the aperture. Drawn last.
-    const bool unequal = short_panels < panels || short_ratio < 0.8;
-    if (!unequal || u(rng) < 0.5) {
-      b.AddCylinder(
-          At(Eigen::Vector3d(x1, 0, radius), kY, -(door)) * At(Eigen::Vector3d(0, 0, -radius)),
-          radius, 0.05 * radius, 48, white);
     }
     return build("telescope", {SE3()});
   }
