@@ -105,6 +105,7 @@ const std::map<std::string, ParameterRange>& Ranges() {
       {"trfe.min_support", Closed(0, 1000)},
       {"trfe.sigma_translation_ratio", Positive(100)},
       {"trfe.model_weight", NonNegative(100)},
+      {"trfe.views", Closed(0, 4)},
       {"recon.voxel_size", Closed(0, 10)},
       {"recon.voxels_per_diagonal", Closed(8, 4096)},
       {"recon.min_voxel_size", Positive(10)},

@@ -246,6 +246,9 @@ void VisitTrackerConfig(TrackerConfig& c, Visitor&& visit) {
         "one more prediction on samples of the model mesh after the reconstruction");
   visit("trfe.model_weight", trfe.model_weight,
         "weight of that prediction against one on the pool's merged cloud");
+  visit("trfe.views", trfe.views,
+        "input views (principal-axes flips, 1..4) each prediction combines; 0: the weights' "
+        "default");
   auto& rc = c.recon;
   visit("recon.enabled", rc.enabled, "build the model (model.ply) in a background thread");
   visit("recon.pose_optimisation", rc.pose_optimisation,

@@ -79,6 +79,11 @@ struct TrfeConfig {
   // model_weight times as much as a prediction on the pool's merged cloud.
   bool predict_on_model = true;
   double model_weight = 4.0;
+  // Input views each prediction combines: the principal-axes flips of the network's input frame
+  // (trfe_inference.h; 1..4, 0: the weights' own default, 4 for weights trained with flip views,
+  // else 1). More views cost that many times the inference and read the target's direction
+  // less from the input frame's signs (docs/TRFE.md).
+  int views = 0;
 };
 
 inline constexpr int kCoverageDirections = 100;

@@ -86,7 +86,8 @@ void WriteTrfeYaml(std::ostream& out, const TrackSummary& s) {
   const TrfEstimate& e = *s.trf;
   const TrfPrediction& latest = e.latest();
   const trfe::TrfePrediction& p = latest.prediction;
-  out << "  state: done\n  after_frame: " << latest.frame_index << "\n  trigger: " << latest.trigger
+  out << "  state: done\n  network: " << YamlQuoted(s.trfe_network)
+      << "\n  after_frame: " << latest.frame_index << "\n  trigger: " << latest.trigger
       << "\n  coverage: " << latest.coverage << "\n  keyframes: " << latest.keyframes
       << "\n  cloud_points: " << latest.cloud_points << "\n  category: " << p.category_name
       << "\n  confidence: " << p.confidence
@@ -223,7 +224,13 @@ std::unique_ptr<trfe::TrfePredictor> LoadPredictor(const TrackOptions& options, 
     *note = "no weights (models/trfe_net.pt missing; give --trfe-weights)";
     return nullptr;
   }
-  return std::make_unique<trfe::TrfePredictor>(weights);
+  try {
+    return std::make_unique<trfe::TrfePredictor>(weights, options.config.trfe.views);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(e.what()) +
+                                " (trfe.views: " + std::to_string(options.config.trfe.views) +
+                                " in the configuration)");
+  }
 }
 
 // The TRF estimate moved by the one symmetry candidate of the true model that brings it closest
@@ -359,6 +366,7 @@ TrackSummary TrackSequence(const TrackOptions& options) {
   TrackSummary summary;
   summary.notes = reader.notes();
   const std::unique_ptr<trfe::TrfePredictor> predictor = LoadPredictor(options, &summary.trfe_note);
+  if (predictor) summary.trfe_network = predictor->Describe();
   const TrfeConfig& trfe_config = options.config.trfe;
   const fs::path pose_dir = options.out / io::kPoseDir;
   io::PoseMap estimates;  // T_cam_srf of every frame with a pose

@@ -72,6 +72,7 @@ struct TrackSummary {
   std::optional<TrfEstimate> trf;                     // when TRFE ran
   std::string evaluation_error;  // why the scores are missing though ground truth exists
   std::string trfe_note;         // why it did not (disabled, no weights, ...)
+  std::string trfe_network;      // the weights file and network it ran (TrfePredictor::Describe)
   // The reconstruction (config.recon.enabled): rounds, sizes, and the model written.
   std::optional<recon::ReconSummary> recon;
   int model_vertices = 0;  // in model.ply (0: none written)

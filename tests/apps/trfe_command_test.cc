@@ -318,6 +318,35 @@ TEST_F(TrfeCommandTest, FitsTheLearnedOriginAndPredictReportsIt) {
   EXPECT_TRUE(Contains(missing.output, "absent.pt")) << missing.output;
 }
 
+// trfe.views: the tracker combines that many input views per prediction; run.yaml names the
+// network and its views. Views outside 0..4 are refused before the run, naming the key.
+TEST_F(TrfeCommandTest, TrackCombinesTheConfiguredViews) {
+  ASSERT_EQ(train_->exit_code, 0) << train_->output;
+  TempDir tmp;
+  CommandResult run =
+      RunNcslam("generate --preset demo --frames 12 --out " + (tmp / "seq").string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  auto track = [&](const std::string& yaml, const std::string& out) {
+    std::ofstream(tmp / "views.yaml") << yaml;
+    return RunNcslam("track --no-plot --no-recon --trfe-weights " + Weights() + " --config " +
+                     (tmp / "views.yaml").string() + " --data " + (tmp / "seq").string() +
+                     " --out " + (tmp / out).string());
+  };
+  for (const int views : {1, 2}) {
+    const std::string out = "run" + std::to_string(views);
+    run = track("trfe: {views: " + std::to_string(views) + "}\n", out);
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    const std::string yaml = test::ReadFile(tmp / out / "run.yaml");
+    const std::string expected = views == 1 ? "; 1 view)\"" : "; 2 views)\"";
+    EXPECT_TRUE(Contains(yaml, "  network: \"" + Weights())) << yaml;
+    EXPECT_TRUE(Contains(yaml, expected)) << expected << "\n" << yaml;
+    EXPECT_TRUE(Contains(yaml, "views: " + std::to_string(views))) << yaml;
+  }
+  run = track("trfe: {views: 5}\n", "run5");
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_TRUE(Contains(run.output, "trfe.views")) << run.output;
+}
+
 // `trfe ensemble` writes one file of several networks; eval scores it as one row and predict
 // uses every member, as --ensemble does for separate files.
 TEST_F(TrfeCommandTest, EnsembleFilesAreScoredAndUsedAsOne) {
