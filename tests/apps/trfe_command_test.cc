@@ -345,6 +345,21 @@ TEST_F(TrfeCommandTest, TrackCombinesTheConfiguredViews) {
   run = track("trfe: {views: 5}\n", "run5");
   EXPECT_NE(run.exit_code, 0);
   EXPECT_TRUE(Contains(run.output, "trfe.views")) << run.output;
+  // A network without the principal-axes input frame has one view only: the error names the
+  // weights file and the key.
+  const std::string raw = (tmp / "raw.pt").string();
+  run = RunNcslam(
+      "trfe train --shapes 2 --validation-shapes 1 --pretrain-epochs 0 --epochs 1 --batch 2 "
+      "--max-steps 1 --raw-frame --out " +
+      raw);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  std::ofstream(tmp / "views.yaml") << "trfe: {views: 2}\n";
+  run = RunNcslam("track --no-plot --no-recon --trfe-weights " + raw + " --config " +
+                  (tmp / "views.yaml").string() + " --data " + (tmp / "seq").string() + " --out " +
+                  (tmp / "raw_run").string());
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_TRUE(Contains(run.output, raw)) << run.output;
+  EXPECT_TRUE(Contains(run.output, "(trfe.views: 2 in the configuration)")) << run.output;
 }
 
 // `trfe ensemble` writes one file of several networks; eval scores it as one row and predict
