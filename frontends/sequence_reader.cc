@@ -82,6 +82,19 @@ cv::Mat ReadImage(const fs::path& path, const char* what) {
     throw std::runtime_error(fmt::format("{}: {} image not found", path.string(), what));
   }
   CheckPngSize(path, what);
+  // Only PNGs reach OpenCV: cv::imread picks its decoder from the content, and some of them
+  // (GDCM for a file with a DICOM preamble) abort the process on a malformed file.
+  {
+    std::ifstream in(path, std::ios::binary);
+    unsigned char signature[8] = {};
+    static const unsigned char kPng[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    if (!in.read(reinterpret_cast<char*>(signature), sizeof signature) ||
+        std::memcmp(signature, kPng, sizeof kPng) != 0) {
+      throw std::runtime_error(
+          fmt::format("{}: cannot decode the {} image (not a PNG file; sequences store PNG frames)",
+                      path.string(), what));
+    }
+  }
   cv::Mat image;
   try {
     image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);

@@ -160,7 +160,11 @@ TEST(SequenceReaderTest, FrameErrorsNameTheFile) {
        },
        "depth image is 100x100, but the colour image is 640x480"},
       {"rgb/000000.png", [](const fs::path& p) { test::WriteFile(p, "not a png"); },
-       "cannot decode the colour image"},
+       "cannot decode the colour image (not a PNG file"},
+      // A DICOM preamble: OpenCV's DICOM decoder would abort the process on it.
+      {"depth/000000.png",
+       [](const fs::path& p) { test::WriteFile(p, std::string(128, '\0') + "DICMt\n"); },
+       "cannot decode the depth image (not a PNG file"},
       {"rgb/000000.png",
        [&](const fs::path& p) { cv::imwrite(p.string(), cv::Mat(size, CV_16UC3, cv::Scalar(9))); },
        "colour image must be 8-bit grey, RGB or RGBA, found 16-bit 3-channel"},
