@@ -54,14 +54,22 @@ std::string DescribeType(const cv::Mat& image) {
 // bytes, would otherwise cost gigabytes (OpenCV's own limit is 2^30 pixels).
 constexpr std::uint64_t kMaxImagePixels = std::uint64_t{1} << 26;
 
-// Throws naming the file when it is a PNG whose header (IHDR) claims more than kMaxImagePixels;
-// files that are not PNGs are left to the decoder.
-void CheckPngSize(const fs::path& path, const char* what) {
+// Throws naming the file when it does not start with the PNG signature (cv::imread picks its
+// decoder from the content, and some of them, GDCM for a file with a DICOM preamble, abort the
+// process on a malformed file; sequences store PNG frames), or when its header (IHDR) claims
+// more than kMaxImagePixels. A PNG cut short of its header is left to the decoder.
+void CheckPngHeader(const fs::path& path, const char* what) {
   std::ifstream in(path, std::ios::binary);
   unsigned char header[24] = {};
-  if (!in.read(reinterpret_cast<char*>(header), sizeof header)) return;
+  in.read(reinterpret_cast<char*>(header), sizeof header);
+  const std::streamsize read = in.gcount();
   static const unsigned char kSignature[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (std::memcmp(header, kSignature, 8) != 0 || std::memcmp(header + 12, "IHDR", 4) != 0) return;
+  if (read < 8 || std::memcmp(header, kSignature, 8) != 0) {
+    throw std::runtime_error(
+        fmt::format("{}: cannot decode the {} image (not a PNG file; sequences store PNG frames)",
+                    path.string(), what));
+  }
+  if (read < 24 || std::memcmp(header + 12, "IHDR", 4) != 0) return;
   const auto big_endian = [&](int at) {
     return std::uint64_t{header[at]} << 24 | std::uint64_t{header[at + 1]} << 16 |
            std::uint64_t{header[at + 2]} << 8 | std::uint64_t{header[at + 3]};
@@ -75,26 +83,13 @@ void CheckPngSize(const fs::path& path, const char* what) {
 }
 
 // Reads an image as stored (no conversion). Throws naming the file when it is missing, does
-// not decode, or is a PNG larger than kMaxImagePixels.
+// is not a PNG, does not decode, or is larger than kMaxImagePixels.
 cv::Mat ReadImage(const fs::path& path, const char* what) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) {
     throw std::runtime_error(fmt::format("{}: {} image not found", path.string(), what));
   }
-  CheckPngSize(path, what);
-  // Only PNGs reach OpenCV: cv::imread picks its decoder from the content, and some of them
-  // (GDCM for a file with a DICOM preamble) abort the process on a malformed file.
-  {
-    std::ifstream in(path, std::ios::binary);
-    unsigned char signature[8] = {};
-    static const unsigned char kPng[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-    if (!in.read(reinterpret_cast<char*>(signature), sizeof signature) ||
-        std::memcmp(signature, kPng, sizeof kPng) != 0) {
-      throw std::runtime_error(
-          fmt::format("{}: cannot decode the {} image (not a PNG file; sequences store PNG frames)",
-                      path.string(), what));
-    }
-  }
+  CheckPngHeader(path, what);
   cv::Mat image;
   try {
     image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
