@@ -24,6 +24,23 @@ std::string FrameList(const std::vector<int>& frames, size_t max_listed) {
 // make the whole output unreadable to a JSON parser).
 std::string JsonNumber(double v) { return std::isfinite(v) ? fmt::format("{}", v) : "null"; }
 
+// A JSON string: quotes, backslashes and control characters escaped (the trigger and category
+// names come from run.yaml, which a person may have edited).
+std::string JsonString(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      out += fmt::format("\\u{:04x}", static_cast<int>(c));
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
 }  // namespace
 
 std::string FormatEvaluationTable(const RunEvaluation& evaluation) {
@@ -86,6 +103,14 @@ std::string FormatEvaluationTable(const RunEvaluation& evaluation) {
                       fmt::format("{:.4f} cm", 100.0 * o.floor), o.floor_relative));
     }
   }
+  if (!evaluation.trf_predictions.empty()) {
+    out += "  TRFE predictions, each scored as if the run had kept its frame (E_R, mean):\n";
+    for (const TrfPredictionScore& p : evaluation.trf_predictions) {
+      out += fmt::format("    after frame {:<5} {:<16} {:<8} weight {:<7.3f} {:>9.2f} deg{}\n",
+                         p.after_frame, p.trigger, p.category, p.weight, p.e_r * kRadToDeg,
+                         p.supports ? "  (supports the fused frame)" : "");
+    }
+  }
   return out;
 }
 
@@ -123,6 +148,17 @@ std::string FormatEvaluationJson(const RunEvaluation& evaluation) {
           100.0 * c.observed->chamfer, c.observed->relative, 100.0 * c.observed->floor,
           c.observed->floor_relative);
     }
+  }
+  if (!evaluation.trf_predictions.empty()) {
+    std::string list;
+    for (const TrfPredictionScore& p : evaluation.trf_predictions) {
+      list += fmt::format(
+          "{}{{\"after_frame\": {}, \"trigger\": {}, \"category\": {}, "
+          "\"weight\": {}, \"supports\": {}, \"E_R_deg\": {}}}",
+          list.empty() ? "" : ", ", p.after_frame, JsonString(p.trigger), JsonString(p.category),
+          JsonNumber(p.weight), p.supports ? "true" : "false", JsonNumber(p.e_r * kRadToDeg));
+    }
+    json += ", \"trf_predictions\": [" + list + "]";
   }
   return json + "}\n";
 }

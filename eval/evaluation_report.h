@@ -18,7 +18,9 @@ std::string FormatEvaluationTable(const RunEvaluation& evaluation);
 //   reference_frame (first-frame only), and with meshes: chamfer_cm, chamfer_rel,
 //   chamfer_spacing_mm (the effective spacing of the true mesh's samples), accuracy_cm,
 //   completeness_cm, and with the sequence's depth: observed_fraction, observed_completeness_cm,
-//   observed_chamfer_cm, observed_chamfer_rel, observed_floor_cm, observed_floor_rel (chamfer.h).
+//   observed_chamfer_cm, observed_chamfer_rel, observed_floor_cm, observed_floor_rel (chamfer.h),
+//   and with the run's TRFE predictions (trf only): trf_predictions, a list of {after_frame,
+//   trigger, category, weight, supports, E_R_deg}.
 std::string FormatEvaluationJson(const RunEvaluation& evaluation);
 
 // Conditions that make the numbers less comparable: a mesh sampled more coarsely than asked

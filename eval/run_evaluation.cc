@@ -1,6 +1,7 @@
 #include "ncslam/eval/run_evaluation.h"
 
 #include "ncslam/io/run_states.h"
+#include "ncslam/io/run_trf.h"
 
 #include <fmt/format.h>
 
@@ -77,6 +78,30 @@ ChamferResult ScoreMeshes(const RunEvaluationOptions& options, const SE3& T_est_
   }
 }
 
+// Each prediction re-scored: the run's poses turned from the fused rotation to the
+// prediction's, the origin kept (T_cam_trf_i = T_cam_trf * T_srf_trf^-1 * (R_i, t_srf_trf)).
+std::vector<TrfPredictionScore> ScoreTrfPredictions(const io::RunTrf& trf,
+                                                    const io::PoseMap& T_cam_obj_gt,
+                                                    const io::PoseMap& T_cam_est,
+                                                    const KpecOptions& options) {
+  std::vector<TrfPredictionScore> scores;
+  const SE3 T_trf_srf = trf.T_srf_trf.Inverse();
+  for (const io::RunTrfPrediction& p : trf.predictions) {
+    const SE3 T_srf_trf_i(p.q_srf_trf, trf.T_srf_trf.translation());
+    io::PoseMap turned;
+    for (const auto& [frame, T] : T_cam_est) turned[frame] = T * T_trf_srf * T_srf_trf_i;
+    TrfPredictionScore score;
+    score.after_frame = p.after_frame;
+    score.trigger = p.trigger;
+    score.category = p.category;
+    score.weight = p.weight;
+    score.supports = p.supports;
+    score.e_r = ScoreKpec(T_cam_obj_gt, turned, options).e_r;
+    scores.push_back(std::move(score));
+  }
+  return scores;
+}
+
 }  // namespace
 
 bool UseRunModelIfPresent(RunEvaluationOptions& options) {
@@ -106,6 +131,11 @@ RunEvaluation EvaluateRun(const RunEvaluationOptions& options) {
     kpec_options.symmetries = io::ReadSequenceSymmetries(options.sequence_dir);
   }
   evaluation.kpec = ScoreKpec(T_cam_obj_gt, T_cam_est, kpec_options);
+  if (options.alignment == Alignment::kTrf) {
+    if (const auto trf = io::ReadRunTrf(options.run_dir / io::kRunYamlFile)) {
+      evaluation.trf_predictions = ScoreTrfPredictions(*trf, T_cam_obj_gt, T_cam_est, kpec_options);
+    }
+  }
   const std::map<int, std::string> states =
       io::ReadRunFrameStates(options.run_dir / io::kRunYamlFile);
   if (!states.empty()) {

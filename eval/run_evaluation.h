@@ -40,6 +40,18 @@ struct RunEvaluationOptions {
   std::shared_ptr<std::vector<std::uint8_t>> observed_cache;
 };
 
+// One TRFE prediction of the run (RUN/run.yaml's trfe history, io/run_trf.h) scored as if the
+// run's poses were in its frame instead of the fused one: T_cam_srf * (R_srf_trf as predicted,
+// the fused origin), best symmetry per frame as for the fused frame (trf alignment only).
+struct TrfPredictionScore {
+  int after_frame = -1;
+  std::string trigger;
+  std::string category;
+  double weight = 0.0;
+  bool supports = false;  // it supported the fused frame
+  double e_r = 0.0;       // mean rotation error, radians
+};
+
 struct RunEvaluation {
   RunEvaluationOptions options;
   KpecResult kpec;
@@ -48,6 +60,9 @@ struct RunEvaluation {
   // how many. Empty without run.yaml.
   std::map<std::string, int> missing_by_state;
   std::optional<ChamferResult> chamfer;
+  // trf alignment, when RUN/run.yaml records the predictions' rotations: every prediction's
+  // score, in the order made.
+  std::vector<TrfPredictionScore> trf_predictions;
 };
 
 // Sets gt_mesh and est_mesh to SEQ/model/mesh.ply and RUN/model.ply when neither is set and both

@@ -15,6 +15,7 @@ ncslam_add_library(ncslam_io io INSTALL SOURCES
   ply_writer.cc
   pose_io.cc
   run_states.cc
+  run_trf.cc
   sequence_meta.cc
   symmetry_io.cc
   tum_trajectory.cc

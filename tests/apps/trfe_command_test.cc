@@ -427,7 +427,30 @@ TEST_F(TrfeCommandTest, TrackingReportsTheBodyFrame) {
   for (const char* key : {"  confident: ", "  support: ", "  origin: ", "  history:\n    - {"}) {
     EXPECT_TRUE(Contains(yaml, key)) << key << "\n" << yaml;
   }
-  EXPECT_TRUE(Contains(test::ReadFile(tmp / "run" / "report.txt"), "trf (estimate scored"));
+  const std::string report = test::ReadFile(tmp / "run" / "report.txt");
+  EXPECT_TRUE(Contains(report, "trf (estimate scored")) << report;
+  // Every prediction's rotation is recorded, and eval scores each against the truth.
+  size_t predictions = 0;
+  for (size_t at = yaml.find("q_srf_trf: ["); at != std::string::npos;
+       at = yaml.find("q_srf_trf: [", at + 1)) {
+    ++predictions;
+  }
+  EXPECT_GE(predictions, 1u) << yaml;
+  EXPECT_TRUE(Contains(report, "TRFE predictions, each scored as if the run had kept its frame"))
+      << report;
+  r = RunNcslam("eval --json --no-observed --align trf --gt " + (tmp / "seq").string() + " --est " +
+                (tmp / "run").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  size_t scored = 0;
+  for (size_t at = r.stdout_only.find("\"E_R_deg\": "); at != std::string::npos;
+       at = r.stdout_only.find("\"E_R_deg\": ", at + 1)) {
+    const double e_r = std::stod(r.stdout_only.substr(at + 11));
+    EXPECT_GE(e_r, 0.0) << r.stdout_only;
+    EXPECT_LE(e_r, 180.0) << r.stdout_only;
+    ++scored;
+  }
+  EXPECT_TRUE(Contains(r.stdout_only, "\"trf_predictions\": [{\"after_frame\": ")) << r.stdout_only;
+  EXPECT_EQ(scored, predictions + 1) << r.stdout_only;  // the fused frame's, then each one's
   // model.ply is in the poses' frame (the TRF): moved to the true object frame by the same
   // alignment as the poses it lies on the true model (a model left in the SRF would be off by
   // T_srf_trf, decimetres and tens of degrees).

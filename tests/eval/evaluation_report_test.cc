@@ -93,6 +93,40 @@ TEST(EvaluationReportTest, JsonHasTheDocumentedKeys) {
                        "\"completeness_cm\": 1.006}"));
 }
 
+TEST(EvaluationReportTest, ListsEveryTrfePrediction) {
+  RunEvaluation evaluation = Example();
+  evaluation.kpec.alignment = Alignment::kTrf;
+  TrfPredictionScore first;
+  first.after_frame = 40;
+  first.trigger = "coverage";
+  first.category = "nosym";
+  first.weight = 0.72;
+  first.e_r = M_PI;
+  TrfPredictionScore last = first;
+  last.after_frame = 299;
+  last.trigger = "model \"mesh\"";  // quotes stay valid JSON
+  last.weight = 4;
+  last.supports = true;
+  last.e_r = 1.5 * M_PI / 180;
+  evaluation.trf_predictions = {first, last};
+  const std::string table = FormatEvaluationTable(evaluation);
+  EXPECT_TRUE(Contains(table, "TRFE predictions, each scored as if the run had kept its frame"))
+      << table;
+  EXPECT_TRUE(Contains(table,
+                       "after frame 40    coverage         nosym    weight 0.720      "
+                       "180.00 deg\n"))
+      << table;
+  EXPECT_TRUE(Contains(table, "1.50 deg  (supports the fused frame)")) << table;
+  const std::string json = FormatEvaluationJson(evaluation);
+  EXPECT_TRUE(Contains(json,
+                       ", \"trf_predictions\": [{\"after_frame\": 40, \"trigger\": \"coverage\", "
+                       "\"category\": \"nosym\", \"weight\": 0.72, \"supports\": false, "
+                       "\"E_R_deg\": 180}, {\"after_frame\": 299, \"trigger\": "
+                       "\"model \\\"mesh\\\"\", "))
+      << json;
+  EXPECT_TRUE(Contains(json, "\"supports\": true, \"E_R_deg\": 1.5}]}\n")) << json;
+}
+
 TEST(EvaluationReportTest, WarnsWhenTheSampleCapWasReached) {
   RunEvaluation evaluation = Example();
   EXPECT_TRUE(EvaluationWarnings(evaluation).empty());

@@ -1,5 +1,6 @@
 #include "ncslam/eval/run_evaluation.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -112,6 +113,62 @@ TEST(RunEvaluationTest, TrfReadsTheModelSymmetries) {
   std::filesystem::create_directories(dir / "seq" / "model");
   io::WriteSymmetries(dir / "seq" / "model" / "symmetries.txt", {S});
   EXPECT_LT(EvaluateRun(Options(dir, Alignment::kTrf)).kpec.e_r, 1e-12);
+}
+
+// With the run's TRFE history (run.yaml), every prediction is scored as if the poses were in
+// its frame: the one the fused frame took scores as the run, a reversed one 180 degrees.
+TEST(RunEvaluationTest, TrfScoresEveryPredictionOfTheRun) {
+  TempDir dir;
+  const io::PoseMap gt = WriteGroundTruth(dir, 6);
+  std::mt19937 rng(13);
+  // The run's SRF and its fused frame (2 degrees off the truth): T_cam_trf = T_cam_srf * T_srf_trf.
+  const SE3 T_obj_srf = test::RandomPose(rng, 2.0, 0.3);
+  const Eigen::Quaterniond off(Eigen::AngleAxisd(2.0 * M_PI / 180, Eigen::Vector3d::UnitX()));
+  const SE3 T_srf_trf = T_obj_srf.Inverse() * SE3(off, Eigen::Vector3d::Zero());
+  io::PoseMap est;
+  for (const auto& [k, T_cam_obj] : gt) est[k] = T_cam_obj * T_obj_srf * T_srf_trf;
+  io::WritePoseDirectory(dir / "run" / "ob_in_cam", est);
+  const auto quaternion = [](const Eigen::Quaterniond& q) {
+    return fmt::format("[{}, {}, {}, {}]", q.w(), q.x(), q.y(), q.z());
+  };
+  const Eigen::Quaterniond right = T_obj_srf.Inverse().rotation();  // R_srf_obj: 0 degrees
+  const Eigen::Quaterniond reversed =
+      right * Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()));
+  const Eigen::Matrix3d R = T_srf_trf.rotation().toRotationMatrix();
+  const Eigen::Vector3d t = T_srf_trf.translation();
+  std::string yaml = "state: complete\npose_frame: trf\ntrfe:\n  state: done\n  T_srf_trf:\n";
+  for (int i = 0; i < 3; ++i) {
+    yaml += fmt::format("    - [{:.17g}, {:.17g}, {:.17g}, {:.17g}]\n", R(i, 0), R(i, 1), R(i, 2),
+                        t(i));
+  }
+  yaml += "    - [0, 0, 0, 1]\n  history:\n" +
+          fmt::format(
+              "    - {{after_frame: 3, trigger: \"coverage\", category: nosym, weight: 0.5, "
+              "supports: false, q_srf_trf: {}}}\n",
+              quaternion(reversed)) +
+          fmt::format(
+              "    - {{after_frame: 5, trigger: \"model mesh\", category: nosym, weight: 4, "
+              "supports: true, q_srf_trf: {}}}\n",
+              quaternion(right));
+  WriteFile(dir / "run" / "run.yaml", yaml);
+
+  const RunEvaluation evaluation = EvaluateRun(Options(dir, Alignment::kTrf));
+  EXPECT_NEAR(evaluation.kpec.e_r, 2.0 * M_PI / 180, 1e-6);
+  ASSERT_EQ(evaluation.trf_predictions.size(), 2u);
+  EXPECT_EQ(evaluation.trf_predictions[0].after_frame, 3);
+  EXPECT_EQ(evaluation.trf_predictions[0].trigger, "coverage");
+  EXPECT_FALSE(evaluation.trf_predictions[0].supports);
+  EXPECT_NEAR(evaluation.trf_predictions[0].e_r, M_PI, 1e-4);  // quaternions written to 6 digits
+  EXPECT_EQ(evaluation.trf_predictions[1].trigger, "model mesh");
+  EXPECT_NEAR(evaluation.trf_predictions[1].e_r, 0.0, 1e-4);
+  // A half turn about Z listed as a symmetry makes the reversed prediction right too.
+  std::filesystem::create_directories(dir / "seq" / "model");
+  io::WriteSymmetries(dir / "seq" / "model" / "symmetries.txt",
+                      {SE3(Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ())),
+                           Eigen::Vector3d::Zero())});
+  EXPECT_NEAR(EvaluateRun(Options(dir, Alignment::kTrf)).trf_predictions[0].e_r, 0.0, 1e-4);
+  // First-frame alignment scores the run's own frame only.
+  EXPECT_TRUE(EvaluateRun(Options(dir, Alignment::kFirstFrame)).trf_predictions.empty());
 }
 
 TEST(RunEvaluationTest, MissingOrMalformedInputsAreNamed) {

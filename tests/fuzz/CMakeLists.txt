@@ -51,6 +51,7 @@ set(NCSLAM_FUZZERS
   symmetries 150000
   tum_trajectory 150000
   run_states 200000
+  run_trf 50000
   tracker_config 50000
   sequence_reader 80000)
 set(_fuzz_list "")

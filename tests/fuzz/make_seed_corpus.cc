@@ -184,6 +184,21 @@ int main(int argc, char** argv) {
   run_states.AddFinding("frame-beyond-int",
                         "per_frame:\n  - {frame: 09999999999999999999, state: lost}\n");
 
+  Corpus run_trf(out, "run_trf");
+  run_trf.Add(
+      "state: complete\npose_frame: trf  # poses are T_cam_trf = T_cam_srf * T_srf_trf\n"
+      "trfe:\n  state: done\n  network: \"x\"\n  T_srf_trf:  # rows of the 4x4 transform\n"
+      "    - [0, -1, 0, 0.5]\n    - [1, 0, 0, -0.25]\n    - [0, 0, 1, 2]\n    - [0, 0, 0, 1]\n"
+      "  history:\n"
+      "    - {after_frame: 40, trigger: \"coverage\", coverage: 0.15, keyframes: 6, category: "
+      "nosym, confidence: 0.9, direction_confidence: 0.8, weight: 0.72, angle_to_fused_deg: "
+      "179.5, supports: false, q_srf_trf: [0, 0, 0, 1]}\n"
+      "    - {after_frame: 299, trigger: \"model mesh\", category: twofold, weight: 4, "
+      "supports: true, q_srf_trf: [0.707107, 0, 0, 0.707107]}\n"
+      "per_frame:\n  - {frame: 0, state: initialised}\n");
+  run_trf.Add("state: complete\npose_frame: srf\ntrfe:\n  state: not run  # no weights\n");
+  run_trf.Add("trfe:\n  ? {state: done}\n  : x\n  state: done\n");  // a mapping as a key
+
   Corpus config(out, "tracker_config");
   config.Add(TrackerConfigYaml(TrackerConfig{}, false));
   config.Add(

@@ -10,6 +10,7 @@ ncslam_add_test_suite(ncslam_io_tests
     ply_writer_test.cc
     pose_io_test.cc
     run_states_test.cc
+    run_trf_test.cc
     sequence_meta_test.cc
     symmetry_io_test.cc
     tum_trajectory_test.cc
