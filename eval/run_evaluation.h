@@ -41,8 +41,9 @@ struct RunEvaluationOptions {
 };
 
 // One TRFE prediction of the run (RUN/run.yaml's trfe history, io/run_trf.h) scored as if the
-// run's poses were in its frame instead of the fused one: T_cam_srf * (R_srf_trf as predicted,
-// the fused origin), best symmetry per frame as for the fused frame (trf alignment only).
+// run's poses were in its frame instead of the fused one: T_cam_srf * (R_srf_trf as the fusion
+// took it, the prediction's accepted answer nearest the fused frame; the fused origin), best
+// symmetry of the true model per frame as for the fused frame (trf alignment only).
 struct TrfPredictionScore {
   int after_frame = -1;
   std::string trigger;

@@ -245,6 +245,7 @@ void TrfFusion::Solve() {
   for (size_t j = 0; j < factors.size(); ++j) {
     TrfPrediction& record = estimate_.predictions[j];
     record.angle_deg = angles[j] * 180.0 / M_PI;
+    record.answer_srf_trf = factors[j]->NearestAnswer(estimate_.T_srf_trf.rotation()).q_srf_trf;
     record.supports = angles[j] <= agree;
     estimate_.total_weight += record.weight;
     estimate_.supporting += record.supports ? 1 : 0;

@@ -108,7 +108,11 @@ struct TrfPrediction {
   double input_weight = 1.0;
   double weight = 0.0;     // input_weight x confidence x direction confidence
   double angle_deg = 0.0;  // to the fused estimate (nearest accepted answer)
-  bool supports = false;   // angle_deg <= agree_deg
+  // The prediction's accepted answer nearest the fused estimate (its category's symmetric
+  // twins, and for an axial one the turn about X): the rotation the fusion took from it; for a
+  // nosym prediction the prediction itself. R_srf_trf.
+  Eigen::Quaterniond answer_srf_trf = Eigen::Quaterniond::Identity();
+  bool supports = false;  // angle_deg <= agree_deg
 };
 
 struct TrfEstimate {

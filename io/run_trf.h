@@ -19,7 +19,9 @@ struct RunTrfPrediction {
   std::string category;  // "nosym", "twofold", ...
   double weight = 0.0;
   bool supports = false;  // within trfe.agree_deg of the fused frame
-  Eigen::Quaterniond q_srf_trf = Eigen::Quaterniond::Identity();  // as predicted
+  // The rotation the fusion took from it: its accepted answer nearest the fused frame (for a
+  // nosym prediction, the prediction itself).
+  Eigen::Quaterniond q_srf_trf = Eigen::Quaterniond::Identity();
 };
 
 struct RunTrf {

@@ -118,9 +118,9 @@ void WriteTrfeYaml(std::ostream& out, const TrackSummary& s) {
         << ", direction_confidence: " << r.prediction.direction_confidence
         << ", weight: " << r.weight << ", angle_to_fused_deg: " << r.angle_deg
         << ", supports: " << (r.supports ? "true" : "false");
-    // The prediction's own rotation (R_srf_trf as predicted, w x y z), so that `ncslam eval`
-    // can score every prediction, not only the fused frame.
-    const Eigen::Quaterniond q(r.prediction.R_cloud_trf);
+    // The rotation the fusion took from the prediction (its accepted answer nearest the fused
+    // frame, R_srf_trf, w x y z), so that `ncslam eval` can score every prediction.
+    const Eigen::Quaterniond& q = r.answer_srf_trf;
     out << ", q_srf_trf: [" << q.w() << ", " << q.x() << ", " << q.y() << ", " << q.z() << "]}\n";
   }
 }

@@ -179,7 +179,18 @@ TEST(TrfFusion, TheMajorityWinsOverFlippedPredictionsWhicheverComesFirst) {
     EXPECT_TRUE(e.confident);
     for (const TrfPrediction& r : e.predictions) {
       EXPECT_EQ(r.supports, r.angle_deg <= TrfeConfig{}.agree_deg);
+      // The answer the fusion took from it is angle_deg from the fused rotation.
+      EXPECT_NEAR(RotationGeodesicDistance(r.answer_srf_trf, e.T_srf_trf.rotation()),
+                  r.angle_deg * kDeg, 1e-9);
     }
+    // The two-fold prediction was given as its X-flipped twin; the fusion took the other one.
+    const TrfPrediction& twofold = e.predictions[flipped_first ? 2 : 1];
+    ASSERT_EQ(twofold.prediction.category, trfe::kTwoFold);
+    EXPECT_LT(RotationGeodesicDistance(twofold.answer_srf_trf, Eigen::Quaterniond(R_true)),
+              3.0 * kDeg);
+    EXPECT_GT(RotationGeodesicDistance(Eigen::Quaterniond(twofold.prediction.R_cloud_trf),
+                                       Eigen::Quaterniond(R_true)),
+              170.0 * kDeg);
     EXPECT_NEAR(e.T_srf_trf.translation().x(), 1.0, 1e-3);
     EXPECT_EQ(e.alignment_factors, 6);
   }
