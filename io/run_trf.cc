@@ -36,9 +36,9 @@ int FrameIndex(const YAML::Node& node, const std::filesystem::path& path, const 
 
 Eigen::Quaterniond Quaternion(const YAML::Node& node, const std::filesystem::path& path,
                               const std::string& key) {
-  if (!node.IsSequence() || node.size() != 4) Malformed(path, key, "a list of 4 numbers (w x y z)");
-  const Eigen::Quaterniond q(Number(node[0], path, key), Number(node[1], path, key),
-                             Number(node[2], path, key), Number(node[3], path, key));
+  if (!node.IsSequence() || node.size() != 4) Malformed(path, key, "a list of 4 numbers (x y z w)");
+  const Eigen::Quaterniond q(Number(node[3], path, key), Number(node[0], path, key),
+                             Number(node[1], path, key), Number(node[2], path, key));
   // Written with 6 significant digits: a unit quaternion reads back within ~1e-5 of norm 1.
   if (std::abs(q.norm() - 1.0) > 1e-3) Malformed(path, key, "a unit quaternion");
   return q.normalized();

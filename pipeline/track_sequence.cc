@@ -119,9 +119,10 @@ void WriteTrfeYaml(std::ostream& out, const TrackSummary& s) {
         << ", weight: " << r.weight << ", angle_to_fused_deg: " << r.angle_deg
         << ", supports: " << (r.supports ? "true" : "false");
     // The rotation the fusion took from the prediction (its accepted answer nearest the fused
-    // frame, R_srf_trf, w x y z), so that `ncslam eval` can score every prediction.
+    // frame, R_srf_trf, stored x y z w as everywhere), so that `ncslam eval` can score every
+    // prediction.
     const Eigen::Quaterniond& q = r.answer_srf_trf;
-    out << ", q_srf_trf: [" << q.w() << ", " << q.x() << ", " << q.y() << ", " << q.z() << "]}\n";
+    out << ", q_srf_trf: [" << q.x() << ", " << q.y() << ", " << q.z() << ", " << q.w() << "]}\n";
   }
 }
 

@@ -129,7 +129,7 @@ TEST(RunEvaluationTest, TrfScoresEveryPredictionOfTheRun) {
   for (const auto& [k, T_cam_obj] : gt) est[k] = T_cam_obj * T_obj_srf * T_srf_trf;
   io::WritePoseDirectory(dir / "run" / "ob_in_cam", est);
   const auto quaternion = [](const Eigen::Quaterniond& q) {
-    return fmt::format("[{}, {}, {}, {}]", q.w(), q.x(), q.y(), q.z());
+    return fmt::format("[{}, {}, {}, {}]", q.x(), q.y(), q.z(), q.w());  // x y z w
   };
   const Eigen::Quaterniond right = T_obj_srf.Inverse().rotation();  // R_srf_obj: 0 degrees
   const Eigen::Quaterniond reversed =

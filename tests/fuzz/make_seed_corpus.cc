@@ -192,9 +192,9 @@ int main(int argc, char** argv) {
       "  history:\n"
       "    - {after_frame: 40, trigger: \"coverage\", coverage: 0.15, keyframes: 6, category: "
       "nosym, confidence: 0.9, direction_confidence: 0.8, weight: 0.72, angle_to_fused_deg: "
-      "179.5, supports: false, q_srf_trf: [0, 0, 0, 1]}\n"
+      "179.5, supports: false, q_srf_trf: [0, 0, 1, 0]}\n"
       "    - {after_frame: 299, trigger: \"model mesh\", category: twofold, weight: 4, "
-      "supports: true, q_srf_trf: [0.707107, 0, 0, 0.707107]}\n"
+      "supports: true, q_srf_trf: [0, 0, 0.707107, 0.707107]}\n"
       "per_frame:\n  - {frame: 0, state: initialised}\n");
   run_trf.Add("state: complete\npose_frame: srf\ntrfe:\n  state: not run  # no weights\n");
   run_trf.Add("trfe:\n  ? {state: done}\n  : x\n  state: done\n");  // a mapping as a key

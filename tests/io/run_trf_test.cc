@@ -26,11 +26,11 @@ TEST(RunTrf, ReadsTheFusedFrameAndEveryPredictionsRotation) {
                   RunYaml("    - {after_frame: 40, trigger: \"coverage\", coverage: 0.15, "
                           "keyframes: 6, category: nosym, confidence: 0.9, direction_confidence: "
                           "0.8, weight: 0.72, angle_to_fused_deg: 179.5, supports: false, "
-                          "q_srf_trf: [0, 0, 0, 1]}\n"
+                          "q_srf_trf: [0, 0, 1, 0]}\n"
                           "    - {after_frame: 299, trigger: \"model mesh\", coverage: 0.6, "
                           "keyframes: 30, category: twofold, confidence: 1, direction_confidence: "
                           "1, weight: 4, angle_to_fused_deg: 0.5, supports: true, "
-                          "q_srf_trf: [0.707107, 0, 0, 0.707107]}\n"));
+                          "q_srf_trf: [0, 0, 0.707107, 0.707107]}\n"));
   const std::optional<RunTrf> trf = ReadRunTrf(dir / "run.yaml");
   ASSERT_TRUE(trf.has_value());
   EXPECT_TRUE(trf->T_srf_trf.translation().isApprox(Eigen::Vector3d(0.5, -0.25, 2)));
@@ -83,7 +83,9 @@ TEST(RunTrf, MalformedValuesAreErrorsNamingTheFileAndKey) {
   std::string error = error_of("trfe: [unclosed\n");
   EXPECT_TRUE(Contains(error, path.string() + ": not valid YAML")) << error;
   error = error_of(RunYaml("    - {after_frame: 4, weight: 1, q_srf_trf: [1, 0, 0]}\n"));
-  EXPECT_TRUE(Contains(error, path.string() + ": trfe: 'history[0].q_srf_trf' must be a list of 4"))
+  EXPECT_TRUE(Contains(
+      error,
+      path.string() + ": trfe: 'history[0].q_srf_trf' must be a list of 4 numbers (x y z w)"))
       << error;
   error = error_of(RunYaml("    - {after_frame: 4, weight: 1, q_srf_trf: [2, 0, 0, 0]}\n"));
   EXPECT_TRUE(Contains(error, "'history[0].q_srf_trf' must be a unit quaternion")) << error;
