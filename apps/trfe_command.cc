@@ -344,6 +344,13 @@ void AddTrfeCommand(CLI::App& app) {
                    "epoch, about 0.2 s each per thread)")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
+  train
+      ->add_option("--side-crop-share", o.cloud.crop.side_share,
+                   "Share of the training clouds that lose one side beyond a plane across the "
+                   "wing axis, 0.15-0.4 radii from the origin: a wing the camera never measured "
+                   "(docs/TRFE.md; 0: none)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   train->add_flag("--no-sensor-model", train_args->no_sensor_model,
                   "Ablation: train on clean surface samples only, not on clouds made the way "
                   "the tracker sees a target (pixel density, lidar rows, range and normal noise, "

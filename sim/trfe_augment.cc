@@ -112,6 +112,17 @@ std::vector<TrfeCrop> DrawCrops(const TrfeShape& shape, const TrfeCropOptions& o
     }
     if (crop.ball) crop.half_size.setConstant(crop.half_size.x());
   }
+  // Drawn after the regular crops and only when asked for, so that the default keeps its draws.
+  if (options.side_share > 0.0 && TrfeUniform(rng) < options.side_share) {
+    const double side = TrfeUniform(rng) < 0.5 ? 1.0 : -1.0;
+    const double at = TrfeUniform(rng, options.min_side, options.max_side) * shape.radius;
+    // A box along the body axes holding every sample beyond y = side * at (|p| <= radius).
+    TrfeCrop beyond;
+    beyond.ball = false;
+    beyond.half_size.setConstant(2.0 * shape.radius);
+    beyond.centre = Eigen::Vector3d(0.0, side * (at + 2.0 * shape.radius), 0.0);
+    crops.push_back(beyond);
+  }
   return crops;
 }
 

@@ -56,6 +56,13 @@ struct TrfeCropOptions {
   double min_size = 0.1;  // ball radius / box half-size per axis, uniform in [min, max]
   double max_size = 0.3;
   double ball_probability = 0.5;  // a ball, else a box along the body axes
+  // A side out of view: with this probability one more crop removes everything beyond a plane
+  // across the body Y axis (the wing axis), on a random side, min_side..max_side radii from the
+  // origin: a wing (and what lies beyond it) that the camera never measured, as a sequence
+  // whose target does not fit the view loses it. 0 (the default) draws nothing for it.
+  double side_share = 0.0;
+  double min_side = 0.15;  // shape radii (the bus of a winged spacecraft is within ~0.15)
+  double max_side = 0.4;
 };
 
 struct TrfeCrop {

@@ -170,6 +170,9 @@ void TrfeCloudOptions::Validate() const {
   Require(crop.min_size >= 0.0 && crop.max_size >= crop.min_size && std::isfinite(crop.max_size),
           "crop needs 0 <= min_size <= max_size");
   Require(InRange(crop.ball_probability, 0.0, 1.0), "crop ball_probability must be in [0, 1]");
+  Require(InRange(crop.side_share, 0.0, 1.0), "crop side_share must be in [0, 1]");
+  Require(crop.min_side >= 0.0 && crop.max_side >= crop.min_side && crop.max_side <= 1.0,
+          "crop needs 0 <= min_side <= max_side <= 1");
   Require(InRange(dropout.max_fraction, 0.0, 0.99), "dropout max_fraction must be in [0, 0.99]");
   Require(InRange(articulation.max_angle_deg, 0.0, 180.0),
           "articulation max_angle_deg must be in [0, 180]");

@@ -132,6 +132,43 @@ TEST(TrfeCrop, SamplesInsideTheCropsAreRemoved) {
   EXPECT_FALSE(box.Contains(Eigen::Vector3d(1.1, 0, 0)));
 }
 
+// side_share 1: every draw adds one crop that removes one side beyond a plane across body Y,
+// min_side..max_side radii out, on either side; side_share 0 draws as before.
+TEST(TrfeCrop, ASideOutOfViewRemovesEverythingBeyondAPlaneAcrossY) {
+  const TrfeShape shape = MakeTrfeShape(ShapeCategory::kNoSymmetry, 3, {});
+  TrfeCropOptions options;
+  options.min_crops = options.max_crops = 0;
+  options.side_share = 1.0;
+  std::mt19937_64 rng(5);
+  int sides[2] = {0, 0};
+  for (int trial = 0; trial < 20; ++trial) {
+    const std::vector<TrfeCrop> crops = DrawCrops(shape, options, rng);
+    ASSERT_EQ(crops.size(), 1u);
+    const double side = crops[0].centre.y() > 0 ? 1.0 : -1.0;
+    ++sides[side > 0];
+    const double at = side * crops[0].centre.y() - crops[0].half_size.y();
+    EXPECT_GE(at, options.min_side * shape.radius - 1e-9);
+    EXPECT_LE(at, options.max_side * shape.radius + 1e-9);
+    const std::vector<int> kept = SelectSamples(shape, {}, {}, crops, shape.samples.size(), rng);
+    ASSERT_FALSE(kept.empty());
+    int beyond = 0;
+    for (int i = 0; i < shape.samples.size(); ++i) beyond += side * shape.samples.points(i, 1) > at;
+    EXPECT_GT(beyond, 0);
+    EXPECT_EQ(static_cast<int>(kept.size()), shape.samples.size() - beyond);
+    for (int i : kept) ASSERT_LE(side * shape.samples.points(i, 1), at);
+  }
+  EXPECT_GT(sides[0], 3);
+  EXPECT_GT(sides[1], 3);
+  // The default draws no side crop, and the regular crops' draws are unchanged by the option.
+  TrfeCropOptions plain;
+  std::mt19937_64 a(9), b(9);
+  const std::vector<TrfeCrop> before = DrawCrops(shape, plain, a);
+  plain.side_share = 1.0;
+  const std::vector<TrfeCrop> after = DrawCrops(shape, plain, b);
+  ASSERT_EQ(after.size(), before.size() + 1);
+  for (size_t k = 0; k < before.size(); ++k) EXPECT_EQ(after[k].centre, before[k].centre);
+}
+
 TEST(TrfeSelect, DistinctUniformAndDeterministic) {
   const TrfeShape shape = MakeTrfeShape(ShapeCategory::kTwoFold, 9, {});
   std::mt19937_64 a(7), b(7);

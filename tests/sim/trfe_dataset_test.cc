@@ -180,6 +180,17 @@ TEST(TrfeCloud, BadOptionsAreClearErrors) {
   options = {};
   options.articulation.same_angle_share = 1.5;
   EXPECT_THROW(MakeTrfeCloud(shape, options, 0), std::invalid_argument);
+  options = {};
+  options.crop.side_share = -0.1;
+  EXPECT_THROW(MakeTrfeCloud(shape, options, 0), std::invalid_argument);
+  options = {};
+  options.crop.min_side = 0.5;  // beyond max_side
+  try {
+    MakeTrfeCloud(shape, options, 0);
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("min_side"), std::string::npos) << e.what();
+  }
   EXPECT_THROW(MakeTrfeCloud(TrfeShape(), {}, 0), std::invalid_argument);
 }
 
