@@ -346,9 +346,9 @@ void AddTrfeCommand(CLI::App& app) {
       ->capture_default_str();
   train
       ->add_option("--side-crop-share", o.cloud.crop.side_share,
-                   "Share of the training clouds that lose one side beyond a plane across the "
-                   "wing axis, 0.15-0.4 radii from the origin: a wing the camera never measured "
-                   "(docs/TRFE.md; 0: none)")
+                   "Share of the no-symmetry training clouds that lose one side beyond a plane "
+                   "across the wing axis, 0.15-0.4 radii from the origin: a wing the camera never "
+                   "measured (docs/TRFE.md; 0: none)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   train->add_flag("--no-sensor-model", train_args->no_sensor_model,

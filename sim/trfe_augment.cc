@@ -113,7 +113,10 @@ std::vector<TrfeCrop> DrawCrops(const TrfeShape& shape, const TrfeCropOptions& o
     if (crop.ball) crop.half_size.setConstant(crop.half_size.x());
   }
   // Drawn after the regular crops and only when asked for, so that the default keeps its draws.
-  if (options.side_share > 0.0 && TrfeUniform(rng) < options.side_share) {
+  // Only on `nosym` shapes: a symmetric one (two equal wings) that loses a wing looks like a
+  // one-winged `nosym` one and would teach the classifier the wrong category.
+  if (options.side_share > 0.0 && shape.category == ShapeCategory::kNoSymmetry &&
+      TrfeUniform(rng) < options.side_share) {
     const double side = TrfeUniform(rng) < 0.5 ? 1.0 : -1.0;
     const double at = TrfeUniform(rng, options.min_side, options.max_side) * shape.radius;
     // A box along the body axes holding every sample beyond y = side * at (|p| <= radius).

@@ -59,7 +59,8 @@ struct TrfeCropOptions {
   // A side out of view: with this probability one more crop removes everything beyond a plane
   // across the body Y axis (the wing axis), on a random side, min_side..max_side radii from the
   // origin: a wing (and what lies beyond it) that the camera never measured, as a sequence
-  // whose target does not fit the view loses it. 0 (the default) draws nothing for it.
+  // whose target does not fit the view loses it. `nosym` shapes only (a symmetric shape that
+  // lost a wing would look `nosym`). 0 (the default) draws nothing for it.
   double side_share = 0.0;
   double min_side = 0.15;  // shape radii (the bus of a winged spacecraft is within ~0.15)
   double max_side = 0.4;

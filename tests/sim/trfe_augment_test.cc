@@ -159,6 +159,9 @@ TEST(TrfeCrop, ASideOutOfViewRemovesEverythingBeyondAPlaneAcrossY) {
   }
   EXPECT_GT(sides[0], 3);
   EXPECT_GT(sides[1], 3);
+  // Symmetric shapes keep both wings (one lost would make them look `nosym`).
+  const TrfeShape twofold = MakeTrfeShape(ShapeCategory::kTwoFold, 3, {});
+  EXPECT_TRUE(DrawCrops(twofold, options, rng).empty());
   // The default draws no side crop, and the regular crops' draws are unchanged by the option.
   TrfeCropOptions plain;
   std::mt19937_64 a(9), b(9);
