@@ -407,6 +407,16 @@ TEST_F(TrfeCommandTest, BadInputsAreClearErrors) {
   r = RunNcslam("trfe train --epochs 1");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_TRUE(Contains(r.output, "--out")) << r.output;
+  // The side crop is a share: outside 0..1 refused by name; inside, the training runs.
+  r = RunNcslam("trfe train --side-crop-share 1.5 --out " + (tmp / "s.pt").string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(Contains(r.output, "--side-crop-share")) << r.output;
+  r = RunNcslam(
+      "trfe train --shapes 2 --validation-shapes 1 --pretrain-epochs 0 --epochs 1 --batch 2 "
+      "--max-steps 1 --side-crop-share 1 --out " +
+      (tmp / "s.pt").string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(tmp / "s.pt"));
 }
 
 TEST_F(TrfeCommandTest, TrackingReportsTheBodyFrame) {
