@@ -216,12 +216,12 @@ void TrfFusion::Solve() {
   }
   const double agree = config_.agree_deg * M_PI / 180.0;
   // Support of a rotation: the weights of the predictions with an accepted answer near it.
-  auto support = [&](const Eigen::Quaterniond& q, std::vector<double>* angles) {
+  auto support = [&](const Eigen::Quaterniond& q, std::vector<TrfAnswer>* answers) {
     double sum = 0.0;
     for (size_t j = 0; j < factors.size(); ++j) {
-      const double angle = factors[j]->NearestAnswer(q).angle;
-      if (angles) angles->push_back(angle);
-      if (angle <= agree) sum += estimate_.predictions[j].weight;
+      TrfAnswer answer = factors[j]->NearestAnswer(q);
+      if (answer.angle <= agree) sum += estimate_.predictions[j].weight;
+      if (answers) answers->push_back(std::move(answer));
     }
     return sum;
   };
@@ -238,15 +238,15 @@ void TrfFusion::Solve() {
   if (!report.usable)
     throw std::runtime_error("TRFE: the T_srf_trf solve failed: " + report.message);
   estimate_.T_srf_trf = graph_.PoseValue(key);
-  std::vector<double> angles;
-  estimate_.support = support(estimate_.T_srf_trf.rotation(), &angles);
+  std::vector<TrfAnswer> answers;
+  estimate_.support = support(estimate_.T_srf_trf.rotation(), &answers);
   estimate_.total_weight = 0.0;
   estimate_.supporting = 0;
   for (size_t j = 0; j < factors.size(); ++j) {
     TrfPrediction& record = estimate_.predictions[j];
-    record.angle_deg = angles[j] * 180.0 / M_PI;
-    record.answer_srf_trf = factors[j]->NearestAnswer(estimate_.T_srf_trf.rotation()).q_srf_trf;
-    record.supports = angles[j] <= agree;
+    record.angle_deg = answers[j].angle * 180.0 / M_PI;
+    record.answer_srf_trf = answers[j].q_srf_trf;
+    record.supports = answers[j].angle <= agree;
     estimate_.total_weight += record.weight;
     estimate_.supporting += record.supports ? 1 : 0;
   }

@@ -44,21 +44,21 @@ Eigen::Quaterniond Quaternion(const YAML::Node& node, const std::filesystem::pat
   return q.normalized();
 }
 
+// The rigidity check of every transform read from text (SE3::FromMatrix within kRigidTolerance).
 SE3 Transform(const YAML::Node& node, const std::filesystem::path& path) {
   const std::string key = "T_srf_trf";
-  if (!node.IsSequence() || node.size() < 3) Malformed(path, key, "4 rows of 4 numbers");
-  Eigen::Matrix3d R;
-  Eigen::Vector3d t;
-  for (int i = 0; i < 3; ++i) {
+  if (!node.IsSequence() || node.size() != 4) Malformed(path, key, "4 rows of 4 numbers");
+  Eigen::Matrix4d T;
+  for (int i = 0; i < 4; ++i) {
     const YAML::Node& row = node[i];
     if (!row.IsSequence() || row.size() != 4) Malformed(path, key, "4 rows of 4 numbers");
-    for (int j = 0; j < 3; ++j) R(i, j) = Number(row[j], path, key);
-    t(i) = Number(row[3], path, key);
+    for (int j = 0; j < 4; ++j) T(i, j) = Number(row[j], path, key);
   }
-  if (!(R.transpose() * R).isApprox(Eigen::Matrix3d::Identity(), 1e-3) || R.determinant() < 0) {
-    Malformed(path, key, "a rigid transform (its rotation rows orthonormal)");
+  try {
+    return SE3::FromMatrix(T, kRigidTolerance);
+  } catch (const std::invalid_argument& e) {
+    Malformed(path, key, std::string("a rigid transform (") + e.what() + ")");
   }
-  return SE3(Eigen::Quaterniond(R).normalized(), t);
 }
 
 std::optional<RunTrf> ReadTrfSection(const YAML::Node& root,
