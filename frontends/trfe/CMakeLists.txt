@@ -13,6 +13,6 @@ ncslam_add_library(ncslam_trfe trfe FOLDER frontends/trfe SOURCES
   trfe_views.cc
   trfe_weights.cc
 )
-target_link_libraries(ncslam_trfe PUBLIC ncslam_core PRIVATE ${TORCH_LIBRARIES} fmt::fmt nanoflann::nanoflann)
+target_link_libraries(ncslam_trfe PUBLIC ncslam_core PRIVATE ncslam_io ${TORCH_LIBRARIES} fmt::fmt nanoflann::nanoflann)
 target_compile_definitions(ncslam_trfe PRIVATE
   NCSLAM_DEFAULT_TRFE_WEIGHTS="${PROJECT_SOURCE_DIR}/models/trfe_net.pt")

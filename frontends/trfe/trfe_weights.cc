@@ -2,8 +2,11 @@
 
 #include <stdexcept>
 #include <string>
+#include <system_error>
 #include <utility>
 #include <vector>
+
+#include "ncslam/io/atomic_file.h"
 
 namespace ncslam::trfe {
 namespace {
@@ -49,14 +52,29 @@ void WriteNetwork(torch::serialize::OutputArchive& archive, TrfeNet& net) {
   archive.write(kOriginInfoKey, info);
 }
 
+// Written under a temporary name and renamed over `path` (io/atomic_file.h): `trfe train`
+// rewrites its weights after every epoch, and a run killed while writing must leave the last
+// epoch's file, not a truncated one.
+void SaveArchive(torch::serialize::OutputArchive& archive, const std::filesystem::path& path) {
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+  const std::filesystem::path temporary = io::TemporaryPathFor(path);
+  try {
+    archive.save_to(temporary.string());
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove(temporary, ec);
+    throw;
+  }
+  io::CommitTemporary(temporary, path);
+}
+
 }  // namespace
 
 void SaveTrfeWeights(TrfeNet& net, const std::filesystem::path& path) {
   try {
-    if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
     torch::serialize::OutputArchive archive;
     WriteNetwork(archive, net);
-    archive.save_to(path.string());
+    SaveArchive(archive, path);
   } catch (const std::exception& e) {
     throw std::runtime_error("cannot write TRFE weights " + path.string() + ": " + e.what());
   }
@@ -65,7 +83,6 @@ void SaveTrfeWeights(TrfeNet& net, const std::filesystem::path& path) {
 void SaveTrfeEnsemble(std::vector<TrfeNet>& nets, const std::filesystem::path& path) {
   if (nets.empty()) throw std::invalid_argument("SaveTrfeEnsemble: no network");
   try {
-    if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
     torch::serialize::OutputArchive archive;
     archive.write(kMembersKey, torch::tensor(static_cast<int64_t>(nets.size())));
     for (size_t i = 0; i < nets.size(); ++i) {
@@ -73,7 +90,7 @@ void SaveTrfeEnsemble(std::vector<TrfeNet>& nets, const std::filesystem::path& p
       WriteNetwork(member, nets[i]);
       archive.write("member" + std::to_string(i), member);
     }
-    archive.save_to(path.string());
+    SaveArchive(archive, path);
   } catch (const std::exception& e) {
     throw std::runtime_error("cannot write TRFE weights " + path.string() + ": " + e.what());
   }

@@ -2,12 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "ncslam/io/atomic_file.h"
 #include "tests/trfe/trfe_test_util.h"
 
 namespace ncslam::trfe {
@@ -214,6 +216,45 @@ TEST_F(TrfeWeights, AnUnwritablePathNamesTheFile) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
   }
+}
+
+// `trfe train` rewrites its weights after every epoch: a write that fails part-way (here: the
+// temporary name taken by a folder) must leave the previous epoch's file whole.
+TEST_F(TrfeWeights, AFailedSaveKeepsThePreviousFile) {
+  TrfeNet first = TrainedLookingNet(test::SmallNetOptions());
+  const fs::path path = dir_ / "net.pt";
+  SaveTrfeWeights(first, path);
+  first->eval();
+  torch::NoGradGuard no_grad;
+  torch::manual_seed(3);
+  const torch::Tensor input = torch::randn({2, 80, 6});
+  const TrfeNetOutput expected = first->forward(input);
+
+  TrfeNet second(test::SmallNetOptions());
+  fs::create_directories(io::TemporaryPathFor(path));
+  try {
+    SaveTrfeWeights(second, path);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
+  }
+  const TrfeNetOutput loaded = LoadTrfeWeights(path)->forward(input);
+  EXPECT_TRUE(torch::equal(loaded.raw, expected.raw));
+  EXPECT_TRUE(torch::equal(loaded.logits, expected.logits));
+}
+
+TEST_F(TrfeWeights, ASaveLeavesNoTemporaryFileBehind) {
+  TrfeNet net(test::SmallNetOptions());
+  std::vector<TrfeNet> nets = {net, TrfeNet(test::SmallNetOptions())};
+  SaveTrfeWeights(net, dir_ / "one.pt");
+  SaveTrfeWeights(net, dir_ / "one.pt");  // over an existing file
+  SaveTrfeEnsemble(nets, dir_ / "two.pt");
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    names.push_back(entry.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"one.pt", "two.pt"}));
 }
 
 }  // namespace
