@@ -3,8 +3,11 @@
 #include <fmt/core.h>
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <iostream>
 #include <memory>
+#include <sstream>
+#include <string>
 
 #include "apps/commands.h"
 #include "apps/progress_bar.h"
@@ -15,6 +18,7 @@
 #include "ncslam/frontends/trfe/trfe_weights.h"
 #include "ncslam/sim/procedural_spacecraft.h"
 #include "ncslam/training/trfe_evaluation.h"
+#include "ncslam/training/trfe_train_state.h"
 #include "ncslam/training/trfe_trainer.h"
 
 namespace ncslam::apps {
@@ -49,7 +53,24 @@ struct TrainArgs {
   bool no_two_stage = false, quaternion = false, no_expanded_space = false, raw_frame = false;
   bool no_direction_head = false, flip_views = false, z_direction = false, no_z_direction = false;
   bool face_aligned_frame = false, principal_axes_frame = false, no_sensor_model = false;
+  bool resume = false;
 };
+
+// The options that make a training what it is, one per line as CLI11 writes a config file, for
+// the training state's fingerprint: all but where it is written, the threads (a resumed
+// training may use other ones; same threads, same weights) and --resume itself.
+std::string TrainingFingerprint(const CLI::App& train) {
+  std::istringstream in(train.config_to_str(true, false));
+  std::string fingerprint;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("out=", 0) == 0 || line.rfind("threads=", 0) == 0 ||
+        line.rfind("resume=", 0) == 0) {
+      continue;
+    }
+    fingerprint += line + "\n";
+  }
+  return fingerprint;
+}
 
 void RunTrain(TrainArgs args) {
   trfe::TrfeTrainOptions& o = args.options;
@@ -70,6 +91,7 @@ void RunTrain(TrainArgs args) {
   o.cloud.sensor.enabled = !args.no_sensor_model;
   o.net.num_categories = trfe::kNumCategories;  // as the trainer sets it (for the log line)
   o.checkpoint = args.out;
+  o.resume = args.resume;
   std::cout << fmt::format(
                    "Training TRFE-Net on {} procedural shapes per category ({} + {} epochs, "
                    "batch {}, seed {}{})\n  network: {}\n  weights: {} (written after every "
@@ -96,6 +118,16 @@ void RunTrain(TrainArgs args) {
     };
   }
   callbacks.on_step = [&](int step, int steps) { bar->Update(step, steps); };
+  if (o.resume && !std::filesystem::exists(trfe::TrainStatePath(o.checkpoint))) {
+    std::cout << "  no training state " << trfe::TrainStatePath(o.checkpoint).string()
+              << " to resume: starting at epoch 1" << std::endl;
+  }
+  callbacks.on_resume = [&](int epochs_done) {
+    std::cout << fmt::format("  resuming from {} after epoch {}",
+                             trfe::TrainStatePath(o.checkpoint).string(), epochs_done)
+              << std::endl;
+    bar = std::make_unique<ProgressBar>(fmt::format("epoch {}", epochs_done + 1));
+  };
   callbacks.on_epoch = [&](const trfe::TrfeEpochReport& r) {
     bar->Finish();
     std::cout << fmt::format(
@@ -355,7 +387,16 @@ void AddTrfeCommand(CLI::App& app) {
                   "Ablation: train on clean surface samples only, not on clouds made the way "
                   "the tracker sees a target (pixel density, lidar rows, range and normal noise, "
                   "outliers; docs/TRFE.md)");
-  train->callback([train_args] { RunTrain(*train_args); });
+  train->add_flag("--resume", train_args->resume,
+                  "Continue a training that was stopped: the state written beside --out after "
+                  "every epoch (OUT.state; removed when the training completes) is loaded and the "
+                  "training goes on after its last epoch, to the weights an uninterrupted run "
+                  "gives with the same --threads. The other options must be those of the "
+                  "stopped run; without a state it starts at epoch 1");
+  train->callback([train_args, train] {
+    train_args->options.fingerprint = TrainingFingerprint(*train);
+    RunTrain(*train_args);
+  });
 
   auto eval_args = std::make_shared<EvalArgs>();
   auto* eval = trfe->add_subcommand(

@@ -2,10 +2,11 @@
 
 #include <fmt/core.h>
 
-#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "ncslam/frontends/trfe/trfe_categories.h"
+#include "ncslam/io/atomic_file.h"
 #include "ncslam/io/mesh_io.h"
 #include "ncslam/sim/trfe_shape.h"
 
@@ -41,8 +42,7 @@ void PrintTrfeTable(std::ostream& out, const std::vector<TrfeTableRow>& rows) {
 }
 
 void WriteTrfeCloudCsv(const std::filesystem::path& path, const std::vector<TrfeTableRow>& rows) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write per-cloud results to " + path.string());
+  std::ostringstream out;
   out << "method,shape,category,correct_category,error_deg,line_error_deg,confidence,"
          "direction_confidence\n";
   for (const TrfeTableRow& row : rows) {
@@ -53,7 +53,11 @@ void WriteTrfeCloudCsv(const std::filesystem::path& path, const std::vector<Trfe
                          c.line_error_deg, c.confidence, c.direction_confidence);
     }
   }
-  if (!out.flush()) throw std::runtime_error("cannot write per-cloud results to " + path.string());
+  try {
+    io::WriteFileAtomically(path, out.str());
+  } catch (const std::runtime_error&) {
+    throw std::runtime_error("cannot write per-cloud results to " + path.string());
+  }
 }
 
 void PrintTrfePrediction(std::ostream& out, const std::string& source,

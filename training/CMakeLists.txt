@@ -6,6 +6,7 @@ ncslam_add_library(ncslam_training training SOURCES
   trfe_loss.cc
   trfe_origin_fit.cc
   trfe_rendered_cloud.cc
+  trfe_train_state.cc
   trfe_trainer.cc
 )
 target_link_libraries(ncslam_training PUBLIC ncslam_trfe ncslam_sim ${TORCH_LIBRARIES}

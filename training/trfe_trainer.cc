@@ -8,11 +8,13 @@
 #include <numeric>
 #include <random>
 #include <stdexcept>
+#include <system_error>
 
 #include "ncslam/frontends/trfe/trfe_categories.h"
 #include "ncslam/frontends/trfe/trfe_inference.h"
 #include "ncslam/frontends/trfe/trfe_weights.h"
 #include "ncslam/training/trfe_evaluation.h"
+#include "ncslam/training/trfe_train_state.h"
 
 namespace ncslam::trfe {
 namespace {
@@ -26,6 +28,9 @@ void Validate(const TrfeTrainOptions& o) {
     throw std::invalid_argument(
         "trfe train: shapes, clouds, batch size (>= 2), epochs, learning rate, threads and "
         "rendered clouds per shape must be positive, the rendered share in [0, 1]");
+  }
+  if (o.resume && o.checkpoint.empty()) {
+    throw std::invalid_argument("trfe train: resuming needs the weights file (the checkpoint)");
   }
   o.cloud.Validate();
   if (o.rendered_share > 0.0) o.render.Validate();
@@ -87,11 +92,20 @@ TrfeNet TrainTrfeNet(const TrfeTrainOptions& o, const TrfeTrainCallbacks& callba
 
   torch::optim::Adam optimizer(
       net->parameters(), torch::optim::AdamOptions(o.learning_rate).weight_decay(o.weight_decay));
-  std::mt19937_64 rng(o.seed);
-  std::vector<size_t> order(shapes.size());
-  std::iota(order.begin(), order.end(), 0);
+  TrainProgress progress;
+  progress.rng.seed(o.seed);
+  progress.order.resize(shapes.size());
+  std::iota(progress.order.begin(), progress.order.end(), 0);
+  std::mt19937_64& rng = progress.rng;
+  std::vector<size_t>& order = progress.order;
+  const std::filesystem::path state =
+      o.checkpoint.empty() ? std::filesystem::path() : TrainStatePath(o.checkpoint);
+  if (o.resume && std::filesystem::exists(state)) {
+    LoadTrainState(state, o.fingerprint, net, optimizer, progress);
+    if (callbacks.on_resume) callbacks.on_resume(progress.epochs_done);
+  }
   const int total_epochs = o.pretrain_epochs + o.epochs;
-  for (int epoch = 1; epoch <= total_epochs; ++epoch) {
+  for (int epoch = progress.epochs_done + 1; epoch <= total_epochs; ++epoch) {
     const auto start = std::chrono::steady_clock::now();
     const bool pretraining = epoch <= o.pretrain_epochs;
     double lr = o.learning_rate;
@@ -156,10 +170,18 @@ TrfeNet TrainTrfeNet(const TrfeTrainOptions& o, const TrfeTrainCallbacks& callba
     report.validation_error_deg = scores.all.mean_error_deg;
     report.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (!o.checkpoint.empty()) SaveTrfeWeights(net, o.checkpoint);
+    progress.epochs_done = epoch;
+    if (!o.checkpoint.empty()) {
+      SaveTrfeWeights(net, o.checkpoint);
+      SaveTrainState(state, net, optimizer, progress, o.fingerprint);
+    }
     if (callbacks.on_epoch) callbacks.on_epoch(report);
   }
   net->eval();
+  if (!o.checkpoint.empty()) {
+    std::error_code ec;
+    std::filesystem::remove(state, ec);
+  }
   return net;
 }
 

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <string>
 
 #include "ncslam/frontends/trfe/trfe_net.h"
 #include "ncslam/sim/trfe_dataset.h"
@@ -48,6 +49,14 @@ struct TrfeTrainOptions {
   // anything else ran on this 2-core machine (measured 2.5 s against 0.6 s with one thread).
   int threads = 1;
   std::filesystem::path checkpoint;  // written after every epoch when not empty
+  // With a checkpoint, the training state (trfe_train_state.h) is written beside it after every
+  // epoch (TrainStatePath) and removed when the training completes. With `resume` and that
+  // file present the training continues after the epochs it holds, and ends with the weights
+  // of a training never stopped (given the same threads). `fingerprint` identifies the
+  // training's options (`ncslam trfe train` writes its options as text); a state of another
+  // fingerprint is refused.
+  bool resume = false;
+  std::string fingerprint;
 };
 
 struct TrfeEpochReport {
@@ -67,9 +76,11 @@ struct TrfeTrainCallbacks {
   std::function<void(int step, int steps)> on_step;  // within the epoch
   std::function<void(const TrfeEpochReport&)> on_epoch;
   std::function<void(int done, int total)> on_render;  // shapes rendered, before the epochs
+  std::function<void(int epochs_done)> on_resume;      // a training state was loaded
 };
 
-// Throws std::invalid_argument for inconsistent options.
+// Throws std::invalid_argument for inconsistent options (`resume` without a checkpoint among
+// them), std::runtime_error naming the file for a training state that cannot be continued.
 TrfeNet TrainTrfeNet(const TrfeTrainOptions& options, const TrfeTrainCallbacks& callbacks = {});
 
 // One optimisation step's targets from a batch of clouds, in the network's input frame.

@@ -1,8 +1,8 @@
 #include "ncslam/frontends/trfe/trfe_weights.h"
 
+#include <sstream>
 #include <stdexcept>
 #include <string>
-#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -52,29 +52,24 @@ void WriteNetwork(torch::serialize::OutputArchive& archive, TrfeNet& net) {
   archive.write(kOriginInfoKey, info);
 }
 
-// Written under a temporary name and renamed over `path` (io/atomic_file.h): `trfe train`
-// rewrites its weights after every epoch, and a run killed while writing must leave the last
-// epoch's file, not a truncated one.
-void SaveArchive(torch::serialize::OutputArchive& archive, const std::filesystem::path& path) {
-  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-  const std::filesystem::path temporary = io::TemporaryPathFor(path);
-  try {
-    archive.save_to(temporary.string());
-  } catch (...) {
-    std::error_code ec;
-    std::filesystem::remove(temporary, ec);
-    throw;
-  }
-  io::CommitTemporary(temporary, path);
-}
-
 }  // namespace
+
+// `trfe train` rewrites its weights after every epoch: a run killed while writing must leave the
+// last epoch's file, not a truncated one. Through a stream, so that the archive's records are
+// named "archive/..." whatever the file is called (torch names them after the file, which
+// would make the same weights under a temporary name another file).
+void SaveArchiveWhole(torch::serialize::OutputArchive& archive, const std::filesystem::path& path) {
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+  std::ostringstream bytes;
+  archive.save_to(bytes);
+  io::WriteFileAtomically(path, bytes.str());
+}
 
 void SaveTrfeWeights(TrfeNet& net, const std::filesystem::path& path) {
   try {
     torch::serialize::OutputArchive archive;
     WriteNetwork(archive, net);
-    SaveArchive(archive, path);
+    SaveArchiveWhole(archive, path);
   } catch (const std::exception& e) {
     throw std::runtime_error("cannot write TRFE weights " + path.string() + ": " + e.what());
   }
@@ -90,7 +85,7 @@ void SaveTrfeEnsemble(std::vector<TrfeNet>& nets, const std::filesystem::path& p
       WriteNetwork(member, nets[i]);
       archive.write("member" + std::to_string(i), member);
     }
-    SaveArchive(archive, path);
+    SaveArchiveWhole(archive, path);
   } catch (const std::exception& e) {
     throw std::runtime_error("cannot write TRFE weights " + path.string() + ": " + e.what());
   }

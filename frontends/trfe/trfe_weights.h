@@ -10,6 +10,11 @@
 
 namespace ncslam::trfe {
 
+// Writes a Torch archive whole or not at all: under a temporary name in the target's folder
+// (created when missing), then renamed over it (io/atomic_file.h). The same archive gives the
+// same bytes whatever the file's name. Throws what the archive or the write throws.
+void SaveArchiveWhole(torch::serialize::OutputArchive& archive, const std::filesystem::path& path);
+
 // Throws std::runtime_error naming the file when it cannot be written.
 void SaveTrfeWeights(TrfeNet& net, const std::filesystem::path& path);
 

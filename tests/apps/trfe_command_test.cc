@@ -417,6 +417,21 @@ TEST_F(TrfeCommandTest, BadInputsAreClearErrors) {
       (tmp / "s.pt").string());
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(fs::exists(tmp / "s.pt"));
+  // --resume: without a state the training starts at epoch 1 and, complete, leaves none; a
+  // state that is not one is named.
+  const std::string tiny =
+      "trfe train --shapes 2 --validation-shapes 1 --pretrain-epochs 0 --epochs 1 --batch 2 "
+      "--max-steps 1 --resume --out " +
+      (tmp / "r.pt").string();
+  r = RunNcslam(tiny);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(Contains(r.stdout_only, "to resume: starting at epoch 1")) << r.stdout_only;
+  EXPECT_TRUE(fs::exists(tmp / "r.pt"));
+  EXPECT_FALSE(fs::exists(tmp / "r.pt.state"));
+  test::WriteFile(tmp / "r.pt.state", "not a training state");
+  r = RunNcslam(tiny);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(Contains(r.output, (tmp / "r.pt.state").string())) << r.output;
 }
 
 TEST_F(TrfeCommandTest, TrackingReportsTheBodyFrame) {

@@ -3,12 +3,16 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "ncslam/frontends/trfe/trfe_categories.h"
 #include "ncslam/frontends/trfe/trfe_inference.h"
 #include "ncslam/frontends/trfe/trfe_weights.h"
+#include "ncslam/training/trfe_train_state.h"
+#include "tests/file_test_util.h"
 #include "tests/trfe/trfe_test_util.h"
 
 namespace ncslam::trfe {
@@ -166,6 +170,91 @@ TEST(TrainTrfeNet, RenderedCloudsAreRenderedOnceAndChangeTheTraining) {
   EXPECT_FALSE(torch::allclose(a->forward(cloud).raw, b->forward(cloud).raw));
 }
 
+// A training stopped after an epoch (here: the epoch callback throws, as a kill would end it)
+// and resumed from its state goes on after that epoch and ends with the weights, byte for
+// byte, of the same training never stopped; the state is removed when the training completes.
+TEST(TrainTrfeNet, AStoppedTrainingResumesToTheWeightsOfOneNeverStopped) {
+  test::ScopedTempDir temp;
+  TrfeTrainOptions whole = TinyRun();
+  whole.checkpoint = temp.path() / "whole" / "w.pt";
+  whole.fingerprint = "the tiny run";
+  TrainTrfeNet(whole);
+  EXPECT_FALSE(std::filesystem::exists(TrainStatePath(whole.checkpoint)));
+
+  TrfeTrainOptions stopped = whole;
+  stopped.checkpoint = temp.path() / "stopped" / "w.pt";
+  TrfeTrainCallbacks stop_after_two;
+  stop_after_two.on_epoch = [](const TrfeEpochReport& r) {
+    if (r.epoch == 2) throw std::runtime_error("stopped");
+  };
+  EXPECT_THROW(TrainTrfeNet(stopped, stop_after_two), std::runtime_error);
+  ASSERT_TRUE(std::filesystem::exists(TrainStatePath(stopped.checkpoint)));
+
+  TrfeTrainOptions resumed = stopped;
+  resumed.resume = true;
+  std::vector<int> epochs, resumed_after;
+  TrfeTrainCallbacks callbacks;
+  callbacks.on_epoch = [&](const TrfeEpochReport& r) { epochs.push_back(r.epoch); };
+  callbacks.on_resume = [&](int done) { resumed_after.push_back(done); };
+  TrainTrfeNet(resumed, callbacks);
+  EXPECT_EQ(resumed_after, std::vector<int>{2});
+  EXPECT_EQ(epochs, (std::vector<int>{3, 4}));
+  EXPECT_FALSE(std::filesystem::exists(TrainStatePath(stopped.checkpoint)));
+  EXPECT_TRUE(test::ReadFile(stopped.checkpoint) == test::ReadFile(whole.checkpoint))
+      << "the resumed training's weights differ from those of the training never stopped";
+
+  // Started afresh (no --resume) it is the same training again, not a continuation; and
+  // without the state a resume starts at epoch 1.
+  TrfeTrainOptions again = resumed;
+  again.checkpoint = temp.path() / "again" / "w.pt";
+  epochs.clear();
+  resumed_after.clear();
+  TrainTrfeNet(again, callbacks);
+  EXPECT_TRUE(resumed_after.empty());
+  EXPECT_EQ(epochs, (std::vector<int>{1, 2, 3, 4}));
+  EXPECT_TRUE(test::ReadFile(again.checkpoint) == test::ReadFile(whole.checkpoint))
+      << "the same training gave other weights";
+}
+
+// The state of a training of other options is never continued: the error names the file and
+// the options that differ; a broken state file is named too.
+TEST(TrainTrfeNet, AStateOfAnotherTrainingOrABrokenOneIsRefusedByName) {
+  test::ScopedTempDir temp;
+  TrfeTrainOptions stopped = TinyRun();
+  stopped.checkpoint = temp.path() / "w.pt";
+  stopped.fingerprint = "epochs=3\nlr=0.003\n";
+  TrfeTrainCallbacks stop_after_one;
+  stop_after_one.on_epoch = [](const TrfeEpochReport&) { throw std::runtime_error("stopped"); };
+  EXPECT_THROW(TrainTrfeNet(stopped, stop_after_one), std::runtime_error);
+  const std::filesystem::path state = TrainStatePath(stopped.checkpoint);
+  ASSERT_TRUE(std::filesystem::exists(state));
+
+  TrfeTrainOptions other = stopped;
+  other.resume = true;
+  other.fingerprint = "epochs=3\nlr=0.001\n";
+  try {
+    TrainTrfeNet(other);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(state.string()), std::string::npos) << what;
+    EXPECT_NE(what.find("in the state: lr=0.003"), std::string::npos) << what;
+    EXPECT_NE(what.find("now:          lr=0.001"), std::string::npos) << what;
+    EXPECT_EQ(what.find("epochs=3"), std::string::npos) << what;  // only what differs
+  }
+  EXPECT_TRUE(std::filesystem::exists(state)) << "a refused state is kept";
+
+  test::WriteFile(state, "not a training state");
+  TrfeTrainOptions broken = stopped;
+  broken.resume = true;
+  try {
+    TrainTrfeNet(broken);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(state.string()), std::string::npos) << e.what();
+  }
+}
+
 TEST(TrainTrfeNet, RejectsInconsistentOptions) {
   auto expect_rejected = [](const TrfeTrainOptions& o, const char* what) {
     EXPECT_THROW(TrainTrfeNet(o), std::invalid_argument) << what;
@@ -195,6 +284,9 @@ TEST(TrainTrfeNet, RejectsInconsistentOptions) {
   o = TinyRun();
   o.rendered_clouds_per_shape = 0;
   expect_rejected(o, "no rendered clouds per shape");
+  o = TinyRun();
+  o.resume = true;
+  expect_rejected(o, "resuming without a checkpoint");
   o = TinyRun();
   o.rendered_share = 0.5;
   o.render.min_range = -1.0;
