@@ -3,6 +3,8 @@
 #include <fmt/core.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -54,6 +56,7 @@ struct TrainArgs {
   bool no_direction_head = false, flip_views = false, z_direction = false, no_z_direction = false;
   bool face_aligned_frame = false, principal_axes_frame = false, no_sensor_model = false;
   bool resume = false;
+  double width_scale = 1.0;
 };
 
 // The options that make a training what it is, one per line as CLI11 writes a config file, for
@@ -90,6 +93,16 @@ void RunTrain(TrainArgs args) {
   o.loss.expanded_solution_space = !args.no_expanded_space;
   o.cloud.sensor.enabled = !args.no_sensor_model;
   o.net.num_categories = trfe::kNumCategories;  // as the trainer sets it (for the log line)
+  if (args.width_scale != 1.0) {
+    const auto scaled = [&](int64_t width) {
+      return std::max<int64_t>(4, std::lround(args.width_scale * static_cast<double>(width)));
+    };
+    o.net.embed_dim = scaled(o.net.embed_dim);
+    o.net.group1_dim = scaled(o.net.group1_dim);
+    o.net.group2_dim = scaled(o.net.group2_dim);
+    o.net.fused_dim = scaled(o.net.fused_dim);
+    o.net.head_hidden = scaled(o.net.head_hidden);
+  }
   o.checkpoint = args.out;
   o.resume = args.resume;
   std::cout << fmt::format(
@@ -344,6 +357,18 @@ void AddTrfeCommand(CLI::App& app) {
                  "it is not arbitrary in a plane of equal spread (docs/TRFE.md)")
       ->excludes(raw_frame)
       ->excludes(principal_axes);
+  train
+      ->add_option("--width-scale", train_args->width_scale,
+                   "Variant: every layer's width times this (the embedding, both grouping layers "
+                   "and so the attention, the fused feature, the heads: 32/32/64/128/128 at 1); "
+                   "training and inference cost grow about with its square (docs/TRFE.md)")
+      ->check(CLI::Range(0.25, 4.0))
+      ->capture_default_str();
+  train
+      ->add_option("--neighbours", o.net.neighbours,
+                   "Variant: k of the kNN grouping (the paper's 16; 8 here to fit the CPU budget)")
+      ->check(CLI::Range(2, 32))
+      ->capture_default_str();
   train
       ->add_option("--keypoints", o.net.keypoints,
                    "Keypoint pooling: learned attention maps that each pool the centres' "

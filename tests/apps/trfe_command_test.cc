@@ -417,6 +417,20 @@ TEST_F(TrfeCommandTest, BadInputsAreClearErrors) {
       (tmp / "s.pt").string());
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(fs::exists(tmp / "s.pt"));
+  // --width-scale widens every layer (recorded in the weights); outside its range refused.
+  r = RunNcslam(
+      "trfe train --shapes 2 --validation-shapes 1 --pretrain-epochs 0 --epochs 1 --batch 2 "
+      "--max-steps 1 --width-scale 1.5 --neighbours 4 --out " +
+      (tmp / "wide.pt").string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(Contains(r.stdout_only, "embed 48, group 512x48 -> 256x96, k 4")) << r.stdout_only;
+  EXPECT_TRUE(Contains(r.stdout_only, "fused 192, head 192")) << r.stdout_only;
+  r = RunNcslam("trfe eval --shapes 1 --clouds 1 --weights " + (tmp / "wide.pt").string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(Contains(r.stdout_only, "embed 48")) << r.stdout_only;  // read from the file
+  r = RunNcslam("trfe train --width-scale 8 --out " + (tmp / "w8.pt").string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_TRUE(Contains(r.output, "--width-scale")) << r.output;
   // --resume: without a state the training starts at epoch 1 and, complete, leaves none; a
   // state that is not one is named.
   const std::string tiny =
