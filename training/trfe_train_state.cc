@@ -105,8 +105,8 @@ void LoadTrainState(const std::filesystem::path& path, const std::string& finger
     const std::string saved = Text(saved_fingerprint);
     if (saved != fingerprint) {
       throw std::runtime_error(
-          "was written by a training of other options; run that command again with --resume, "
-          "or remove the file to start afresh:" +
+          "was written by a training of other options (below): resume it with its own "
+          "command, or remove the file to start this one afresh:" +
           Difference(saved, fingerprint));
     }
     archive.read("epochs_done", epochs);
@@ -127,6 +127,13 @@ void LoadTrainState(const std::filesystem::path& path, const std::string& finger
     if (restored_order.size() != progress.order.size()) {
       throw std::runtime_error(fmt::format("holds the order of {} training shapes, not {}",
                                            restored_order.size(), progress.order.size()));
+    }
+    std::vector<bool> seen(restored_order.size(), false);
+    for (size_t i : restored_order) {
+      if (i >= seen.size() || seen[i]) {
+        throw std::runtime_error("its order of the training shapes is not a permutation");
+      }
+      seen[i] = true;
     }
     progress.epochs_done = static_cast<int>(epochs.item<int64_t>());
     progress.rng = restored;

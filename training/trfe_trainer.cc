@@ -8,6 +8,7 @@
 #include <numeric>
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <system_error>
 
 #include "ncslam/frontends/trfe/trfe_categories.h"
@@ -102,6 +103,11 @@ TrfeNet TrainTrfeNet(const TrfeTrainOptions& o, const TrfeTrainCallbacks& callba
       o.checkpoint.empty() ? std::filesystem::path() : TrainStatePath(o.checkpoint);
   if (o.resume && std::filesystem::exists(state)) {
     LoadTrainState(state, o.fingerprint, net, optimizer, progress);
+    if (progress.epochs_done < 0 || progress.epochs_done > o.pretrain_epochs + o.epochs) {
+      throw std::runtime_error(state.string() + ": holds " + std::to_string(progress.epochs_done) +
+                               " epochs done, not 0 to " +
+                               std::to_string(o.pretrain_epochs + o.epochs));
+    }
     if (callbacks.on_resume) callbacks.on_resume(progress.epochs_done);
   }
   const int total_epochs = o.pretrain_epochs + o.epochs;
