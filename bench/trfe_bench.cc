@@ -3,11 +3,16 @@
 // axes, the network, the expert's rotation), with the committed weights (models/trfe_net.pt)
 // or, when they are missing, a freshly initialised network of the same architecture. The
 // arguments are the number of Torch threads and of views (principal-axes flips combined; the
-// committed weights' default is 4 when they were trained with flip views).
+// committed weights' default is 4 when they were trained with flip views). Other weights:
+// NCSLAM_BENCH_TRFE_WEIGHTS=W.pt build/bench/ncslam_bench_trfe (a candidate must stay within
+// the target before it replaces the committed file).
 #include <benchmark/benchmark.h>
 #include <torch/torch.h>
 
+#include <cstdlib>
 #include <filesystem>
+#include <stdexcept>
+#include <string>
 
 #include "ncslam/frontends/trfe/trfe_predictor.h"
 #include "ncslam/frontends/trfe/trfe_weights.h"
@@ -16,6 +21,12 @@
 namespace {
 
 std::filesystem::path Weights() {
+  if (const char* given = std::getenv("NCSLAM_BENCH_TRFE_WEIGHTS"); given && *given) {
+    if (!std::filesystem::is_regular_file(given)) {
+      throw std::runtime_error(std::string("NCSLAM_BENCH_TRFE_WEIGHTS: no file ") + given);
+    }
+    return given;
+  }
   std::filesystem::path path = ncslam::trfe::DefaultTrfeWeights();
   if (path.empty()) {
     path = std::filesystem::temp_directory_path() / "ncslam_bench_trfe.pt";
