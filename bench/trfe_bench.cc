@@ -9,10 +9,9 @@
 #include <benchmark/benchmark.h>
 #include <torch/torch.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <stdexcept>
-#include <string>
 
 #include "ncslam/frontends/trfe/trfe_predictor.h"
 #include "ncslam/frontends/trfe/trfe_weights.h"
@@ -23,7 +22,8 @@ namespace {
 std::filesystem::path Weights() {
   if (const char* given = std::getenv("NCSLAM_BENCH_TRFE_WEIGHTS"); given && *given) {
     if (!std::filesystem::is_regular_file(given)) {
-      throw std::runtime_error(std::string("NCSLAM_BENCH_TRFE_WEIGHTS: no file ") + given);
+      std::fprintf(stderr, "ncslam_bench_trfe: NCSLAM_BENCH_TRFE_WEIGHTS: no file %s\n", given);
+      std::exit(2);
     }
     return given;
   }
