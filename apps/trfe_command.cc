@@ -131,14 +131,12 @@ void RunTrain(TrainArgs args) {
     };
   }
   callbacks.on_step = [&](int step, int steps) { bar->Update(step, steps); };
-  if (o.resume && !std::filesystem::exists(trfe::TrainStatePath(o.checkpoint))) {
-    std::cout << "  no training state " << trfe::TrainStatePath(o.checkpoint).string()
-              << " to resume: starting at epoch 1" << std::endl;
+  const std::string state = trfe::TrainStatePath(o.checkpoint).string();
+  if (o.resume && !std::filesystem::exists(state)) {
+    std::cout << "  no training state " << state << " to resume: starting at epoch 1" << std::endl;
   }
   callbacks.on_resume = [&](int epochs_done) {
-    std::cout << fmt::format("  resuming from {} after epoch {}",
-                             trfe::TrainStatePath(o.checkpoint).string(), epochs_done)
-              << std::endl;
+    std::cout << fmt::format("  resuming from {} after epoch {}", state, epochs_done) << std::endl;
     bar = std::make_unique<ProgressBar>(fmt::format("epoch {}", epochs_done + 1));
   };
   callbacks.on_epoch = [&](const trfe::TrfeEpochReport& r) {

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "ncslam/frontends/trfe/trfe_categories.h"
-#include "ncslam/training/trfe_trainer.h"
 #include "tests/file_test_util.h"
+#include "tests/training/tiny_training.h"
 #include "tests/trfe/trfe_test_util.h"
 
 namespace ncslam::trfe {
@@ -84,28 +84,19 @@ TEST(TrfeTrainState, AnOrderThatIsNotAPermutationOrOfOtherShapesIsNamed) {
 
 TEST(TrfeTrainState, AStateWithMoreEpochsThanTheTrainingIsRefused) {
   test::ScopedTempDir temp;
-  TrfeTrainOptions o;
-  o.net = test::SmallNetOptions();
-  o.cloud.num_points = 256;
-  o.train_shapes_per_category = 2;
-  o.validation_shapes_per_category = 1;
-  o.pretrain_epochs = 0;
-  o.epochs = 1;
-  o.batch_size = 2;
-  o.max_steps_per_epoch = 1;
-  o.threads = 1;
+  TrfeTrainOptions o = test::TinyRun();
   o.checkpoint = temp.path() / "w.pt";
   o.resume = true;
   o.fingerprint = "options";
   o.net.num_categories = kNumCategories;  // as the trainer builds its network
   TrfeNet net(o.net);
   auto adam = AdamOf(net);
-  TrainProgress progress = SomeProgress(8);  // 2 shapes x 4 categories
+  TrainProgress progress = SomeProgress(32);  // 8 shapes x 4 categories
   progress.epochs_done = 99;
   SaveTrainState(TrainStatePath(o.checkpoint), net, adam, progress, "options");
   const std::string what = test::ErrorOf([&] { TrainTrfeNet(o); });
   EXPECT_NE(what.find("w.pt.state"), std::string::npos) << what;
-  EXPECT_NE(what.find("99 epochs done, not 0 to 1"), std::string::npos) << what;
+  EXPECT_NE(what.find("99 epochs done, not 0 to 4"), std::string::npos) << what;
 }
 
 }  // namespace
