@@ -44,13 +44,16 @@ void PrintTrfeTable(std::ostream& out, const std::vector<TrfeTableRow>& rows) {
 void WriteTrfeCloudCsv(const std::filesystem::path& path, const std::vector<TrfeTableRow>& rows) {
   std::ostringstream out;
   out << "method,shape,category,correct_category,error_deg,line_error_deg,confidence,"
-         "direction_confidence\n";
+         "direction_confidence,x_reversed,y_reversed,z_reversed\n";
   for (const TrfeTableRow& row : rows) {
     for (const trfe::TrfeCloudScore& c : row.scores.per_cloud) {
       // Quoted: a method may be several files joined by " + ".
-      out << fmt::format("\"{}\",{},{},{},{:.3f},{:.3f},{:.4f},{:.4f}\n", row.method, c.shape,
-                         trfe::CategoryName(c.category), c.correct ? 1 : 0, c.error_deg,
-                         c.line_error_deg, c.confidence, c.direction_confidence);
+      // The reversed axes: 1 or 0, empty where the true category leaves the direction open.
+      const auto way = [](int r) { return r < 0 ? std::string() : std::to_string(r); };
+      out << fmt::format("\"{}\",{},{},{},{:.3f},{:.3f},{:.4f},{:.4f},{},{},{}\n", row.method,
+                         c.shape, trfe::CategoryName(c.category), c.correct ? 1 : 0, c.error_deg,
+                         c.line_error_deg, c.confidence, c.direction_confidence, way(c.reversed[0]),
+                         way(c.reversed[1]), way(c.reversed[2]));
     }
   }
   try {

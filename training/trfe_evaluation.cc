@@ -111,6 +111,7 @@ TrfeScores EvaluateTrfeEnsemble(const std::vector<TrfeNetImpl*>& nets,
   std::vector<double> errors(clouds.size()), line_errors(clouds.size());
   std::vector<bool> correct(clouds.size());
   std::vector<double> confidence(clouds.size()), direction_confidence(clouds.size());
+  std::vector<std::array<int, 3>> reversed(clouds.size());
   double milliseconds = 0.0;
   for (size_t begin = 0; begin < clouds.size(); begin += batch_size) {
     const size_t end = std::min(clouds.size(), begin + batch_size);
@@ -122,6 +123,7 @@ TrfeScores EvaluateTrfeEnsemble(const std::vector<TrfeNetImpl*>& nets,
       const int truth = static_cast<int>(clouds[i].category);
       errors[i] = CategoryRotationError(p.R_cloud_trf, clouds[i].R_cloud_trf, truth);
       line_errors[i] = LineRotationError(p.R_cloud_trf, clouds[i].R_cloud_trf, truth);
+      reversed[i] = ReversedAxes(p.R_cloud_trf, clouds[i].R_cloud_trf, truth);
       correct[i] = p.category == truth;
       confidence[i] = p.confidence;
       direction_confidence[i] = p.direction_confidence;
@@ -134,6 +136,7 @@ TrfeScores EvaluateTrfeEnsemble(const std::vector<TrfeNetImpl*>& nets,
   for (size_t i = 0; i < clouds.size(); ++i) {
     scores.per_cloud[i].confidence = confidence[i];
     scores.per_cloud[i].direction_confidence = direction_confidence[i];
+    scores.per_cloud[i].reversed = reversed[i];
   }
   return scores;
 }
@@ -141,16 +144,21 @@ TrfeScores EvaluateTrfeEnsemble(const std::vector<TrfeNetImpl*>& nets,
 TrfeScores EvaluatePcaBaseline(const std::vector<sim::TrfeCloud>& clouds) {
   std::vector<double> errors(clouds.size()), line_errors(clouds.size());
   std::vector<bool> correct(clouds.size(), true);
+  std::vector<std::array<int, 3>> reversed(clouds.size());
   const auto start = std::chrono::steady_clock::now();
   for (size_t i = 0; i < clouds.size(); ++i) {
     const Eigen::Matrix3d R = PcaBaselineRotation(clouds[i].points_normals);
     const int truth = static_cast<int>(clouds[i].category);
     errors[i] = CategoryRotationError(R, clouds[i].R_cloud_trf, truth);
     line_errors[i] = LineRotationError(R, clouds[i].R_cloud_trf, truth);
+    reversed[i] = ReversedAxes(R, clouds[i].R_cloud_trf, truth);
   }
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  return Summarise(clouds, errors, line_errors, correct, ms / std::max<size_t>(1, clouds.size()));
+  TrfeScores scores =
+      Summarise(clouds, errors, line_errors, correct, ms / std::max<size_t>(1, clouds.size()));
+  for (size_t i = 0; i < clouds.size(); ++i) scores.per_cloud[i].reversed = reversed[i];
+  return scores;
 }
 
 }  // namespace ncslam::trfe

@@ -26,6 +26,9 @@ struct TrfeCloudScore {
   // The classifier's probability of its choice and the direction confidence (TrfePrediction);
   // -1 for the baseline, which has neither.
   double confidence = -1.0, direction_confidence = -1.0;
+  // Per body axis X, Y, Z: 1 reversed, 0 right, -1 not defined by the true category
+  // (trfe::ReversedAxes).
+  std::array<int, 3> reversed = {-1, -1, -1};
 };
 
 struct TrfeScores {

@@ -71,4 +71,31 @@ double LineRotationError(const Eigen::Matrix3d& R_pred, const Eigen::Matrix3d& R
   return CategoryRotationError(R_pred, R_true, kTwoFold);
 }
 
+std::array<int, 3> ReversedAxes(const Eigen::Matrix3d& R_pred, const Eigen::Matrix3d& R_true,
+                                int category) {
+  std::array<int, 3> out;
+  for (int axis = 0; axis < 3; ++axis) out[axis] = DefinesDirection(category, axis) ? 0 : -1;
+  if (IsAxial(category)) {
+    out[0] = R_pred.col(0).dot(R_true.col(0)) < 0.0 ? 1 : 0;
+    return out;
+  }
+  // The half turn h (index 0: none, 1 + k: about axis k) of the nearest R_true * s * h.
+  double best = 4.0 * M_PI;
+  int best_turn = 0;
+  for (const Eigen::Quaterniond& s : CategorySymmetries(category)) {
+    for (int turn = 0; turn < 4; ++turn) {
+      Eigen::Matrix3d h = Eigen::Matrix3d::Identity();
+      if (turn > 0) h = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::Unit(turn - 1)).toRotationMatrix();
+      const double d = RotationGeodesicDistance(Eigen::Quaterniond(R_pred),
+                                                Eigen::Quaterniond(R_true * s.matrix() * h));
+      if (d < best - 1e-12) best = d, best_turn = turn;
+    }
+  }
+  // A half turn about axis k reverses the two other axes.
+  for (int axis = 0; axis < 3; ++axis) {
+    if (out[axis] == 0 && best_turn > 0 && axis != best_turn - 1) out[axis] = 1;
+  }
+  return out;
+}
+
 }  // namespace ncslam::trfe

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -47,5 +48,14 @@ double CategoryRotationError(const Eigen::Matrix3d& R_pred, const Eigen::Matrix3
 // error that is the regressed lines' own.
 double LineRotationError(const Eigen::Matrix3d& R_pred, const Eigen::Matrix3d& R_true,
                          int category);
+
+// Which of the body axes the category defines point the wrong way in R_pred: for each of X, Y,
+// Z, 1 reversed, 0 right, -1 where the category does not define the axis's direction
+// (DefinesDirection). The prediction is compared with the accepted answer and the half turn
+// (none, or about X, Y or Z: what reverses two axes) nearest it, so that an error is read as
+// "these axes reversed" on top of a line error; an axial answer's X is reversed when it lies
+// more than 90 degrees from the true X. For the per-cloud listing of `trfe eval`.
+std::array<int, 3> ReversedAxes(const Eigen::Matrix3d& R_pred, const Eigen::Matrix3d& R_true,
+                                int category);
 
 }  // namespace ncslam::trfe

@@ -163,5 +163,30 @@ TEST(DefinesDirection, NosymBothAxesAxialXTwofoldNeither) {
   EXPECT_FALSE(DefinesDirection(kTwoFold, 1));
 }
 
+// The axes a prediction reverses, read through the nearest half turn: a half turn about one
+// axis reverses the two others, whatever small line error comes with it.
+TEST(ReversedAxes, NamesTheTwoAxesAHalfTurnReverses) {
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 5; ++trial) {
+    const Eigen::Matrix3d R = test::RandomRotation(rng);
+    const Eigen::Matrix3d tilt = test::AngleAxis(0.2, Eigen::Vector3d(1, -2, 0.5).normalized());
+    EXPECT_EQ(ReversedAxes(R * tilt, R, kNoSymmetry), (std::array<int, 3>{0, 0, 0}));
+    const std::array<std::array<int, 3>, 3> expected = {
+        std::array<int, 3>{0, 1, 1}, std::array<int, 3>{1, 0, 1}, std::array<int, 3>{1, 1, 0}};
+    for (int axis = 0; axis < 3; ++axis) {
+      const Eigen::Matrix3d turned = R * test::AngleAxis(M_PI, Eigen::Vector3d::Unit(axis)) * tilt;
+      EXPECT_EQ(ReversedAxes(turned, R, kNoSymmetry), expected[axis]) << axis;
+      // Two-fold and square answers hold every half turn: no direction to get wrong.
+      EXPECT_EQ(ReversedAxes(turned, R, kTwoFold), (std::array<int, 3>{-1, -1, -1}));
+      EXPECT_EQ(ReversedAxes(turned, R, kSquare), (std::array<int, 3>{-1, -1, -1}));
+    }
+    // Axial: only X, reversed when more than 90 degrees from the true X, whatever Y does.
+    const Eigen::Matrix3d spun = R * test::AngleAxis(1.0, kX) * tilt;
+    EXPECT_EQ(ReversedAxes(spun, R, kAxial), (std::array<int, 3>{0, -1, -1}));
+    EXPECT_EQ(ReversedAxes(R * test::AngleAxis(M_PI, kZ) * tilt, R, kAxial),
+              (std::array<int, 3>{1, -1, -1}));
+  }
+}
+
 }  // namespace
 }  // namespace ncslam::trfe
