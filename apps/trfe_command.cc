@@ -451,7 +451,7 @@ void AddTrfeCommand(CLI::App& app) {
       ->capture_default_str();
   eval->add_option("--per-cloud", eval_args->per_cloud,
                    "Also write every cloud's result, row by row, to this CSV file (shape, "
-                   "category, E_R, line error, confidences)");
+                   "category, E_R, line error, confidences, which body axes came out reversed)");
   eval->add_flag("--ensemble", eval_args->ensemble,
                  "Score all the --weights files together as one ensemble (probabilities "
                  "averaged, rotations combined) instead of one row each");
