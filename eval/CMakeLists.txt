@@ -10,6 +10,7 @@ ncslam_add_library(ncslam_eval eval INSTALL SOURCES
   primitive_meshes.cc
   run_evaluation.cc
   surface_sampling.cc
+  symmetry_defect.cc
 )
 target_link_libraries(ncslam_eval
   PUBLIC ncslam_io ncslam_core

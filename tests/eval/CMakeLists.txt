@@ -8,6 +8,7 @@ ncslam_add_test_suite(ncslam_eval_tests
     primitive_meshes_test.cc
     run_evaluation_test.cc
     surface_sampling_test.cc
+    symmetry_defect_test.cc
   LIBS ncslam_eval fmt::fmt
 )
 target_compile_definitions(ncslam_eval_tests PRIVATE

@@ -2,25 +2,17 @@
 
 #include <gtest/gtest.h>
 
-#include "ncslam/eval/chamfer.h"
+#include "ncslam/eval/symmetry_defect.h"
 #include "ncslam/sim/mesh_builder.h"
 
 namespace ncslam::sim {
 namespace {
 
-// Chamfer distance between the model and itself moved by S, relative to the sampling spacing:
-// about 0.5 or less when S is a symmetry (two samplings of the same surface), large otherwise.
 double SymmetryDefect(const SpacecraftModel& model, const SE3& S, double spacing) {
-  eval::ChamferOptions options;
-  options.sampling.spacing = spacing;
-  options.sampling.max_samples = 200000;
-  const io::Mesh moved = io::TransformMesh(S, model.mesh);
-  return eval::ComputeChamfer(moved, model.mesh, options).chamfer / spacing;
+  return eval::SymmetryDefect(model.mesh, S, spacing);
 }
 
-double Spacing(const SpacecraftModel& model) {
-  return std::max(0.002, io::BoundingBoxDiagonal(model.mesh) / 150.0);
-}
+double Spacing(const SpacecraftModel& model) { return eval::DefaultDefectSpacing(model.mesh); }
 
 class ProceduralModelTest : public ::testing::TestWithParam<std::string> {};
 

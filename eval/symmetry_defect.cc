@@ -1,0 +1,26 @@
+#include "ncslam/eval/symmetry_defect.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "ncslam/eval/chamfer.h"
+
+namespace ncslam::eval {
+
+double DefaultDefectSpacing(const io::Mesh& mesh) {
+  return std::max(0.002, io::BoundingBoxDiagonal(mesh) / 150.0);
+}
+
+double SymmetryDefect(const io::Mesh& mesh, const SE3& S, double spacing) {
+  if (mesh.NumTriangles() == 0) {
+    throw std::invalid_argument("SymmetryDefect: the mesh has no triangles");
+  }
+  if (!(spacing > 0.0)) throw std::invalid_argument("SymmetryDefect: the spacing must be > 0");
+  ChamferOptions options;
+  options.sampling.spacing = spacing;
+  options.sampling.max_samples = 200000;
+  const io::Mesh moved = io::TransformMesh(S, mesh);
+  return ComputeChamfer(moved, mesh, options).chamfer / spacing;
+}
+
+}  // namespace ncslam::eval
