@@ -240,7 +240,8 @@ void RunEval(const EvalArgs& args) {
                   trfe::EvaluatePcaBaseline(clouds)});
   PrintTrfeTable(std::cout, rows);
   if (!args.per_cloud.empty()) {
-    WriteTrfeCloudCsv(args.per_cloud, rows);
+    std::cout << "Measuring how visible each half turn is on each shape (its symmetry defects)\n";
+    WriteTrfeCloudCsv(args.per_cloud, rows, MeasureHalfTurnDefects(rows));
     std::cout << "Per-cloud results written to " << args.per_cloud << "\n";
   }
 }

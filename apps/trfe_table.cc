@@ -2,12 +2,16 @@
 
 #include <fmt/core.h>
 
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
+#include "ncslam/eval/symmetry_defect.h"
 #include "ncslam/frontends/trfe/trfe_categories.h"
 #include "ncslam/io/atomic_file.h"
 #include "ncslam/io/mesh_io.h"
+#include "ncslam/sim/mesh_builder.h"
+#include "ncslam/sim/procedural_spacecraft.h"
 #include "ncslam/sim/trfe_shape.h"
 
 namespace ncslam::apps {
@@ -41,19 +45,40 @@ void PrintTrfeTable(std::ostream& out, const std::vector<TrfeTableRow>& rows) {
          "accuracy)\n";
 }
 
-void WriteTrfeCloudCsv(const std::filesystem::path& path, const std::vector<TrfeTableRow>& rows) {
+HalfTurnDefects MeasureHalfTurnDefects(const std::vector<TrfeTableRow>& rows) {
+  HalfTurnDefects defects;
+  for (const TrfeTableRow& row : rows) {
+    for (const trfe::TrfeCloudScore& c : row.scores.per_cloud) {
+      if (defects.count(c.shape)) continue;
+      const sim::SpacecraftModel model = sim::MakeProceduralModel(c.shape);
+      const double spacing = eval::DefaultDefectSpacing(model.mesh);
+      std::array<double, 3>& d = defects[c.shape];
+      for (int axis = 0; axis < 3; ++axis) {
+        d[axis] = eval::SymmetryDefect(
+            model.mesh, sim::RotationAbout(Eigen::Vector3d::Unit(axis), M_PI), spacing);
+      }
+    }
+  }
+  return defects;
+}
+
+void WriteTrfeCloudCsv(const std::filesystem::path& path, const std::vector<TrfeTableRow>& rows,
+                       const HalfTurnDefects& defects) {
   std::ostringstream out;
   out << "method,shape,category,correct_category,error_deg,line_error_deg,confidence,"
-         "direction_confidence,x_reversed,y_reversed,z_reversed\n";
+         "direction_confidence,x_reversed,y_reversed,z_reversed,half_turn_defect_x,"
+         "half_turn_defect_y,half_turn_defect_z\n";
   for (const TrfeTableRow& row : rows) {
     for (const trfe::TrfeCloudScore& c : row.scores.per_cloud) {
       // Quoted: a method may be several files joined by " + ".
       // The reversed axes: 1 or 0, empty where the true category leaves the direction open.
       const auto way = [](int r) { return r < 0 ? std::string() : std::to_string(r); };
-      out << fmt::format("\"{}\",{},{},{},{:.3f},{:.3f},{:.4f},{:.4f},{},{},{}\n", row.method,
-                         c.shape, trfe::CategoryName(c.category), c.correct ? 1 : 0, c.error_deg,
-                         c.line_error_deg, c.confidence, c.direction_confidence, way(c.reversed[0]),
-                         way(c.reversed[1]), way(c.reversed[2]));
+      const std::array<double, 3>& d = defects.at(c.shape);
+      out << fmt::format(
+          "\"{}\",{},{},{},{:.3f},{:.3f},{:.4f},{:.4f},{},{},{},{:.2f},{:.2f},{:.2f}\n", row.method,
+          c.shape, trfe::CategoryName(c.category), c.correct ? 1 : 0, c.error_deg, c.line_error_deg,
+          c.confidence, c.direction_confidence, way(c.reversed[0]), way(c.reversed[1]),
+          way(c.reversed[2]), d[0], d[1], d[2]);
     }
   }
   try {

@@ -2,7 +2,9 @@
 // cloud with normals from a PLY (point cloud with nx ny nz) or any mesh file (sampled).
 #pragma once
 
+#include <array>
 #include <filesystem>
+#include <map>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -20,10 +22,18 @@ struct TrfeTableRow {
 };
 
 void PrintTrfeTable(std::ostream& out, const std::vector<TrfeTableRow>& rows);
+// How visible each half turn (about body X, Y, Z) is on each shape the rows scored: the symmetry
+// defect of eval/symmetry_defect.h of the procedural model of that name (below 0.7: a symmetry;
+// 1-2: only a small part such as an aperture door tells the answer from its twin).
+using HalfTurnDefects = std::map<std::string, std::array<double, 3>>;
+HalfTurnDefects MeasureHalfTurnDefects(const std::vector<TrfeTableRow>& rows);
+
 // Every row's per-cloud results as CSV (method, shape, category, correct_category, error_deg,
-// line_error_deg, confidence, direction_confidence), for a spreadsheet. Throws
-// std::runtime_error naming the file when it cannot be written.
-void WriteTrfeCloudCsv(const std::filesystem::path& path, const std::vector<TrfeTableRow>& rows);
+// line_error_deg, confidence, direction_confidence, x_reversed, y_reversed, z_reversed,
+// half_turn_defect_x, _y, _z), for a spreadsheet. Throws std::runtime_error naming the file when
+// it cannot be written, std::out_of_range for a shape missing from `defects`.
+void WriteTrfeCloudCsv(const std::filesystem::path& path, const std::vector<TrfeTableRow>& rows,
+                       const HalfTurnDefects& defects);
 void PrintTrfePrediction(std::ostream& out, const std::string& source,
                          const trfe::TrfePrediction& prediction);
 

@@ -154,12 +154,24 @@ TEST_F(TrfeCommandTest, EvalPrintsTheTableWithThePcaBaseline) {
   for (std::string line; std::getline(in, line);) csv_lines.push_back(line);
   ASSERT_EQ(csv_lines.size(), 1u + 2 * 8) << listed.output;  // header, network's, baseline's
   EXPECT_TRUE(Contains(csv_lines[0], "shape,category,correct_category,error_deg")) << csv_lines[0];
-  EXPECT_TRUE(Contains(csv_lines[0], ",x_reversed,y_reversed,z_reversed")) << csv_lines[0];
-  // A nosym cloud says of each axis whether it came out reversed; a square one of none.
-  EXPECT_TRUE(std::regex_search(csv_lines[1], std::regex(",[01],[01],[01]$"))) << csv_lines[1];
+  EXPECT_TRUE(Contains(csv_lines[0],
+                       ",x_reversed,y_reversed,z_reversed,half_turn_defect_x,"
+                       "half_turn_defect_y,half_turn_defect_z"))
+      << csv_lines[0];
+  // A nosym cloud says of each axis whether it came out reversed, and every cloud how visible
+  // each half turn is on its shape: a nosym shape has no half turn as a symmetry (>= 0.7), a
+  // square prism all three.
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(csv_lines[1], m,
+                                std::regex(",[01],[01],[01],([0-9.]+),([0-9.]+),([0-9.]+)$")))
+      << csv_lines[1];
+  for (int k = 1; k <= 3; ++k) EXPECT_GT(std::stod(m[k].str()), 0.7) << csv_lines[1];
+  ASSERT_TRUE(std::regex_search(csv_lines[16], m, std::regex(",,,([0-9.]+),([0-9.]+),([0-9.]+)$")))
+      << csv_lines[16];
+  for (int k = 1; k <= 3; ++k) EXPECT_LT(std::stod(m[k].str()), 0.7) << csv_lines[16];
   EXPECT_TRUE(Contains(csv_lines[1], "w.pt\",random_nosym_")) << csv_lines[1];
   EXPECT_TRUE(Contains(csv_lines[16], "\"PCA baseline\",random_square_")) << csv_lines[16];
-  EXPECT_TRUE(Contains(csv_lines[16], ",-1.0000,-1.0000,,,")) << csv_lines[16];
+  EXPECT_TRUE(Contains(csv_lines[16], ",-1.0000,-1.0000,,,,")) << csv_lines[16];
   const CommandResult unwritable = RunNcslam(
       "trfe eval --shapes 1 --clouds 1 --per-cloud /nonexistent/dir/c.csv --weights " + Weights());
   EXPECT_NE(unwritable.exit_code, 0);
