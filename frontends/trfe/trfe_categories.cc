@@ -79,6 +79,7 @@ std::array<int, 3> ReversedAxes(const Eigen::Matrix3d& R_pred, const Eigen::Matr
     out[0] = R_pred.col(0).dot(R_true.col(0)) < 0.0 ? 1 : 0;
     return out;
   }
+  if (out == std::array<int, 3>{-1, -1, -1}) return out;  // no direction to get wrong
   // The half turn h (index 0: none, 1 + k: about axis k) of the nearest R_true * s * h.
   double best = 4.0 * M_PI;
   int best_turn = 0;
