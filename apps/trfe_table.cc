@@ -2,7 +2,6 @@
 
 #include <fmt/core.h>
 
-#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -10,7 +9,6 @@
 #include "ncslam/frontends/trfe/trfe_categories.h"
 #include "ncslam/io/atomic_file.h"
 #include "ncslam/io/mesh_io.h"
-#include "ncslam/sim/mesh_builder.h"
 #include "ncslam/sim/procedural_spacecraft.h"
 #include "ncslam/sim/trfe_shape.h"
 
@@ -50,13 +48,7 @@ HalfTurnDefects MeasureHalfTurnDefects(const std::vector<TrfeTableRow>& rows) {
   for (const TrfeTableRow& row : rows) {
     for (const trfe::TrfeCloudScore& c : row.scores.per_cloud) {
       if (defects.count(c.shape)) continue;
-      const sim::SpacecraftModel model = sim::MakeProceduralModel(c.shape);
-      const double spacing = eval::DefaultDefectSpacing(model.mesh);
-      std::array<double, 3>& d = defects[c.shape];
-      for (int axis = 0; axis < 3; ++axis) {
-        d[axis] = eval::SymmetryDefect(
-            model.mesh, sim::RotationAbout(Eigen::Vector3d::Unit(axis), M_PI), spacing);
-      }
+      defects[c.shape] = eval::HalfTurnDefects(sim::MakeProceduralModel(c.shape).mesh);
     }
   }
   return defects;

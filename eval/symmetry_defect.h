@@ -7,6 +7,8 @@
 // point when only its door tells them (`trfe eval --per-cloud`, docs/TRFE.md).
 #pragma once
 
+#include <array>
+
 #include "ncslam/core/se3.h"
 #include "ncslam/io/mesh.h"
 
@@ -18,5 +20,9 @@ double DefaultDefectSpacing(const io::Mesh& mesh);
 // chamfer(S * mesh, mesh) / spacing, both sampled every `spacing` metres (at most 200 000
 // samples each). Throws std::invalid_argument for a mesh without triangles or a spacing <= 0.
 double SymmetryDefect(const io::Mesh& mesh, const SE3& S, double spacing);
+
+// The defects of the half turns about the frame's X, Y and Z axes at DefaultDefectSpacing: how
+// visible the difference is between an answer and each of its reversed twins.
+std::array<double, 3> HalfTurnDefects(const io::Mesh& mesh);
 
 }  // namespace ncslam::eval

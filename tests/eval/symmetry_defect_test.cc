@@ -50,6 +50,12 @@ TEST(SymmetryDefect, SmallForSymmetriesLargerAsMoreOfTheSurfaceMoves) {
   EXPECT_GT(SymmetryDefect(door, Turn(1, M_PI), s), 0.7);
   EXPECT_GT(SymmetryDefect(door, Turn(2, M_PI), s), 0.7);
   EXPECT_LT(SymmetryDefect(door, SE3(), s), 0.7);
+  // The three half turns at the default spacing, in the order X, Y, Z.
+  const std::array<double, 3> half_turns = HalfTurnDefects(door);
+  for (int axis = 0; axis < 3; ++axis) {
+    EXPECT_NEAR(half_turns[axis], SymmetryDefect(door, Turn(axis, M_PI), s), 1e-9) << axis;
+  }
+  for (double d : HalfTurnDefects(box)) EXPECT_LT(d, 0.7);
 }
 
 TEST(SymmetryDefect, RejectsAMeshWithoutTrianglesAndABadSpacing) {
