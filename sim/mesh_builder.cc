@@ -23,6 +23,7 @@ int MeshBuilder::AddVertex(const Eigen::Vector3d& p) {
 void MeshBuilder::AddTriangle(int a, int b, int c, int material) {
   triangles_.emplace_back(a, b, c);
   triangle_material_.push_back(material);
+  triangle_part_.push_back(static_cast<std::int8_t>(part_));
 }
 
 void MeshBuilder::AddQuad(int a, int b, int c, int d, int material) {
@@ -109,6 +110,7 @@ SpacecraftModel MeshBuilder::Build(const std::string& name,
   model.name = name;
   model.materials = materials_;
   model.triangle_material = triangle_material_;
+  model.triangle_part = triangle_part_;
   model.symmetries = symmetries;
   model.mesh.vertices.resize(static_cast<int>(vertices_.size()), 3);
   for (size_t i = 0; i < vertices_.size(); ++i) model.mesh.vertices.row(i) = vertices_[i];

@@ -16,6 +16,10 @@ class MeshBuilder {
   // Returns the material's index (materials with the same name are shared).
   int AddMaterial(const Material& material);
 
+  // The part (SpacecraftModel::triangle_part) of the triangles added from now on; kBody at first.
+  void SetPart(SpacecraftPart part) { part_ = part; }
+  SpacecraftPart part() const { return part_; }
+
   // A box of edge lengths `size` centred at the part origin.
   void AddBox(const SE3& T_obj_part, const Eigen::Vector3d& size, int material);
   // A cylinder along the part's +X axis from x = 0 to x = length, closed by flat caps
@@ -39,6 +43,8 @@ class MeshBuilder {
   std::vector<Eigen::Vector3d> vertices_;
   std::vector<Eigen::Vector3i> triangles_;
   std::vector<int> triangle_material_;
+  std::vector<std::int8_t> triangle_part_;
+  SpacecraftPart part_ = SpacecraftPart::kBody;
   std::vector<Material> materials_;
 };
 

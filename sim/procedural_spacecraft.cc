@@ -25,11 +25,22 @@ void AddWing(MeshBuilder& b, double sign, double root, double yoke, int panels,
   // The yoke runs along Y: a cylinder built along X, turned by +-90 degrees about Z.
   b.AddCylinder(At(Eigen::Vector3d(x, sign * root, 0), kZ, sign * M_PI / 2), 0.03, yoke, 8, metal);
   const double gap = 0.05;
+  const SpacecraftPart before = b.part();
+  b.SetPart(SpacecraftPart::kSolarPanel);
   for (int p = 0; p < panels; ++p) {
     const double y = root + yoke + (p + 0.5) * panel_size.y() + p * gap;
     b.AddBox(At(Eigen::Vector3d(x, sign * y, 0)),
              Eigen::Vector3d(panel_size.x(), panel_size.y(), 0.03), cells);
   }
+  b.SetPart(before);
+}
+
+// Adds what `add` builds as `part`, then goes back to the body.
+template <typename Add>
+void AddPart(MeshBuilder& b, SpacecraftPart part, const Add& add) {
+  b.SetPart(part);
+  add();
+  b.SetPart(SpacecraftPart::kBody);
 }
 
 }  // namespace
@@ -98,10 +109,12 @@ SpacecraftModel MakeCubeSat(const CubeSatSpec& spec) {
   std::vector<SE3> symmetries;
   if (spec.deployable_panels) {
     // Two panels hinged at the +-Y long edges, deployed flat in the XY plane.
+    b.SetPart(SpacecraftPart::kSolarPanel);
     for (double sign : {1.0, -1.0}) {
       b.AddBox(At(Eigen::Vector3d(0, sign * (0.5 * size.y() + 0.005 + 0.5 * 0.2), 0)),
                Eigen::Vector3d(size.x() - 0.01, 0.2, 0.003), cells);
     }
+    b.SetPart(SpacecraftPart::kBody);
     symmetries = TwoFoldSymmetries();
   } else if (spec.units == 6) {
     symmetries = TwoFoldSymmetries();
@@ -121,18 +134,24 @@ SpacecraftModel MakeHubbleLike() {
   const int cells = b.AddMaterial(Material::Of(SurfaceKind::kSolarCell));
   const int black = b.AddMaterial(Material::Of(SurfaceKind::kBlack));
   // Aft shroud (x in [-6.6, -2.6]) and forward tube (x in [-2.6, 6.6]), aperture at +X.
-  b.AddCylinder(At(Eigen::Vector3d(-6.6, 0, 0)), 2.2, 4.0, 48, white);
+  AddPart(b, SpacecraftPart::kAftEnd,
+          [&] { b.AddCylinder(At(Eigen::Vector3d(-6.6, 0, 0)), 2.2, 4.0, 48, white); });
   b.AddCylinder(At(Eigen::Vector3d(-2.6, 0, 0)), 2.1, 9.2, 48, silver, false, false);
-  b.AddCylinder(At(Eigen::Vector3d(-2.0, 0, 0)), 2.0, 8.55, 48, black, true, false);  // baffle
+  AddPart(b, SpacecraftPart::kAperture, [&] {
+    b.AddCylinder(At(Eigen::Vector3d(-2.0, 0, 0)), 2.0, 8.55, 48, black, true, false);  // baffle
+  });
   // Aperture door hinged at the +Z rim, opened to 100 degrees.
-  b.AddCylinder(
-      At(Eigen::Vector3d(6.6, 0, 2.1), kY, -(M_PI / 2 + 0.17)) * At(Eigen::Vector3d(0, 0, -2.1)),
-      2.1, 0.12, 48, white);
+  AddPart(b, SpacecraftPart::kApertureDoor, [&] {
+    b.AddCylinder(
+        At(Eigen::Vector3d(6.6, 0, 2.1), kY, -(M_PI / 2 + 0.17)) * At(Eigen::Vector3d(0, 0, -2.1)),
+        2.1, 0.12, 48, white);
+  });
   // Two wings along +-Y at the aft end, on masts from the shroud.
   for (double sign : {1.0, -1.0}) {
     AddWing(b, sign, 2.2, 0.6, 1, Eigen::Vector2d(2.5, 12.0), cells, metal, -4.6);
   }
   // High-gain antennas on booms along +-Z, dishes facing +X.
+  b.SetPart(SpacecraftPart::kAntenna);
   for (double sign : {1.0, -1.0}) {
     b.AddCylinder(At(Eigen::Vector3d(-1.0, 0, sign * 2.1), kY, -sign * M_PI / 2), 0.06, 3.0, 8,
                   metal);
@@ -152,15 +171,19 @@ SpacecraftModel MakeGaofenLike() {
   b.AddBox(SE3(), bus, gold);
   b.AddBox(At(Eigen::Vector3d(0, 0, 1.11)), Eigen::Vector3d(1.7, 1.9, 0.02), white);  // radiator
   // Camera payload along +X: barrel, sunshade, black aperture.
-  b.AddCylinder(At(Eigen::Vector3d(0.9, 0.2, 0.3)), 0.45, 1.1, 32, white);
-  b.AddCylinder(At(Eigen::Vector3d(2.0, 0.2, 0.3)), 0.5, 0.35, 32, metal, false, false);
-  b.AddCylinder(At(Eigen::Vector3d(2.0, 0.2, 0.3)), 0.4, 0.02, 32, black);
+  AddPart(b, SpacecraftPart::kPayload, [&] {
+    b.AddCylinder(At(Eigen::Vector3d(0.9, 0.2, 0.3)), 0.45, 1.1, 32, white);
+    b.AddCylinder(At(Eigen::Vector3d(2.0, 0.2, 0.3)), 0.5, 0.35, 32, metal, false, false);
+  });
+  AddPart(b, SpacecraftPart::kAperture,
+          [&] { b.AddCylinder(At(Eigen::Vector3d(2.0, 0.2, 0.3)), 0.4, 0.02, 32, black); });
   // Star trackers on the -Y/+Z edge.
   b.AddBox(At(Eigen::Vector3d(-0.5, -0.9, 1.2), kX, 0.5), Eigen::Vector3d(0.2, 0.2, 0.3), black);
   b.AddBox(At(Eigen::Vector3d(0.3, -0.9, 1.2), kX, 0.5), Eigen::Vector3d(0.2, 0.2, 0.3), black);
   // One large wing along +Y: three panels.
   AddWing(b, 1.0, 1.0, 1.0, 3, Eigen::Vector2d(1.6, 2.2), cells, metal);
   // Data-downlink dish on -Z, facing -Z.
+  b.SetPart(SpacecraftPart::kAntenna);
   b.AddCylinder(At(Eigen::Vector3d(-0.4, -0.4, -1.1), kY, M_PI / 2), 0.05, 0.5, 8, metal);
   b.AddDish(At(Eigen::Vector3d(-0.4, -0.4, -1.6), kY, M_PI / 2), 0.45, 0.15, 24, 3, white);
   return b.Build("gaofen", {SE3()});
@@ -263,15 +286,21 @@ SpacecraftModel MakeRandomSpacecraft(ShapeCategory category, unsigned seed) {
     const double radius = range(0.5, 2.2), length = range(2.5, 8.0) * radius;
     const double x0 = -0.5 * length, x1 = 0.5 * length;
     const double aft = range(0.2, 0.4) * length;
-    b.AddCylinder(At(Eigen::Vector3d(x0, 0, 0)), range(1.0, 1.45) * radius, aft, 48, white);
+    const double shroud = range(1.0, 1.45) * radius;
+    AddPart(b, SpacecraftPart::kAftEnd,
+            [&] { b.AddCylinder(At(Eigen::Vector3d(x0, 0, 0)), shroud, aft, 48, white); });
     b.AddCylinder(At(Eigen::Vector3d(x0 + aft, 0, 0)), radius, length - aft, 48, skin, false,
                   false);
-    b.AddCylinder(At(Eigen::Vector3d(x0 + aft + 0.05 * length, 0, 0)), 0.95 * radius,
-                  0.9 * (length - aft), 48, black, true, false);  // baffle
+    AddPart(b, SpacecraftPart::kAperture, [&] {
+      b.AddCylinder(At(Eigen::Vector3d(x0 + aft + 0.05 * length, 0, 0)), 0.95 * radius,
+                    0.9 * (length - aft), 48, black, true, false);  // baffle
+    });
     const double door = range(60.0, 120.0) * M_PI / 180.0;
-    b.AddCylinder(
-        At(Eigen::Vector3d(x1, 0, radius), kY, -(door)) * At(Eigen::Vector3d(0, 0, -radius)),
-        radius, 0.05 * radius, 48, white);
+    AddPart(b, SpacecraftPart::kApertureDoor, [&] {
+      b.AddCylinder(
+          At(Eigen::Vector3d(x1, 0, radius), kY, -(door)) * At(Eigen::Vector3d(0, 0, -radius)),
+          radius, 0.05 * radius, 48, white);
+    });
     const Eigen::Vector2d panel(range(0.4, 1.2) * aft, range(2.0, 6.5) * radius);
     // One draw, as before, uniform over the span that keeps the panels on the tube (it was
     // x0 + (0.3..0.7) * aft, always aft).
@@ -286,20 +315,24 @@ SpacecraftModel MakeRandomSpacecraft(ShapeCategory category, unsigned seed) {
     if (u(rng) < 0.6) {
       const double boom = range(0.8, 1.6) * radius, dish = range(0.15, 0.35) * radius;
       const double ax = range(-0.3, 0.1) * length;
+      b.SetPart(SpacecraftPart::kAntenna);
       for (double sign : {1.0, -1.0}) {
         b.AddCylinder(At(Eigen::Vector3d(ax, 0, sign * radius), kY, -sign * M_PI / 2),
                       0.03 * radius, boom, 8, metal);
         b.AddDish(At(Eigen::Vector3d(ax, 0, sign * (radius + boom))), dish, 0.4 * dish, 24, 3,
                   white);
       }
+      b.SetPart(SpacecraftPart::kBody);
     }
     if (u(rng) < 0.4) {
       // A docking fixture on the aft bulkhead (Hubble's soft-capture ring): a narrow neck and a
       // ring wider than it, along -X. Drawn last, so the draws above keep their values.
       const double neck = range(0.25, 0.5) * radius, neck_length = range(0.15, 1.5) * radius;
+      b.SetPart(SpacecraftPart::kAftEnd);
       b.AddCylinder(At(Eigen::Vector3d(x0 - neck_length, 0, 0)), neck, neck_length, 24, metal);
       b.AddCylinder(At(Eigen::Vector3d(x0 - neck_length - 0.05 * radius, 0, 0)),
                     range(1.3, 1.9) * neck, 0.05 * radius, 24, metal);
+      b.SetPart(SpacecraftPart::kBody);
     }
     return build("telescope", {SE3()});
   }
@@ -308,11 +341,16 @@ SpacecraftModel MakeRandomSpacecraft(ShapeCategory category, unsigned seed) {
     // A cylindrical bus along X; +X told apart from -X by a docking ring or an engine bell.
     const double radius = range(0.5, 1.5), length = range(1.5, 5.0);
     b.AddCylinder(At(Eigen::Vector3d(-0.5 * length, 0, 0)), radius, length, 72, skin);
-    b.AddCylinder(At(Eigen::Vector3d(0.5 * length, 0, 0)), 0.6 * radius, range(0.1, 0.4), 72,
-                  metal);  // docking ring at +X
+    const double ring = range(0.1, 0.4);
+    AddPart(b, SpacecraftPart::kPayload, [&] {
+      b.AddCylinder(At(Eigen::Vector3d(0.5 * length, 0, 0)), 0.6 * radius, ring, 72,
+                    metal);  // docking ring at +X
+    });
     if (u(rng) < 0.6) {
-      b.AddDish(At(Eigen::Vector3d(-0.5 * length, 0, 0), kY, M_PI), 0.5 * radius, 0.6 * radius, 72,
-                3, black);  // engine bell at -X
+      AddPart(b, SpacecraftPart::kAftEnd, [&] {
+        b.AddDish(At(Eigen::Vector3d(-0.5 * length, 0, 0), kY, M_PI), 0.5 * radius, 0.6 * radius,
+                  72, 3, black);  // engine bell at -X
+      });
     }
     return build("cylinder", AxialSymmetries(360));
   }
@@ -356,10 +394,19 @@ SpacecraftModel MakeRandomSpacecraft(ShapeCategory category, unsigned seed) {
   AddWing(b, 1.0, half_y, yoke, panels, panel, cells, metal);
   if (u(rng) < 0.4) AddWing(b, -1.0, half_y, yoke, std::max(1, panels - 1), panel, cells, metal);
   const double r = range(0.15, 0.35) * std::min(bus.y(), bus.z());
-  b.AddCylinder(At(Eigen::Vector3d(0.5 * bus.x(), range(-0.2, 0.2) * bus.y(), 0.2 * bus.z())), r,
-                range(0.3, 1.0), 24, white);
-  b.AddDish(At(Eigen::Vector3d(0.0, 0.0, -0.5 * bus.z() - 0.3), kY, M_PI / 2), range(0.3, 0.6),
-            0.15, 24, 3, white);
+  // (In this order: the draws were once arguments of one call, which GCC evaluates right to
+  // left; the seeds keep their shapes.)
+  const double payload_length = range(0.3, 1.0);
+  const double payload_y = range(-0.2, 0.2) * bus.y();
+  AddPart(b, SpacecraftPart::kPayload, [&] {
+    b.AddCylinder(At(Eigen::Vector3d(0.5 * bus.x(), payload_y, 0.2 * bus.z())), r, payload_length,
+                  24, white);
+  });
+  const double dish = range(0.3, 0.6);
+  AddPart(b, SpacecraftPart::kAntenna, [&] {
+    b.AddDish(At(Eigen::Vector3d(0.0, 0.0, -0.5 * bus.z() - 0.3), kY, M_PI / 2), dish, 0.15, 24, 3,
+              white);
+  });
   return build(hexagonal ? "hex_bus" : "box_bus", {SE3()});
 }
 

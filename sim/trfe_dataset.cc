@@ -228,6 +228,7 @@ TrfeCloud MakeTrfeCloud(const TrfeShape& shape, const TrfeCloudOptions& options,
   cloud.symmetries = shape.symmetries;
   cloud.shape_name = shape.name;
   cloud.shape_radius = shape.radius;
+  cloud.part = samples.part;
   cloud.R_cloud_trf = TrfeUniformRotation(rng);
   const io::PointMatrix rotated = samples.points * cloud.R_cloud_trf.transpose();
   cloud.centroid = rotated.colwise().mean().transpose();

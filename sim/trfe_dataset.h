@@ -112,6 +112,9 @@ struct TrfeCloud {
   double scale = 1.0;                                  // metres per normalised unit
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // subtracted, rotated frame, metres
   double shape_radius = 0.0;  // TrfeShape::radius (before any scaling augmentation), metres
+  // The SpacecraftPart of each row (TrfeSamples::part; -1 unknown), or empty (clouds that do
+  // not come from surface samples, e.g. rendered ones).
+  std::vector<std::int8_t> part;
 };
 
 // Throws std::invalid_argument for bad options (see Validate) or a shape without samples.

@@ -107,6 +107,7 @@ void SenseSamples(const std::vector<Eigen::Vector3d>& viewpoints, const TrfeSens
     double shift = range_sigma * ratio * ratio * std::clamp(TrfeGaussian(rng), -3.0, 3.0);
     if (TrfeUniform(rng) < outliers) {
       shift = TrfeUniform(rng, -options.outlier_range, options.outlier_range) * radius;
+      samples->part[r] = -1;  // off the surface: no part
     }
     samples->points.row(r) = (p + shift * dir).transpose();
     if (normal_sigma <= 0.0) continue;

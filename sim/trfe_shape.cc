@@ -116,10 +116,12 @@ TrfeSamples TrfeSamples::Rows(const std::vector<int>& indices) const {
   out.points.resize(n, 3);
   out.normals.resize(n, 3);
   out.wing.resize(n);
+  out.part.resize(n);
   for (int r = 0; r < n; ++r) {
     out.points.row(r) = points.row(indices[r]);
     out.normals.row(r) = normals.row(indices[r]);
     out.wing[r] = wing[indices[r]];
+    out.part[r] = part[indices[r]];
   }
   return out;
 }
@@ -175,10 +177,13 @@ TrfeShape MakeTrfeShape(const SpacecraftModel& model, ShapeCategory category,
   shape.samples.points.resize(num_kept, 3);
   shape.samples.normals.resize(num_kept, 3);
   shape.samples.wing.resize(num_kept);
+  shape.samples.part.resize(num_kept);
   for (int i = 0; i < num_kept; ++i) {
+    const int t = triangles[kept[i]];
     shape.samples.points.row(i) = points[kept[i]].transpose();
     shape.samples.normals.row(i) = normals[i].transpose();
-    shape.samples.wing[i] = triangle_wing[triangles[kept[i]]];
+    shape.samples.wing[i] = triangle_wing[t];
+    shape.samples.part[i] = model.triangle_part.empty() ? -1 : model.triangle_part[t];
   }
   shape.scene = std::move(scene);
   return shape;

@@ -30,12 +30,15 @@
 
 namespace ncslam::sim {
 
-// Oriented points with a wing label per row.
+// Oriented points with a wing label and a part label per row.
 struct TrfeSamples {
   io::PointMatrix points;   // N x 3, metres
   io::PointMatrix normals;  // N x 3, unit, outward
   // +1: on a deployed solar panel of the +Y wing, -1: of the -Y wing, 0: not on a panel.
   std::vector<std::int8_t> wing;
+  // The SpacecraftPart of the triangle each row was sampled on; -1 where it is not known (a
+  // model from a mesh file, an outlier of the sensor model).
+  std::vector<std::int8_t> part;
 
   int size() const { return static_cast<int>(points.rows()); }
   // The rows `indices` (repetitions allowed), in that order.

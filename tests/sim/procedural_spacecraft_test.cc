@@ -150,6 +150,83 @@ TEST(ProceduralSpacecraft, UnknownNamesAreClearErrors) {
   EXPECT_THROW(MakeCubeSat({2, false}), std::invalid_argument);
 }
 
+// The area-weighted centroid of the triangles of `part`, and their share of the surface.
+std::pair<Eigen::Vector3d, double> PartCentroid(const SpacecraftModel& model, SpacecraftPart part) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double area = 0.0, total = 0.0;
+  for (int t = 0; t < model.mesh.NumTriangles(); ++t) {
+    const Eigen::Vector3d a = model.mesh.vertices.row(model.mesh.triangles(t, 0)).transpose();
+    const Eigen::Vector3d b = model.mesh.vertices.row(model.mesh.triangles(t, 1)).transpose();
+    const Eigen::Vector3d c = model.mesh.vertices.row(model.mesh.triangles(t, 2)).transpose();
+    const double da = 0.5 * (b - a).cross(c - a).norm();
+    total += da;
+    if (model.triangle_part[t] != static_cast<std::int8_t>(part)) continue;
+    area += da;
+    sum += da * (a + b + c) / 3.0;
+  }
+  return {area > 0.0 ? Eigen::Vector3d(sum / area) : Eigen::Vector3d::Zero(), area / total};
+}
+
+TEST(ProceduralSpacecraft, PartsAreNamedWhereTheConventionPutsThem) {
+  using P = SpacecraftPart;
+  // Telescopes: the door forward (+X) and on the +Z side, the aperture inside the tube, the aft
+  // shroud behind; every solar cell is on a deployed panel.
+  int telescopes = 0;
+  for (unsigned seed = 3; seed <= 60; seed += 3) {
+    ASSERT_TRUE(IsRandomTelescope(ShapeCategory::kNoSymmetry, seed));
+    const SpacecraftModel model = MakeRandomSpacecraft(ShapeCategory::kNoSymmetry, seed);
+    ASSERT_EQ(static_cast<int>(model.triangle_part.size()), model.mesh.NumTriangles());
+    const auto [door, door_share] = PartCentroid(model, P::kApertureDoor);
+    const auto [aft, aft_share] = PartCentroid(model, P::kAftEnd);
+    const auto [aperture, aperture_share] = PartCentroid(model, P::kAperture);
+    const auto [panels, panel_share] = PartCentroid(model, P::kSolarPanel);
+    const double x_max = model.mesh.vertices.col(0).maxCoeff();
+    EXPECT_GT(door_share, 0.0) << model.name;
+    EXPECT_GT(door.x(), 0.5 * x_max) << model.name;
+    EXPECT_GT(door.z(), 0.0) << model.name;
+    EXPECT_LT(aft.x(), 0.0) << model.name;
+    EXPECT_GT(aperture_share, 0.0) << model.name;
+    EXPECT_GT(panel_share, 0.05) << model.name;
+    for (int t = 0; t < model.mesh.NumTriangles(); ++t) {
+      const bool cells =
+          model.materials[model.triangle_material[t]].kind == SurfaceKind::kSolarCell;
+      ASSERT_EQ(cells, model.triangle_part[t] == static_cast<std::int8_t>(P::kSolarPanel))
+          << model.name << " triangle " << t;
+    }
+    ++telescopes;
+  }
+  EXPECT_EQ(telescopes, 20);
+  // Box buses: the payload on +X, the dish below (-Z).
+  for (unsigned seed : {1u, 2u, 4u, 5u}) {
+    const SpacecraftModel model = MakeRandomSpacecraft(ShapeCategory::kNoSymmetry, seed);
+    EXPECT_GT(PartCentroid(model, P::kPayload).first.x(), 0.0) << model.name;
+    EXPECT_LT(PartCentroid(model, P::kAntenna).first.z(), 0.0) << model.name;
+    EXPECT_EQ(PartCentroid(model, P::kApertureDoor).second, 0.0) << model.name;
+  }
+  // The cylinder's docking ring at +X, and the Hubble-like preset's door at +X and +Z.
+  const SpacecraftModel cylinder = MakeRandomSpacecraft(ShapeCategory::kAxial, 5);
+  EXPECT_GT(PartCentroid(cylinder, P::kPayload).first.x(), 0.0);
+  const SpacecraftModel hubble = MakeHubbleLike();
+  EXPECT_GT(PartCentroid(hubble, P::kApertureDoor).first.x(), 4.0);
+  EXPECT_GT(PartCentroid(hubble, P::kApertureDoor).first.z(), 1.0);
+  EXPECT_LT(PartCentroid(hubble, P::kAftEnd).first.x(), -4.0);
+  // A square prism is all body.
+  const SpacecraftModel square = MakeRandomSpacecraft(ShapeCategory::kSquare, 3);
+  EXPECT_DOUBLE_EQ(PartCentroid(square, P::kBody).second, 1.0);
+  EXPECT_EQ(SpacecraftPartName(P::kApertureDoor), "aperture_door");
+}
+
+TEST(SpacecraftModel, ValidateRejectsPartsOfTheWrongCountOrRange) {
+  SpacecraftModel model = MakeRandomSpacecraft(ShapeCategory::kNoSymmetry, 3);
+  model.triangle_part.pop_back();
+  EXPECT_THROW(model.Validate(), std::invalid_argument);
+  model.triangle_part.clear();  // no parts (a mesh file's model): valid
+  EXPECT_NO_THROW(model.Validate());
+  model.triangle_part.assign(model.mesh.NumTriangles(), 0);
+  model.triangle_part[4] = kNumSpacecraftParts;
+  EXPECT_THROW(model.Validate(), std::invalid_argument);
+}
+
 TEST(MeshBuilder, SymmetrySetsAreGroupsOfRotations) {
   for (const auto& set : {TwoFoldSymmetries(), SquarePrismSymmetries(), CubeSymmetries()}) {
     for (const SE3& a : set) {

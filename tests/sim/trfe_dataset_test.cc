@@ -83,6 +83,44 @@ TEST(TrfeCloud, WithoutAugmentationItMapsBackOntoTheSurfaceSamples) {
   }
 }
 
+// Each row carries the part of the surface sample it is (the telescope's door among them);
+// with the sensor model's outliers on, rows moved off the surface have no part (-1).
+TEST(TrfeCloud, EachRowCarriesThePartOfItsSample) {
+  const TrfeShape shape = MakeTrfeShape(ShapeCategory::kNoSymmetry, 9, {});  // a telescope
+  ASSERT_EQ(static_cast<int>(shape.samples.part.size()), shape.samples.size());
+  const eval::NearestNeighbourIndex index(shape.samples.points);
+  TrfeCloudOptions options;
+  options.augment = false;
+  options.visibility.enabled = false;  // every side, the door included
+  const TrfeCloud cloud = MakeTrfeCloud(shape, options, 5);
+  ASSERT_EQ(static_cast<int>(cloud.part.size()), cloud.points_normals.rows());
+  io::PointMatrix points, normals;
+  MapBack(cloud, &points, &normals);
+  std::set<int> parts;
+  for (int r = 0; r < points.rows(); ++r) {
+    double squared;
+    const int i = index.Nearest(points.row(r).transpose(), &squared);
+    ASSERT_EQ(cloud.part[r], shape.samples.part[i]) << "row " << r;
+    parts.insert(cloud.part[r]);
+  }
+  EXPECT_TRUE(parts.count(static_cast<int>(SpacecraftPart::kApertureDoor)));
+  EXPECT_TRUE(parts.count(static_cast<int>(SpacecraftPart::kSolarPanel)));
+  EXPECT_FALSE(parts.count(-1));
+
+  TrfeCloudOptions noisy;
+  noisy.sensor.probability = 1.0;
+  noisy.sensor.max_outliers = 0.5;
+  int unknown = 0, clouds = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const TrfeCloud c = MakeTrfeCloud(shape, noisy, seed);
+    ASSERT_EQ(static_cast<int>(c.part.size()), c.points_normals.rows());
+    unknown += static_cast<int>(std::count(c.part.begin(), c.part.end(), -1));
+    ++clouds;
+  }
+  EXPECT_GT(unknown, 0);
+  EXPECT_LT(unknown, clouds * 2048 / 2);
+}
+
 // Augmented clouds are deformed, but stay close to the shape.
 TEST(TrfeCloud, AugmentationDeformsModerately) {
   const TrfeShape shape = MakeTrfeShape(ShapeCategory::kNoSymmetry, 33, {});

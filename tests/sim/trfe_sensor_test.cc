@@ -17,6 +17,7 @@ TrfeSamples Plane(int n, std::mt19937_64& rng) {
   s.points.resize(n, 3);
   s.normals.resize(n, 3);
   s.wing.assign(n, 0);
+  s.part.assign(n, static_cast<std::int8_t>(SpacecraftPart::kBody));
   for (int r = 0; r < n; ++r) {
     s.points.row(r) << TrfeUniform(rng, -1, 1), TrfeUniform(rng, -1, 1), 0.0;
     s.normals.row(r) << 0, 0, 1;

@@ -136,6 +136,29 @@ TEST(TrfeSamples, RowsGathersWithRepetition) {
   EXPECT_EQ(rows.points.row(1), shape.samples.points.row(5));
   EXPECT_EQ(rows.normals.row(2), shape.samples.normals.row(0));
   EXPECT_EQ(rows.wing[2], shape.samples.wing[0]);
+  EXPECT_EQ(rows.part[1], shape.samples.part[5]);
+}
+
+TEST(TrfeShape, SamplesCarryTheirTrianglesPart) {
+  // The deployed panels' samples are the solar-panel part; the door's lie at the aperture end.
+  const TrfeShape hubble = MakeTrfeShape(MakeHubbleLike(), ShapeCategory::kNoSymmetry, {});
+  ASSERT_EQ(static_cast<int>(hubble.samples.part.size()), hubble.samples.size());
+  int door = 0;
+  for (int i = 0; i < hubble.samples.size(); ++i) {
+    const std::int8_t part = hubble.samples.part[i];
+    ASSERT_EQ(hubble.samples.wing[i] != 0,
+              part == static_cast<std::int8_t>(SpacecraftPart::kSolarPanel))
+        << "sample " << i;
+    if (part != static_cast<std::int8_t>(SpacecraftPart::kApertureDoor)) continue;
+    ++door;
+    ASSERT_GT(hubble.samples.points(i, 0), 4.0) << "sample " << i;
+  }
+  EXPECT_GT(door, 50);
+  // A model without parts (as from a mesh file): every sample's part is unknown.
+  SpacecraftModel model = MakeHubbleLike();
+  model.triangle_part.clear();
+  const TrfeShape unknown = MakeTrfeShape(model, ShapeCategory::kNoSymmetry, {});
+  for (std::int8_t part : unknown.samples.part) ASSERT_EQ(part, -1);
 }
 
 }  // namespace
