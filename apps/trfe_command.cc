@@ -19,7 +19,9 @@
 #include "ncslam/frontends/trfe/trfe_predictor.h"
 #include "ncslam/frontends/trfe/trfe_weights.h"
 #include "ncslam/sim/procedural_spacecraft.h"
+#include "ncslam/sim/spacecraft_model.h"
 #include "ncslam/training/trfe_evaluation.h"
+#include "ncslam/training/trfe_part_evaluation.h"
 #include "ncslam/training/trfe_train_state.h"
 #include "ncslam/training/trfe_trainer.h"
 
@@ -57,6 +59,7 @@ struct TrainArgs {
   bool face_aligned_frame = false, principal_axes_frame = false, no_sensor_model = false;
   bool resume = false;
   double width_scale = 1.0;
+  double part_weight = 0.0;  // 0: no part head
 };
 
 // The options that make a training what it is, one per line as CLI11 writes a config file, for
@@ -92,6 +95,8 @@ void RunTrain(TrainArgs args) {
   o.net.flip_views = args.flip_views && !args.raw_frame;
   o.loss.expanded_solution_space = !args.no_expanded_space;
   o.cloud.sensor.enabled = !args.no_sensor_model;
+  o.net.part_classes = args.part_weight > 0.0 ? sim::kNumSpacecraftParts : 0;
+  o.loss.part_weight = args.part_weight;
   o.net.num_categories = trfe::kNumCategories;  // as the trainer sets it (for the log line)
   if (args.width_scale != 1.0) {
     const auto scaled = [&](int64_t width) {
@@ -143,11 +148,11 @@ void RunTrain(TrainArgs args) {
     bar->Finish();
     std::cout << fmt::format(
                      "epoch {:>3}/{} {:<9} loss {:.3f} (regression {:.3f}, direction {:.3f}, "
-                     "classification {:.3f})  validation: accuracy {:.1f}%, mean E_R {:.2f} deg  "
-                     "lr {:.2e}  "
-                     "{:.0f} s",
+                     "classification {:.3f}{})  validation: accuracy {:.1f}%, mean E_R {:.2f} "
+                     "deg  lr {:.2e}  {:.0f} s",
                      r.epoch, r.total_epochs, r.pretraining ? "[pretrain]" : "", r.train_loss,
                      r.train_regression, r.train_direction, r.train_classification,
+                     o.net.part_classes > 0 ? fmt::format(", parts {:.3f}", r.train_part) : "",
                      100 * r.validation_accuracy, r.validation_error_deg, r.learning_rate,
                      r.seconds)
               << std::endl;
@@ -239,6 +244,13 @@ void RunEval(const EvalArgs& args) {
   rows.push_back({"PCA baseline", "principal axes, Y = largest spread, skewness signs",
                   trfe::EvaluatePcaBaseline(clouds)});
   PrintTrfeTable(std::cout, rows);
+  for (size_t i = 0; i < nets.size() && !args.rendered; ++i) {
+    if (nets[i]->options().part_classes <= 0) continue;
+    std::cout << fmt::format(
+                     "Part head of {}{} on the test clouds' centres:\n", weights[file_of[i]],
+                     nets.size() > weights.size() ? fmt::format(" (network {})", i + 1) : "")
+              << trfe::DescribePartScores(trfe::EvaluatePartHead(*nets[i], clouds));
+  }
   if (!args.per_cloud.empty()) {
     std::cout << "Measuring how visible each half turn is on each shape (its symmetry defects)\n";
     WriteTrfeCloudCsv(args.per_cloud, rows, MeasureHalfTurnDefects(rows));
@@ -374,6 +386,14 @@ void AddTrfeCommand(CLI::App& app) {
                    "positions into one point, for the decisions of which way X and Y point "
                    "(0: none; docs/TRFE.md)")
       ->check(CLI::Range(0, 64))
+      ->capture_default_str();
+  train
+      ->add_option("--part-weight", train_args->part_weight,
+                   "Part loss: a head that names the part each of the encoder's centres lies on "
+                   "(solar panel, aperture door, payload, ...), trained with this weight beside "
+                   "the pose losses, so that the encoder learns to tell the parts whose place "
+                   "gives the axes' ways (0: no part head; docs/TRFE.md)")
+      ->check(CLI::Range(0.0, 100.0))
       ->capture_default_str();
   auto* no_z = train->add_flag(
       "--no-z-direction", train_args->no_z_direction,

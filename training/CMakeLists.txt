@@ -5,6 +5,7 @@ ncslam_add_library(ncslam_training training SOURCES
   trfe_evaluation.cc
   trfe_loss.cc
   trfe_origin_fit.cc
+  trfe_part_evaluation.cc
   trfe_rendered_cloud.cc
   trfe_train_state.cc
   trfe_trainer.cc

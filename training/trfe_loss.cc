@@ -62,6 +62,26 @@ torch::Tensor DirectionLoss(const torch::Tensor& R_lines, const torch::Tensor& d
   return loss + use(2) * F::binary_cross_entropy_with_logits(logits.select(1, 2), label_z, none);
 }
 
+torch::Tensor PartLoss(const torch::Tensor& part_logits, const torch::Tensor& centre_index,
+                       const torch::Tensor& part) {
+  auto labels = part.gather(1, centre_index);  // (B, S)
+  auto known = labels >= 0;
+  if (known.sum().item<int64_t>() == 0) return torch::zeros({}, part_logits.options());
+  namespace F = torch::nn::functional;
+  auto per_centre = F::cross_entropy(part_logits, labels.clamp_min(0),
+                                     F::CrossEntropyFuncOptions().reduction(torch::kNone));
+  // Each part present in the batch weighs the same: the mean over its centres, then the mean
+  // over the parts. (The micro mean over all centres left a part of a few percent, the door,
+  // unlearned: recall 0 measured.)
+  const int64_t parts = part_logits.size(1);
+  auto flat = labels.flatten();
+  auto valid = known.flatten();
+  auto counts = torch::bincount(flat.masked_select(valid), {}, parts).to(per_centre.dtype());
+  const int64_t present = (counts > 0).sum().item<int64_t>();
+  auto weight = valid.to(counts.dtype()) / counts.index_select(0, flat.clamp_min(0)).clamp_min(1);
+  return (per_centre.flatten() * weight).sum() / static_cast<double>(present);
+}
+
 TrfeLoss ComputeTrfeLoss(const TrfeNetImpl& net, const TrfeNetOutput& output,
                          const TrfeTargets& targets, const TrfeLossOptions& options) {
   TrfeLoss loss;
@@ -76,8 +96,12 @@ TrfeLoss ComputeTrfeLoss(const TrfeNetImpl& net, const TrfeNetOutput& output,
                                     .mean()
                               : torch::zeros({}, loss.regression.options());
   loss.classification = torch::nn::functional::cross_entropy(output.logits, targets.category);
+  loss.part = output.part_logits.defined() && targets.part.defined()
+                  ? PartLoss(output.part_logits, output.centre_index, targets.part)
+                  : torch::zeros({}, loss.regression.options());
   loss.total = loss.regression + options.direction_weight * loss.direction +
-               options.classification_weight * loss.classification;
+               options.classification_weight * loss.classification +
+               options.part_weight * loss.part;
   return loss;
 }
 

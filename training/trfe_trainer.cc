@@ -65,7 +65,24 @@ TrfeTargets MakeTargets(const std::vector<sim::TrfeCloud>& clouds,
     y.push_back(R_input_trf.col(1));
     category.push_back(static_cast<int64_t>(clouds[i].category));
   }
-  return {torch::tensor(category, torch::kLong), Rows(x), Rows(y)};
+  TrfeTargets targets{torch::tensor(category, torch::kLong), Rows(x), Rows(y), {}};
+  const bool any_part = std::any_of(clouds.begin(), clouds.end(),
+                                    [](const sim::TrfeCloud& c) { return !c.part.empty(); });
+  if (any_part) {
+    const int64_t n = clouds.front().points_normals.rows();
+    targets.part = torch::full({static_cast<int64_t>(clouds.size()), n}, -1, torch::kLong);
+    auto a = targets.part.accessor<int64_t, 2>();
+    for (size_t i = 0; i < clouds.size(); ++i) {
+      if (clouds[i].part.empty()) continue;
+      if (static_cast<int64_t>(clouds[i].part.size()) != n) {
+        throw std::invalid_argument("MakeTargets: cloud '" + clouds[i].shape_name + "' has " +
+                                    std::to_string(clouds[i].part.size()) + " part labels for " +
+                                    std::to_string(n) + " rows");
+      }
+      for (int64_t r = 0; r < n; ++r) a[i][r] = clouds[i].part[r];
+    }
+  }
+  return targets;
 }
 
 TrfeNet TrainTrfeNet(const TrfeTrainOptions& o, const TrfeTrainCallbacks& callbacks) {
@@ -161,7 +178,9 @@ TrfeNet TrainTrfeNet(const TrfeTrainOptions& o, const TrfeTrainCallbacks& callba
       const TrfeTargets targets = MakeTargets(batch, R_cloud_input);
       auto output = net->forward(input);
       TrfeLoss loss = ComputeTrfeLoss(*net, output, targets, o.loss);
-      torch::Tensor objective = pretraining ? loss.classification : loss.total;
+      // Pre-training trains the encoder on the categories (and, with the part head, the parts).
+      torch::Tensor objective =
+          pretraining ? loss.classification + o.loss.part_weight * loss.part : loss.total;
       optimizer.zero_grad();
       objective.backward();
       optimizer.step();
@@ -169,6 +188,7 @@ TrfeNet TrainTrfeNet(const TrfeTrainOptions& o, const TrfeTrainCallbacks& callba
       report.train_regression += loss.regression.item<double>() / steps;
       report.train_classification += loss.classification.item<double>() / steps;
       report.train_direction += loss.direction.item<double>() / steps;
+      report.train_part += loss.part.item<double>() / steps;
       if (callbacks.on_step) callbacks.on_step(step + 1, steps);
     }
     const TrfeScores scores = EvaluateTrfeNet(*net, validation);

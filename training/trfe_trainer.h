@@ -66,6 +66,7 @@ struct TrfeEpochReport {
   int steps = 0;
   double train_loss = 0.0, train_regression = 0.0, train_classification = 0.0;
   double train_direction = 0.0;       // the direction head's loss (0 without it)
+  double train_part = 0.0;            // the part loss (0 without the part head)
   double validation_accuracy = 0.0;   // classifier, fraction
   double validation_error_deg = 0.0;  // mean rotation error, accepted answers of the truth
   double seconds = 0.0;

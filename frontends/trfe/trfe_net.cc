@@ -57,11 +57,14 @@ TORCH_MODULE(OffsetAttention);
 
 // Sample-and-group: centres by FPS, neighbours by kNN on xyz, shared MLP, max over neighbours.
 // features: (B, N, C). Returns new (xyz (B, M, 3), features (B, M, C')).
+// centre_index: set to the centres' rows of xyz (B, M) when not null.
 std::pair<torch::Tensor, torch::Tensor> SampleAndGroup(const torch::Tensor& xyz,
                                                        const torch::Tensor& features,
                                                        int64_t centres, int64_t k,
-                                                       nn::Sequential& mlp) {
+                                                       nn::Sequential& mlp,
+                                                       torch::Tensor* centre_rows = nullptr) {
   auto centre_index = FarthestPointSample(xyz, centres);
+  if (centre_rows) *centre_rows = centre_index;
   auto centre_xyz = GatherPoints(xyz, centre_index);
   auto neighbour_index = KnnIndices(centre_xyz, xyz, k);
   auto centre_features = GatherPoints(features, centre_index);  // (B, M, C)
@@ -83,7 +86,8 @@ TrfeNetImpl::TrfeNetImpl(const TrfeNetOptions& o) : options_(o) {
       o.group2_centres > o.group1_centres || o.attention_layers < 1 ||
       (o.direction_head && o.rotation_output != RotationOutput::kAxes) ||
       (o.flip_views && !o.pca_input_frame) || o.keypoints < 0 ||
-      (o.z_direction && !o.direction_head) || (o.face_aligned_frame && !o.pca_input_frame)) {
+      (o.z_direction && !o.direction_head) || (o.face_aligned_frame && !o.pca_input_frame) ||
+      o.part_classes < 0) {
     throw std::invalid_argument("TrfeNet: invalid options: " + DescribeOptions(o));
   }
   embedding_ = register_module("embedding", PointMlp(6, o.embed_dim));
@@ -103,6 +107,10 @@ TrfeNetImpl::TrfeNetImpl(const TrfeNetOptions& o) : options_(o) {
     keypoint_scores_ =
         register_module("keypoints", nn::Conv1d(nn::Conv1dOptions(o.fused_dim, o.keypoints, 1)));
   }
+  if (o.part_classes > 0) {
+    part_head_ =
+        register_module("parts", nn::Conv1d(nn::Conv1dOptions(o.fused_dim, o.part_classes, 1)));
+  }
   auto head = [&](int64_t out) {
     return nn::Sequential(nn::Linear(nn::LinearOptions(FeatureWidth(), o.head_hidden).bias(false)),
                           nn::BatchNorm1d(o.head_hidden), nn::ReLU(), nn::Dropout(o.dropout),
@@ -119,7 +127,9 @@ int64_t TrfeNetImpl::ExpertWidth() const {
   return options_.z_direction ? 9 : 8;
 }
 
-torch::Tensor TrfeNetImpl::Encode(const torch::Tensor& cloud) {
+torch::Tensor TrfeNetImpl::Encode(const torch::Tensor& cloud) { return EncodeAll(cloud).global; }
+
+TrfeNetImpl::Encoded TrfeNetImpl::EncodeAll(const torch::Tensor& cloud) {
   if (cloud.dim() != 3 || cloud.size(2) != 6 || cloud.size(1) < options_.group1_centres) {
     throw std::invalid_argument(fmt::format("TrfeNet: expected a (batch, >= {}, 6) cloud, got {}",
                                             options_.group1_centres,
@@ -127,10 +137,11 @@ torch::Tensor TrfeNetImpl::Encode(const torch::Tensor& cloud) {
   }
   auto xyz = cloud.slice(2, 0, 3).contiguous();
   auto features = embedding_->forward(cloud.transpose(1, 2)).transpose(1, 2);  // (B, N, E)
-  auto [xyz1, f1] =
-      SampleAndGroup(xyz, features, options_.group1_centres, options_.neighbours, group1_mlp_);
+  torch::Tensor rows1, rows2;
+  auto [xyz1, f1] = SampleAndGroup(xyz, features, options_.group1_centres, options_.neighbours,
+                                   group1_mlp_, &rows1);
   auto [xyz2, f2] =
-      SampleAndGroup(xyz1, f1, options_.group2_centres, options_.neighbours, group2_mlp_);
+      SampleAndGroup(xyz1, f1, options_.group2_centres, options_.neighbours, group2_mlp_, &rows2);
   auto x = f2.transpose(1, 2);  // (B, C, S)
   std::vector<torch::Tensor> layers;
   for (const auto& module : *attention_) {
@@ -138,17 +149,26 @@ torch::Tensor TrfeNetImpl::Encode(const torch::Tensor& cloud) {
     layers.push_back(x);
   }
   auto fused = fuse_->forward(torch::cat(layers, 1));  // (B, F, S)
-  auto pooled = torch::cat({std::get<0>(fused.max(-1)), fused.mean(-1)}, 1);
-  if (options_.keypoints == 0) return pooled;
+  Encoded out;
+  out.fused = fused;
+  out.centre_index = rows1.gather(1, rows2);  // the second centres' rows of the input
+  out.global = torch::cat({std::get<0>(fused.max(-1)), fused.mean(-1)}, 1);
+  if (options_.keypoints == 0) return out;
   auto weights = torch::softmax(keypoint_scores_->forward(fused), -1);          // (B, H, S)
   auto keypoints = torch::bmm(weights, xyz2 - xyz2.mean(1, /*keepdim=*/true));  // (B, H, 3)
-  return torch::cat({pooled, keypoints.flatten(1)}, 1);
+  out.global = torch::cat({out.global, keypoints.flatten(1)}, 1);
+  return out;
 }
 
 TrfeNetOutput TrfeNetImpl::forward(const torch::Tensor& cloud) {
-  auto global = Encode(cloud);
+  Encoded encoded = EncodeAll(cloud);
+  const torch::Tensor& global = encoded.global;
   TrfeNetOutput out;
   out.feature = global;
+  if (part_head_) {
+    out.part_logits = part_head_->forward(encoded.fused);
+    out.centre_index = encoded.centre_index;
+  }
   out.logits = classifier_->forward(global);
   std::vector<torch::Tensor> raw;
   for (const auto& module : *experts_) {
@@ -277,7 +297,7 @@ torch::Tensor DirectionStrengths(const TrfeNetImpl& net, const torch::Tensor& ra
 }
 
 torch::Tensor EncodeOptions(const TrfeNetOptions& o) {
-  return torch::tensor(std::vector<int64_t>{6,
+  return torch::tensor(std::vector<int64_t>{7,
                                             o.num_categories,
                                             o.embed_dim,
                                             o.group1_dim,
@@ -296,16 +316,18 @@ torch::Tensor EncodeOptions(const TrfeNetOptions& o) {
                                             o.flip_views ? 1 : 0,
                                             o.keypoints,
                                             o.z_direction ? 1 : 0,
-                                            o.face_aligned_frame ? 1 : 0});
+                                            o.face_aligned_frame ? 1 : 0,
+                                            o.part_classes});
 }
 
 TrfeNetOptions DecodeOptions(const torch::Tensor& encoded) {
   // Version 1 (15 fields) predates the direction head; version 2 adds it as field 15, version 3
   // the flip views as field 16, version 4 the keypoints as field 17, version 5 the Z direction as
-  // field 18, version 6 the face-aligned input frame as field 19.
+  // field 18, version 6 the face-aligned input frame as field 19, version 7 the part head's
+  // classes as field 20.
   auto v = encoded.to(torch::kLong).contiguous();
   const int64_t version = v.dim() == 1 && v.size(0) > 0 ? v[0].item<int64_t>() : 0;
-  if (!(version >= 1 && version <= 6 && v.size(0) == 14 + version)) {
+  if (!(version >= 1 && version <= 7 && v.size(0) == 14 + version)) {
     throw std::runtime_error("TRFE weights: unknown options record (version or size)");
   }
   auto at = [&](int i) { return v[i].item<int64_t>(); };
@@ -329,13 +351,14 @@ TrfeNetOptions DecodeOptions(const torch::Tensor& encoded) {
   o.keypoints = version >= 4 ? at(17) : 0;
   o.z_direction = version >= 5 && at(18) != 0;
   o.face_aligned_frame = version >= 6 && at(19) != 0;
+  o.part_classes = version >= 7 ? at(20) : 0;
   return o;
 }
 
 std::string DescribeOptions(const TrfeNetOptions& o) {
   return fmt::format(
       "categories {}, embed {}, group {}x{} -> {}x{}, k {}, attention {}x{}, fused {}, head {}, "
-      "{}, {} output{}, {} input frame{}{}",
+      "{}, {} output{}, {} input frame{}{}{}",
       o.num_categories, o.embed_dim, o.group1_centres, o.group1_dim, o.group2_centres, o.group2_dim,
       o.neighbours, o.attention_layers, o.group2_dim, o.fused_dim, o.head_hidden,
       o.two_stage ? "one expert per category" : "one shared regressor",
@@ -345,7 +368,8 @@ std::string DescribeOptions(const TrfeNetOptions& o) {
       o.pca_input_frame ? (o.face_aligned_frame ? "face-aligned principal-axes" : "principal-axes")
                         : "raw",
       o.flip_views ? " with flip views" : "",
-      o.keypoints > 0 ? fmt::format(", {} keypoints", o.keypoints) : "");
+      o.keypoints > 0 ? fmt::format(", {} keypoints", o.keypoints) : "",
+      o.part_classes > 0 ? fmt::format(", part head ({} parts)", o.part_classes) : "");
 }
 
 }  // namespace ncslam::trfe

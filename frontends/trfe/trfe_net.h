@@ -14,6 +14,13 @@
 //               question of where (the payload is at +X, the larger wing at +Y), and a
 //               keypoint's coordinate along an axis answers it directly. The 3H numbers are
 //               appended to the global feature.
+//   parts       (our addition, off by default) a 1x1 conv on the 256 centres' fused features
+//               that names the part of the spacecraft each centre lies on (solar panel,
+//               aperture door, payload, ...; sim::SpacecraftPart), trained beside eq. 16 by a
+//               cross-entropy (trfe_loss.h). Only a training signal: nothing at inference reads
+//               it. Why: which way Y points on a telescope with equal wings is told by its
+//               aperture door alone (a few percent of the points), and a network trained on
+//               the pose losses alone was measured not to read it (docs/TRFE.md).
 //   heads       a classifier over the categories, and one expert regressor per category
 //               (or one shared regressor, the "no two-stage" ablation) that outputs X and Y
 //               (6 numbers, made orthonormal by Gram-Schmidt) or a quaternion (ablation)
@@ -82,6 +89,9 @@ struct TrfeNetOptions {
   // arbitrary in a plane (a winged bus seen down its wing axis) is set by the bus's faces. Needs
   // pca_input_frame. Off in weights made before it (options record v1-v5).
   bool face_aligned_frame = false;
+  // Classes of the part head (sim::kNumSpacecraftParts; 0: no part head, as in weights made
+  // before it, options record v1-v6).
+  int64_t part_classes = 0;
 };
 
 // Writes/reads the options as one int64 tensor (stored in the weights file).
@@ -95,6 +105,9 @@ struct TrfeNetOutput {
   // the direction head, and of Z (1) with z_direction; or a quaternion x y z w (4).
   torch::Tensor raw;
   torch::Tensor feature;  // (B, FeatureWidth()): the encoder's global feature (Encode)
+  // With the part head: the part logits of the centres (B, part_classes, S) and which input
+  // row each centre is (B, S) int64; undefined without it.
+  torch::Tensor part_logits, centre_index;
 };
 
 class TrfeNetImpl : public torch::nn::Module {
@@ -122,11 +135,16 @@ class TrfeNetImpl : public torch::nn::Module {
  private:
   TrfeNetOptions options_;
   TrfeOriginRegressor origin_regressor_;
+  struct Encoded {
+    torch::Tensor global, fused, centre_index;  // (B, width), (B, F, S), (B, S)
+  };
+  Encoded EncodeAll(const torch::Tensor& cloud);
   torch::nn::Sequential embedding_{nullptr};
   torch::nn::Sequential group1_mlp_{nullptr}, group2_mlp_{nullptr};
   torch::nn::ModuleList attention_{nullptr};
   torch::nn::Sequential fuse_{nullptr};
   torch::nn::Conv1d keypoint_scores_{nullptr};
+  torch::nn::Conv1d part_head_{nullptr};
   torch::nn::Sequential classifier_{nullptr};
   torch::nn::ModuleList experts_{nullptr};
 };

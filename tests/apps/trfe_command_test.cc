@@ -217,6 +217,31 @@ TEST_F(TrfeCommandTest, FamiliesAreHeldOutOfTrainingAndScoredAlone) {
   EXPECT_TRUE(Contains(unknown.output, "telescope, box_bus, hex_bus")) << unknown.output;
 }
 
+// The part loss: the network gets a part head, the training log its loss, and `trfe eval`
+// scores the head on the test clouds' centres.
+TEST_F(TrfeCommandTest, TrainsAPartHeadAndEvalScoresIt) {
+  TempDir tmp;
+  const CommandResult trained = RunNcslam(
+      "trfe train --shapes 2 --validation-shapes 1 --pretrain-epochs 1 --epochs 1 --batch 2 "
+      "--max-steps 1 --part-weight 0.5 --out " +
+      (tmp / "p.pt").string());
+  ASSERT_EQ(trained.exit_code, 0) << trained.output;
+  EXPECT_TRUE(Contains(trained.stdout_only, "part head (7 parts)")) << trained.stdout_only;
+  EXPECT_TRUE(Contains(trained.stdout_only, ", parts ")) << trained.stdout_only;
+  const CommandResult r = RunNcslam("trfe eval --shapes 1 --clouds 1 --weights " +
+                                    (tmp / "p.pt").string() + " --weights " + Weights());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // Only the file with a part head is scored; a telescope's door is among the test parts.
+  EXPECT_TRUE(Contains(r.stdout_only, "Part head of " + (tmp / "p.pt").string())) << r.stdout_only;
+  EXPECT_FALSE(Contains(r.stdout_only, "Part head of " + Weights())) << r.stdout_only;
+  EXPECT_TRUE(Contains(r.stdout_only, "solar_panel     recall")) << r.stdout_only;
+  EXPECT_TRUE(Contains(r.stdout_only, "body            recall")) << r.stdout_only;
+  const CommandResult bad =
+      RunNcslam("trfe train --part-weight -1 --out " + (tmp / "x.pt").string());
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_TRUE(Contains(bad.output, "--part-weight")) << bad.output;
+}
+
 // Clouds rendered as the tracker sees them, for training and for the test table.
 TEST_F(TrfeCommandTest, TrainsAndScoresOnRenderedClouds) {
   TempDir tmp;

@@ -5,6 +5,7 @@ ncslam_add_test_suite(ncslam_training_tests
     trfe_evaluation_test.cc
     trfe_loss_test.cc
     trfe_origin_fit_test.cc
+    trfe_part_evaluation_test.cc
     trfe_rendered_cloud_test.cc
     trfe_train_state_test.cc
     trfe_trainer_test.cc

@@ -27,7 +27,9 @@ torch::Tensor ToTensor(const std::vector<Eigen::Matrix3d>& R) {
 TrfeTargets Targets(const std::vector<Eigen::Matrix3d>& R_true, int category) {
   auto R = ToTensor(R_true);
   return {torch::full({static_cast<int64_t>(R_true.size())}, category, torch::kLong),
-          R.select(2, 0), R.select(2, 1)};
+          R.select(2, 0),
+          R.select(2, 1),
+          {}};
 }
 
 // Loss per sample of the predictions R_true[b] * R_offset[b].
@@ -146,7 +148,7 @@ TEST(RegressionLoss, MixedBatchesScoreEachSampleByItsOwnCategory) {
   std::vector<Eigen::Matrix3d> R_pred;
   for (const auto& r : R) R_pred.push_back(r * test::AngleAxis(M_PI, kZ));
   auto R_true = ToTensor(R);
-  TrfeTargets targets{torch::tensor({0L, 1L, 2L}), R_true.select(2, 0), R_true.select(2, 1)};
+  TrfeTargets targets{torch::tensor({0L, 1L, 2L}), R_true.select(2, 0), R_true.select(2, 1), {}};
   auto loss = RegressionLoss(ToTensor(R_pred), targets, true);
   EXPECT_NEAR(loss[0].item<double>(), 2 * M_PI, kZero);  // nosym: both axes reversed
   EXPECT_NEAR(loss[1].item<double>(), 0.0, kZero);       // twofold: accepted
@@ -200,7 +202,7 @@ TEST(ComputeTrfeLoss, UsesTheTrueCategorysExpertAndAddsWeightedCrossEntropy) {
     }
   }
   auto R_true = ToTensor(R).to(torch::kFloat);
-  TrfeTargets targets{torch::tensor({0L, 1L, 2L}), R_true.select(2, 0), R_true.select(2, 1)};
+  TrfeTargets targets{torch::tensor({0L, 1L, 2L}), R_true.select(2, 0), R_true.select(2, 1), {}};
   TrfeLossOptions options;
   options.classification_weight = 0.25;
   TrfeLoss loss = ComputeTrfeLoss(*net, output, targets, options);
@@ -254,7 +256,8 @@ TEST(ComputeTrfeLoss, WithTheDirectionHeadScoresLinesAndTheDirectionsApart) {
     R[b].col(axis).cwiseAbs().maxCoeff(&largest);
     return R[b](largest, axis) > 0;
   };
-  TrfeTargets targets{torch::zeros({3}, torch::kLong), R_true.select(2, 0), R_true.select(2, 1)};
+  TrfeTargets targets{
+      torch::zeros({3}, torch::kLong), R_true.select(2, 0), R_true.select(2, 1), {}};
   TrfeLossOptions options;
   options.direction_weight = 0.5;
   TrfeLoss loss = ComputeTrfeLoss(*net, output, targets, options);
@@ -275,7 +278,7 @@ TEST(ComputeTrfeLoss, WithTheDirectionHeadScoresLinesAndTheDirectionsApart) {
   // Per category: twofold has no direction term, axial only X's.
   auto per_sample = DirectionLoss(ExpertAxes(*net, output.raw.select(1, 0)),
                                   output.raw.select(1, 0).slice(1, 6, 8),
-                                  {torch::tensor({1L, 2L, 0L}), targets.x_axis, targets.y_axis},
+                                  {torch::tensor({1L, 2L, 0L}), targets.x_axis, targets.y_axis, {}},
                                   /*expanded_solution_space=*/true);
   EXPECT_NEAR(per_sample[0].item<double>(), 0.0, 1e-9);
   EXPECT_NEAR(per_sample[1].item<double>(), labels(1, 0) ? right : wrong, 1e-4);
@@ -284,14 +287,15 @@ TEST(ComputeTrfeLoss, WithTheDirectionHeadScoresLinesAndTheDirectionsApart) {
   // Without the expanded space every category decides both directions.
   per_sample = DirectionLoss(ExpertAxes(*net, output.raw.select(1, 0)),
                              output.raw.select(1, 0).slice(1, 6, 8),
-                             {torch::tensor({1L, 2L, 0L}), targets.x_axis, targets.y_axis},
+                             {torch::tensor({1L, 2L, 0L}), targets.x_axis, targets.y_axis, {}},
                              /*expanded_solution_space=*/false);
   EXPECT_NEAR(per_sample[0].item<double>(),
               (labels(0, 0) ? right : wrong) + (labels(0, 1) ? right : wrong), 1e-4);
 
   // The gradient reaches the logits (towards the right label) and not the labels' axes.
   auto raw = output.raw.clone().requires_grad_(true);
-  TrfeNetOutput with_grad{output.logits, raw};
+  TrfeNetOutput with_grad = output;
+  with_grad.raw = raw;
   ComputeTrfeLoss(*net, with_grad, targets, options).direction.backward();
   for (int64_t b = 0; b < 3; ++b) {
     const double g = raw.grad()[b][0][6].item<double>();
@@ -307,7 +311,7 @@ TEST(DirectionLoss, ScoresTheZLogitOnNosymOnly) {
   auto R_true = ToTensor(R).to(torch::kFloat);
   auto lines = CanonicalAxisSigns(R_true);
   auto logits = torch::full({3, 3}, 5.0f);
-  TrfeTargets targets{torch::tensor({0L, 1L, 2L}), R_true.select(2, 0), R_true.select(2, 1)};
+  TrfeTargets targets{torch::tensor({0L, 1L, 2L}), R_true.select(2, 0), R_true.select(2, 1), {}};
   auto with_z = DirectionLoss(lines, logits, targets, /*expanded_solution_space=*/true);
   auto without = DirectionLoss(lines, logits.slice(1, 0, 2), targets, true);
   const Eigen::Vector3d z_true = R[0].col(2);
@@ -323,7 +327,7 @@ TEST(DirectionLoss, ScoresTheZLogitOnNosymOnly) {
 TEST(RegressionLoss, UpToSignIgnoresTheAxesDirectionsButNotTheirLines) {
   const auto R = RandomRotations(3, 17);
   auto R_true = ToTensor(R).to(torch::kFloat);
-  TrfeTargets targets{torch::tensor({0L, 1L, 2L}), R_true.select(2, 0), R_true.select(2, 1)};
+  TrfeTargets targets{torch::tensor({0L, 1L, 2L}), R_true.select(2, 0), R_true.select(2, 1), {}};
   // X and Y both negated (a rotation by pi about Z): right lines, wrong directions.
   auto flipped = torch::stack({-R_true.select(2, 0), -R_true.select(2, 1), R_true.select(2, 2)}, 2);
   auto up_to_sign = RegressionLoss(flipped, targets, true, /*up_to_sign=*/true);
@@ -337,6 +341,68 @@ TEST(RegressionLoss, UpToSignIgnoresTheAxesDirectionsButNotTheirLines) {
   auto s = RegressionLoss(swapped, targets, true, /*up_to_sign=*/true);
   EXPECT_NEAR(s[0].item<double>(), M_PI / 2, 1e-3);
   EXPECT_NEAR(s[2].item<double>(), M_PI / 2, 1e-3);
+}
+
+// The part loss by hand: two clouds of 5 rows, 3 centres each, 3 parts; row 4 of cloud 0 and
+// rows 0, 1, 3 of cloud 1 unknown (-1).
+TEST(PartLoss, IsTheCrossEntropyOfTheKnownCentresAveragedPerPartThenOverTheParts) {
+  const torch::Tensor part =
+      torch::tensor({0L, 2L, 1L, 1L, -1L, -1L, -1L, 0L, -1L, 2L}).view({2, 5});
+  const torch::Tensor centre_index = torch::tensor({3L, 1L, 4L, 2L, 0L, 4L}).view({2, 3});
+  torch::manual_seed(4);
+  const torch::Tensor logits = torch::randn({2, 3, 3}, torch::requires_grad());
+  const torch::Tensor loss = PartLoss(logits, centre_index, part);
+  // Known centres: cloud 0 centre 0 (row 3, part 1), centre 1 (row 1, part 2); cloud 1 centre 0
+  // (row 2, part 0), centre 2 (row 4, part 2). Centre 2 of cloud 0 (row 4) and centre 1 of
+  // cloud 1 (row 0) are unknown. Part 2 has two centres: their mean counts once.
+  const auto l = logits.detach().to(torch::kDouble);
+  auto ce = [&](int64_t b, int64_t s, int64_t truth) {
+    double sum = 0.0;
+    for (int64_t c = 0; c < 3; ++c) sum += std::exp(l[b][c][s].item<double>());
+    return std::log(sum) - l[b][truth][s].item<double>();
+  };
+  const double expected = (ce(0, 0, 1) + 0.5 * (ce(0, 1, 2) + ce(1, 2, 2)) + ce(1, 0, 0)) / 3.0;
+  EXPECT_NEAR(loss.item<double>(), expected, 1e-5);
+  // Unknown centres get no gradient; known ones do.
+  loss.backward();
+  EXPECT_EQ(logits.grad()[0].select(1, 2).abs().sum().item<double>(), 0.0);
+  EXPECT_EQ(logits.grad()[1].select(1, 1).abs().sum().item<double>(), 0.0);
+  EXPECT_GT(logits.grad()[1].select(1, 0).abs().sum().item<double>(), 0.0);
+  EXPECT_GT(logits.grad()[1].select(1, 2).abs().sum().item<double>(), 0.0);
+  // Logits that name every known part with a wide margin cost nearly nothing.
+  auto right = torch::full({2, 3, 3}, -20.0);
+  right[0][1][0] = 20.0;
+  right[0][2][1] = 20.0;
+  right[1][0][0] = 20.0;
+  right[1][2][2] = 20.0;
+  EXPECT_LT(PartLoss(right, centre_index, part).item<double>(), 1e-6);
+  // No known part: zero, not NaN.
+  const torch::Tensor none = torch::full({2, 5}, -1L, torch::kLong);
+  EXPECT_EQ(PartLoss(logits.detach(), centre_index, none).item<double>(), 0.0);
+}
+
+TEST(ComputeTrfeLoss, AddsTheWeightedPartLossWhenTheNetHasAPartHead) {
+  TrfeNetOptions net_options = test::SmallNetOptions();
+  net_options.part_classes = 3;
+  torch::manual_seed(5);
+  TrfeNet net(net_options);
+  auto cloud = torch::randn({2, 100, 6});
+  TrfeNetOutput output = net->forward(cloud);
+  const auto R = RandomRotations(2, 3);
+  auto R_true = ToTensor(R).to(torch::kFloat);
+  TrfeTargets targets{torch::tensor({0L, 1L}), R_true.select(2, 0), R_true.select(2, 1), {}};
+  TrfeLossOptions options;
+  options.part_weight = 0.7;
+  // Without part labels the part loss is zero.
+  TrfeLoss without = ComputeTrfeLoss(*net, output, targets, options);
+  EXPECT_EQ(without.part.item<double>(), 0.0);
+  targets.part = torch::randint(0, 3, {2, 100}, torch::kLong);
+  TrfeLoss with = ComputeTrfeLoss(*net, output, targets, options);
+  const double part =
+      PartLoss(output.part_logits, output.centre_index, targets.part).item<double>();
+  EXPECT_GT(part, 0.0);
+  EXPECT_NEAR(with.part.item<double>(), part, 1e-6);
+  EXPECT_NEAR(with.total.item<double>(), without.total.item<double>() + 0.7 * part, 1e-5);
 }
 
 }  // namespace

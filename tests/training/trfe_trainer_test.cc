@@ -103,6 +103,31 @@ TEST(TrainTrfeNet, TheLossFallsOverAShortRun) {
   EXPECT_LT(late, 0.95 * early) << "early " << early << ", late " << late;
 }
 
+// With the part head the training reports the part loss in every epoch, pre-training
+// included, and it falls: the encoder learns which part each centre lies on. (Calibrated like
+// the test above: 12 fine-tuning epochs of 12 steps; the late mean was 0.65-0.72 of the early one
+// over seeds 1-7.)
+TEST(TrainTrfeNet, APartHeadLearnsTheParts) {
+  TrfeTrainOptions options = TinyRun();
+  options.train_shapes_per_category = 16;
+  options.max_steps_per_epoch = 12;
+  options.epochs = 12;
+  options.net.part_classes = sim::kNumSpacecraftParts;
+  options.loss.part_weight = 1.0;
+  std::vector<double> part;
+  TrfeTrainCallbacks callbacks;
+  callbacks.on_epoch = [&](const TrfeEpochReport& r) {
+    EXPECT_GT(r.train_part, 0.0) << "epoch " << r.epoch;
+    if (!r.pretraining) part.push_back(r.train_part);
+  };
+  TrfeNet net = TrainTrfeNet(options, callbacks);
+  EXPECT_EQ(net->options().part_classes, sim::kNumSpacecraftParts);
+  ASSERT_EQ(part.size(), 12u);
+  const double early = (part[0] + part[1] + part[2]) / 3.0;
+  const double late = (part[9] + part[10] + part[11]) / 3.0;
+  EXPECT_LT(late, 0.8 * early) << "early " << early << ", late " << late;
+}
+
 // Flip views turn each training cloud by a random principal-axes flip: the same seed then
 // trains on other inputs (other weights), and the weights file records the option so that
 // inference uses the four views.
@@ -274,6 +299,20 @@ TEST(TrainTrfeNet, RejectsInconsistentOptions) {
   o.rendered_share = 0.5;
   o.render.min_range = -1.0;
   expect_rejected(o, "bad render options");
+}
+
+TEST(MakeTargets, CarriesEachRowsPartAndMarksCloudsWithoutPartsUnknown) {
+  std::vector<sim::TrfeCloud> clouds(2);
+  for (auto& c : clouds) c.points_normals = sim::TrfePointsNormals::Zero(4, 6);
+  const std::vector<Eigen::Matrix3d> R(2, Eigen::Matrix3d::Identity());
+  EXPECT_FALSE(MakeTargets(clouds, R).part.defined());  // no cloud has parts
+  clouds[0].part = {1, -1, 3, 0};
+  const TrfeTargets t = MakeTargets(clouds, R);
+  ASSERT_EQ(t.part.sizes(), (std::vector<int64_t>{2, 4}));
+  EXPECT_TRUE(torch::equal(t.part[0], torch::tensor({1L, -1L, 3L, 0L})));
+  EXPECT_TRUE(torch::equal(t.part[1], torch::full({4}, -1L, torch::kLong)));
+  clouds[1].part = {1, 2};  // not one per row
+  EXPECT_THROW(MakeTargets(clouds, R), std::invalid_argument);
 }
 
 TEST(MakeTargets, GivesTheBodyAxesInTheNetworksInputFrame) {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "ncslam/frontends/trfe/point_grouping.h"
 #include "tests/trfe/trfe_test_util.h"
 
 namespace ncslam::trfe {
@@ -107,6 +108,38 @@ TEST(TrfeNet, KeypointsAreWeightedMeansOfTheCentresAndLearnable) {
   (out.logits.sum() + out.raw.sum()).backward();
   EXPECT_GT(net->named_parameters()["keypoints.weight"].grad().abs().sum().item<double>(), 0);
   options.keypoints = -1;
+  EXPECT_THROW(TrfeNet{options}, std::invalid_argument);
+}
+
+TEST(TrfeNet, APartHeadGivesPartLogitsPerCentreAndTheCentresInputRows) {
+  torch::manual_seed(3);
+  TrfeNetOptions options = test::SmallNetOptions();
+  TrfeNet plain(options);
+  auto cloud = torch::randn({2, 100, 6});
+  TrfeNetOutput without = plain->forward(cloud);
+  EXPECT_FALSE(without.part_logits.defined());
+  EXPECT_FALSE(without.centre_index.defined());
+
+  options.part_classes = 5;
+  TrfeNet net(options);
+  TrfeNetOutput out = net->forward(cloud);
+  ASSERT_EQ(out.part_logits.sizes(), (Shape{2, 5, options.group2_centres}));
+  ASSERT_EQ(out.centre_index.sizes(), (Shape{2, options.group2_centres}));
+  EXPECT_TRUE(torch::isfinite(out.part_logits).all().item<bool>());
+  // The centres are the farthest-point samples of the first layer's farthest-point samples:
+  // distinct rows of the input, the second FPS's picks among the first's.
+  auto xyz = cloud.slice(2, 0, 3).contiguous();
+  auto rows1 = FarthestPointSample(xyz, options.group1_centres);
+  auto rows2 = FarthestPointSample(GatherPoints(xyz, rows1), options.group2_centres);
+  EXPECT_TRUE(torch::equal(out.centre_index, rows1.gather(1, rows2)));
+  for (int64_t b = 0; b < 2; ++b) {
+    EXPECT_EQ(std::get<0>(torch::_unique(out.centre_index[b])).numel(), options.group2_centres);
+  }
+  // The head is learnable, and the pose outputs do not depend on it.
+  out.part_logits.sum().backward();
+  EXPECT_GT(net->named_parameters()["parts.weight"].grad().abs().sum().item<double>(), 0);
+  EXPECT_EQ(net->FeatureWidth(), plain->FeatureWidth());
+  options.part_classes = -1;
   EXPECT_THROW(TrfeNet{options}, std::invalid_argument);
 }
 
@@ -322,6 +355,7 @@ TEST(TrfeNetOptions, EncodeDecodeRoundTripsEveryField) {
   o.z_direction = true;
   o.direction_head = true;  // z_direction needs it
   o.face_aligned_frame = true;
+  o.part_classes = 6;
   const TrfeNetOptions d = DecodeOptions(EncodeOptions(o));
   EXPECT_EQ(d.num_categories, 5);
   EXPECT_EQ(d.embed_dim, 7);
@@ -342,7 +376,9 @@ TEST(TrfeNetOptions, EncodeDecodeRoundTripsEveryField) {
   EXPECT_TRUE(d.flip_views);
   EXPECT_EQ(d.keypoints, 5);
   EXPECT_TRUE(d.face_aligned_frame);
+  EXPECT_EQ(d.part_classes, 6);
   EXPECT_EQ(DescribeOptions(d), DescribeOptions(o));
+  EXPECT_NE(DescribeOptions(d).find("part head (6 parts)"), std::string::npos);
 
   const TrfeNetOptions defaults = DecodeOptions(EncodeOptions(TrfeNetOptions()));
   EXPECT_TRUE(defaults.two_stage);
@@ -353,6 +389,7 @@ TEST(TrfeNetOptions, EncodeDecodeRoundTripsEveryField) {
   EXPECT_EQ(defaults.keypoints, TrfeNetOptions().keypoints);
   EXPECT_EQ(defaults.z_direction, TrfeNetOptions().z_direction);
   EXPECT_FALSE(defaults.face_aligned_frame);
+  EXPECT_EQ(defaults.part_classes, 0);
 }
 
 // A record as weights of an older version wrote it: version, then its first 13 + version fields.
@@ -407,12 +444,21 @@ TEST(TrfeNetOptions, AVersion5RecordDecodesWithoutTheFaceAlignedFrame) {
   EXPECT_FALSE(d.face_aligned_frame);
 }
 
+TEST(TrfeNetOptions, AVersion6RecordDecodesWithoutThePartHead) {
+  TrfeNetOptions o;
+  o.face_aligned_frame = true;
+  o.part_classes = 7;
+  const TrfeNetOptions d = DecodeOptions(RecordOfVersion(o, 6));
+  EXPECT_TRUE(d.face_aligned_frame);
+  EXPECT_EQ(d.part_classes, 0);
+}
+
 TEST(TrfeNetOptions, DecodeRejectsAnUnknownRecord) {
   auto record = EncodeOptions(TrfeNetOptions());
   auto wrong_version = record.clone();
-  wrong_version[0] = 7;
+  wrong_version[0] = 8;
   EXPECT_THROW(DecodeOptions(wrong_version), std::runtime_error);
-  EXPECT_THROW(DecodeOptions(record.slice(0, 0, 19)), std::runtime_error);  // v6 needs 20
+  EXPECT_THROW(DecodeOptions(record.slice(0, 0, 20)), std::runtime_error);  // v7 needs 21
   EXPECT_THROW(DecodeOptions(record.reshape({4, 4})), std::runtime_error);
   EXPECT_THROW(DecodeOptions(torch::zeros({0}, torch::kLong)), std::runtime_error);
 }
