@@ -60,6 +60,7 @@ struct TrainArgs {
   bool resume = false;
   double width_scale = 1.0;
   double part_weight = 0.0;  // 0: no part head
+  bool part_pooling = false;
 };
 
 // The options that make a training what it is, one per line as CLI11 writes a config file, for
@@ -97,6 +98,11 @@ void RunTrain(TrainArgs args) {
   o.cloud.sensor.enabled = !args.no_sensor_model;
   o.net.part_classes = args.part_weight > 0.0 ? sim::kNumSpacecraftParts : 0;
   o.loss.part_weight = args.part_weight;
+  o.net.part_pooling = args.part_pooling;
+  if (args.part_pooling && args.part_weight <= 0.0) {
+    throw std::invalid_argument(
+        "trfe train: --part-pooling needs the part head (--part-weight > 0)");
+  }
   o.net.num_categories = trfe::kNumCategories;  // as the trainer sets it (for the log line)
   if (args.width_scale != 1.0) {
     const auto scaled = [&](int64_t width) {
@@ -395,6 +401,10 @@ void AddTrfeCommand(CLI::App& app) {
                    "gives the axes' ways (0: no part head; docs/TRFE.md)")
       ->check(CLI::Range(0.0, 100.0))
       ->capture_default_str();
+  train->add_flag("--part-pooling", train_args->part_pooling,
+                  "With the part head: append where each part is (the centres' mean position "
+                  "weighted by the head's probability of the part) and its share of the centres "
+                  "to the global feature, for the experts to read (docs/TRFE.md)");
   auto* no_z = train->add_flag(
       "--no-z-direction", train_args->no_z_direction,
       "Ablation: decide the ways of X and Y each on its own, without the third direction "

@@ -87,7 +87,7 @@ TrfeNetImpl::TrfeNetImpl(const TrfeNetOptions& o) : options_(o) {
       (o.direction_head && o.rotation_output != RotationOutput::kAxes) ||
       (o.flip_views && !o.pca_input_frame) || o.keypoints < 0 ||
       (o.z_direction && !o.direction_head) || (o.face_aligned_frame && !o.pca_input_frame) ||
-      o.part_classes < 0) {
+      o.part_classes < 0 || (o.part_pooling && o.part_classes == 0)) {
     throw std::invalid_argument("TrfeNet: invalid options: " + DescribeOptions(o));
   }
   embedding_ = register_module("embedding", PointMlp(6, o.embed_dim));
@@ -150,13 +150,21 @@ TrfeNetImpl::Encoded TrfeNetImpl::EncodeAll(const torch::Tensor& cloud) {
   }
   auto fused = fuse_->forward(torch::cat(layers, 1));  // (B, F, S)
   Encoded out;
-  out.fused = fused;
   out.centre_index = rows1.gather(1, rows2);  // the second centres' rows of the input
-  out.global = torch::cat({std::get<0>(fused.max(-1)), fused.mean(-1)}, 1);
-  if (options_.keypoints == 0) return out;
-  auto weights = torch::softmax(keypoint_scores_->forward(fused), -1);          // (B, H, S)
-  auto keypoints = torch::bmm(weights, xyz2 - xyz2.mean(1, /*keepdim=*/true));  // (B, H, 3)
-  out.global = torch::cat({out.global, keypoints.flatten(1)}, 1);
+  std::vector<torch::Tensor> global = {std::get<0>(fused.max(-1)), fused.mean(-1)};
+  const auto centred = xyz2 - xyz2.mean(1, /*keepdim=*/true);  // (B, S, 3)
+  if (options_.keypoints > 0) {
+    auto weights = torch::softmax(keypoint_scores_->forward(fused), -1);  // (B, H, S)
+    global.push_back(torch::bmm(weights, centred).flatten(1));            // (B, 3H)
+  }
+  if (part_head_) out.part_logits = part_head_->forward(fused);
+  if (options_.part_pooling) {
+    auto p = torch::softmax(out.part_logits, 1);                            // (B, P, S)
+    auto mass = p.sum(-1, /*keepdim=*/true);                                // (B, P, 1)
+    global.push_back((torch::bmm(p, centred) / (mass + 1e-6)).flatten(1));  // (B, 3P)
+    global.push_back(mass.squeeze(-1) / static_cast<double>(p.size(2)));    // (B, P)
+  }
+  out.global = torch::cat(global, 1);
   return out;
 }
 
@@ -166,7 +174,7 @@ TrfeNetOutput TrfeNetImpl::forward(const torch::Tensor& cloud) {
   TrfeNetOutput out;
   out.feature = global;
   if (part_head_) {
-    out.part_logits = part_head_->forward(encoded.fused);
+    out.part_logits = encoded.part_logits;
     out.centre_index = encoded.centre_index;
   }
   out.logits = classifier_->forward(global);
@@ -297,7 +305,7 @@ torch::Tensor DirectionStrengths(const TrfeNetImpl& net, const torch::Tensor& ra
 }
 
 torch::Tensor EncodeOptions(const TrfeNetOptions& o) {
-  return torch::tensor(std::vector<int64_t>{7,
+  return torch::tensor(std::vector<int64_t>{8,
                                             o.num_categories,
                                             o.embed_dim,
                                             o.group1_dim,
@@ -317,17 +325,18 @@ torch::Tensor EncodeOptions(const TrfeNetOptions& o) {
                                             o.keypoints,
                                             o.z_direction ? 1 : 0,
                                             o.face_aligned_frame ? 1 : 0,
-                                            o.part_classes});
+                                            o.part_classes,
+                                            o.part_pooling ? 1 : 0});
 }
 
 TrfeNetOptions DecodeOptions(const torch::Tensor& encoded) {
   // Version 1 (15 fields) predates the direction head; version 2 adds it as field 15, version 3
   // the flip views as field 16, version 4 the keypoints as field 17, version 5 the Z direction as
   // field 18, version 6 the face-aligned input frame as field 19, version 7 the part head's
-  // classes as field 20.
+  // classes as field 20, version 8 the part pooling as field 21.
   auto v = encoded.to(torch::kLong).contiguous();
   const int64_t version = v.dim() == 1 && v.size(0) > 0 ? v[0].item<int64_t>() : 0;
-  if (!(version >= 1 && version <= 7 && v.size(0) == 14 + version)) {
+  if (!(version >= 1 && version <= 8 && v.size(0) == 14 + version)) {
     throw std::runtime_error("TRFE weights: unknown options record (version or size)");
   }
   auto at = [&](int i) { return v[i].item<int64_t>(); };
@@ -352,6 +361,7 @@ TrfeNetOptions DecodeOptions(const torch::Tensor& encoded) {
   o.z_direction = version >= 5 && at(18) != 0;
   o.face_aligned_frame = version >= 6 && at(19) != 0;
   o.part_classes = version >= 7 ? at(20) : 0;
+  o.part_pooling = version >= 8 && at(21) != 0;
   return o;
 }
 
@@ -369,7 +379,9 @@ std::string DescribeOptions(const TrfeNetOptions& o) {
                         : "raw",
       o.flip_views ? " with flip views" : "",
       o.keypoints > 0 ? fmt::format(", {} keypoints", o.keypoints) : "",
-      o.part_classes > 0 ? fmt::format(", part head ({} parts)", o.part_classes) : "");
+      o.part_classes > 0 ? fmt::format(", part head ({} parts{})", o.part_classes,
+                                       o.part_pooling ? ", pooled" : "")
+                         : "");
 }
 
 }  // namespace ncslam::trfe

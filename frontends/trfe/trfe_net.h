@@ -21,6 +21,11 @@
 //               it. Why: which way Y points on a telescope with equal wings is told by its
 //               aperture door alone (a few percent of the points), and a network trained on
 //               the pose losses alone was measured not to read it (docs/TRFE.md).
+//   part pooling (with the part head, off by default) where each part is: per part, the mean
+//               position of the centres weighted by the head's probability of that part
+//               (relative to the centres' mean) and the part's share of the centres, 4 numbers
+//               per part appended to the global feature. The door's place along Z, the aft
+//               end's along X, are then numbers the experts read directly.
 //   heads       a classifier over the categories, and one expert regressor per category
 //               (or one shared regressor, the "no two-stage" ablation) that outputs X and Y
 //               (6 numbers, made orthonormal by Gram-Schmidt) or a quaternion (ablation)
@@ -92,6 +97,8 @@ struct TrfeNetOptions {
   // Classes of the part head (sim::kNumSpacecraftParts; 0: no part head, as in weights made
   // before it, options record v1-v6).
   int64_t part_classes = 0;
+  // Part pooling (above); needs the part head. Off in weights made before it (v1-v7).
+  bool part_pooling = false;
 };
 
 // Writes/reads the options as one int64 tensor (stored in the weights file).
@@ -117,9 +124,12 @@ class TrfeNetImpl : public torch::nn::Module {
   // cloud: (B, N, 6) float, x y z nx ny nz. N >= group1_centres.
   TrfeNetOutput forward(const torch::Tensor& cloud);
   // The encoder's global feature (B, FeatureWidth()): max and mean pooling, then the keypoints'
-  // x y z when the net has keypoint pooling.
+  // x y z when the net has keypoint pooling, then the parts' x y z and shares with part pooling.
   torch::Tensor Encode(const torch::Tensor& cloud);
-  int64_t FeatureWidth() const { return 2 * options_.fused_dim + 3 * options_.keypoints; }
+  int64_t FeatureWidth() const {
+    return 2 * options_.fused_dim + 3 * options_.keypoints +
+           (options_.part_pooling ? 4 * options_.part_classes : 0);
+  }
 
   const TrfeNetOptions& options() const { return options_; }
   int64_t NumExperts() const { return options_.two_stage ? options_.num_categories : 1; }
@@ -136,7 +146,8 @@ class TrfeNetImpl : public torch::nn::Module {
   TrfeNetOptions options_;
   TrfeOriginRegressor origin_regressor_;
   struct Encoded {
-    torch::Tensor global, fused, centre_index;  // (B, width), (B, F, S), (B, S)
+    torch::Tensor global, centre_index;  // (B, width), (B, S)
+    torch::Tensor part_logits;           // (B, P, S) with the part head
   };
   Encoded EncodeAll(const torch::Tensor& cloud);
   torch::nn::Sequential embedding_{nullptr};

@@ -223,10 +223,10 @@ TEST_F(TrfeCommandTest, TrainsAPartHeadAndEvalScoresIt) {
   TempDir tmp;
   const CommandResult trained = RunNcslam(
       "trfe train --shapes 2 --validation-shapes 1 --pretrain-epochs 1 --epochs 1 --batch 2 "
-      "--max-steps 1 --part-weight 0.5 --out " +
+      "--max-steps 1 --part-weight 0.5 --part-pooling --out " +
       (tmp / "p.pt").string());
   ASSERT_EQ(trained.exit_code, 0) << trained.output;
-  EXPECT_TRUE(Contains(trained.stdout_only, "part head (7 parts)")) << trained.stdout_only;
+  EXPECT_TRUE(Contains(trained.stdout_only, "part head (7 parts, pooled)")) << trained.stdout_only;
   EXPECT_TRUE(Contains(trained.stdout_only, ", parts ")) << trained.stdout_only;
   const CommandResult r = RunNcslam("trfe eval --shapes 1 --clouds 1 --weights " +
                                     (tmp / "p.pt").string() + " --weights " + Weights());
@@ -240,6 +240,10 @@ TEST_F(TrfeCommandTest, TrainsAPartHeadAndEvalScoresIt) {
       RunNcslam("trfe train --part-weight -1 --out " + (tmp / "x.pt").string());
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_TRUE(Contains(bad.output, "--part-weight")) << bad.output;
+  const CommandResult no_head =
+      RunNcslam("trfe train --part-pooling --out " + (tmp / "y.pt").string());
+  EXPECT_NE(no_head.exit_code, 0);
+  EXPECT_TRUE(Contains(no_head.output, "--part-pooling needs the part head")) << no_head.output;
 }
 
 // Clouds rendered as the tracker sees them, for training and for the test table.

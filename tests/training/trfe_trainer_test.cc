@@ -11,6 +11,7 @@
 #include "ncslam/frontends/trfe/trfe_categories.h"
 #include "ncslam/frontends/trfe/trfe_inference.h"
 #include "ncslam/frontends/trfe/trfe_weights.h"
+#include "ncslam/training/trfe_evaluation.h"
 #include "ncslam/training/trfe_train_state.h"
 #include "tests/file_test_util.h"
 #include "tests/training/tiny_training.h"
@@ -104,28 +105,23 @@ TEST(TrainTrfeNet, TheLossFallsOverAShortRun) {
 }
 
 // With the part head the training reports the part loss in every epoch, pre-training
-// included, and it falls: the encoder learns which part each centre lies on. (Calibrated like
-// the test above: 12 fine-tuning epochs of 12 steps; the late mean was 0.65-0.72 of the early one
-// over seeds 1-7.)
-TEST(TrainTrfeNet, APartHeadLearnsTheParts) {
+// included (that it can learn the parts: APartHeadOverfitsThePartsOfAFixedBatch below; the tiny
+// run's per-part-balanced loss falls only to 0.93-0.95 of its start over 12 epochs, too little to
+// tell from noise).
+TEST(TrainTrfeNet, APartHeadIsTrainedAndReported) {
   TrfeTrainOptions options = TinyRun();
-  options.train_shapes_per_category = 16;
-  options.max_steps_per_epoch = 12;
-  options.epochs = 12;
   options.net.part_classes = sim::kNumSpacecraftParts;
   options.loss.part_weight = 1.0;
-  std::vector<double> part;
+  int epochs = 0;
   TrfeTrainCallbacks callbacks;
   callbacks.on_epoch = [&](const TrfeEpochReport& r) {
     EXPECT_GT(r.train_part, 0.0) << "epoch " << r.epoch;
-    if (!r.pretraining) part.push_back(r.train_part);
+    EXPECT_TRUE(std::isfinite(r.train_part)) << "epoch " << r.epoch;
+    ++epochs;
   };
   TrfeNet net = TrainTrfeNet(options, callbacks);
+  EXPECT_EQ(epochs, 4);
   EXPECT_EQ(net->options().part_classes, sim::kNumSpacecraftParts);
-  ASSERT_EQ(part.size(), 12u);
-  const double early = (part[0] + part[1] + part[2]) / 3.0;
-  const double late = (part[9] + part[10] + part[11]) / 3.0;
-  EXPECT_LT(late, 0.8 * early) << "early " << early << ", late " << late;
 }
 
 // Flip views turn each training cloud by a random principal-axes flip: the same seed then
@@ -367,6 +363,41 @@ TEST(TrfeTraining, OverfitsAFixedBatch) {
     (step == 0 ? first : last) = loss.total.item<double>();
   }
   EXPECT_LT(last, 0.25 * first) << "first " << first << ", last " << last;
+}
+
+// The part head and its loss can learn: they overfit the parts of a fixed batch of real clouds
+// (one shape of each category, the nosym one a telescope; measured: the loss falls to
+// 0.0012-0.0016 of its first value over 80 steps, Torch seeds 1-5).
+TEST(TrfeTraining, APartHeadOverfitsThePartsOfAFixedBatch) {
+  sim::TrfeCloudOptions cloud_options;
+  cloud_options.num_points = 256;
+  cloud_options.augment = false;
+  const std::vector<sim::TrfeCloud> clouds =
+      MakeTrfeClouds(sim::TrfeSplit::kTest, 1, 1, cloud_options, 2);
+  ASSERT_EQ(clouds.size(), 4u);
+  torch::manual_seed(5);
+  TrfeNetOptions net_options = test::SmallNetOptions();
+  net_options.dropout = 0.0;
+  net_options.num_categories = kNumCategories;  // the square prism's category too
+  net_options.part_classes = sim::kNumSpacecraftParts;
+  TrfeNet net(net_options);
+  std::vector<CloudMatrix6f> points;
+  for (const auto& c : clouds) points.push_back(c.points_normals);
+  std::vector<Eigen::Matrix3d> R_cloud_input;
+  auto input = StackInput(points, InputFrameOf(net_options), &R_cloud_input);
+  const TrfeTargets targets = MakeTargets(clouds, R_cloud_input);
+  ASSERT_TRUE(targets.part.defined());
+  torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(1e-2));
+  net->train();
+  double first = 0.0, last = 0.0;
+  for (int step = 0; step < 80; ++step) {
+    TrfeLoss loss = ComputeTrfeLoss(*net, net->forward(input), targets, {});
+    optimizer.zero_grad();
+    loss.part.backward();
+    optimizer.step();
+    (step == 0 ? first : last) = loss.part.item<double>();
+  }
+  EXPECT_LT(last, 0.05 * first) << "first " << first << ", last " << last;
 }
 
 }  // namespace

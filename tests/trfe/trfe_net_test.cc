@@ -143,6 +143,42 @@ TEST(TrfeNet, APartHeadGivesPartLogitsPerCentreAndTheCentresInputRows) {
   EXPECT_THROW(TrfeNet{options}, std::invalid_argument);
 }
 
+TEST(TrfeNet, PartPoolingAppendsWhereEachPartIsAndItsShare) {
+  torch::manual_seed(4);
+  TrfeNetOptions options = test::SmallNetOptions();
+  options.part_classes = 3;
+  options.part_pooling = true;
+  TrfeNet net(options);
+  net->eval();
+  EXPECT_EQ(net->FeatureWidth(), 2 * options.fused_dim + 12);
+  // A cloud stretched along x: each part's place is a convex combination of the centres minus
+  // their mean, so |x| stays within the cloud's extent and y, z within theirs.
+  auto cloud = torch::rand({2, 100, 6}) - 0.5;
+  cloud.select(2, 0).mul_(8.0);
+  TrfeNetOutput out = net->forward(cloud);
+  const auto pooled = out.feature.slice(1, 2 * options.fused_dim);
+  ASSERT_EQ(pooled.sizes(), (Shape{2, 12}));
+  const auto where = pooled.slice(1, 0, 9).view({2, 3, 3});
+  EXPECT_LE(where.select(2, 0).abs().max().item<double>(), 8.0);
+  EXPECT_LE(where.slice(2, 1).abs().max().item<double>(), 1.0);
+  // The shares are the head's mean probabilities: they sum to 1 over the parts, and the places
+  // are the probability-weighted means computed here by hand.
+  const auto share = pooled.slice(1, 9);
+  EXPECT_LT((share.sum(1) - 1).abs().max().item<double>(), 1e-5);
+  const auto p = torch::softmax(out.part_logits, 1);
+  EXPECT_LT((share - p.mean(-1)).abs().max().item<double>(), 1e-6);
+  const auto xyz = GatherPoints(cloud.slice(2, 0, 3).contiguous(), out.centre_index);
+  const auto centred = xyz - xyz.mean(1, /*keepdim=*/true);
+  const auto expected = torch::bmm(p, centred) / (p.sum(-1, /*keepdim=*/true) + 1e-6);
+  EXPECT_LT((where - expected).abs().max().item<double>(), 1e-5);
+  // The pose losses reach the part head through the pooling.
+  net->train();
+  net->forward(cloud).raw.sum().backward();
+  EXPECT_GT(net->named_parameters()["parts.weight"].grad().abs().sum().item<double>(), 0);
+  options.part_classes = 0;  // pooling needs the head
+  EXPECT_THROW(TrfeNet{options}, std::invalid_argument);
+}
+
 TEST(TrfeNet, ADirectionHeadNeedsTheAxesOutput) {
   TrfeNetOptions o = test::SmallNetOptions();
   o.z_direction = true;
@@ -356,6 +392,7 @@ TEST(TrfeNetOptions, EncodeDecodeRoundTripsEveryField) {
   o.direction_head = true;  // z_direction needs it
   o.face_aligned_frame = true;
   o.part_classes = 6;
+  o.part_pooling = true;
   const TrfeNetOptions d = DecodeOptions(EncodeOptions(o));
   EXPECT_EQ(d.num_categories, 5);
   EXPECT_EQ(d.embed_dim, 7);
@@ -378,7 +415,8 @@ TEST(TrfeNetOptions, EncodeDecodeRoundTripsEveryField) {
   EXPECT_TRUE(d.face_aligned_frame);
   EXPECT_EQ(d.part_classes, 6);
   EXPECT_EQ(DescribeOptions(d), DescribeOptions(o));
-  EXPECT_NE(DescribeOptions(d).find("part head (6 parts)"), std::string::npos);
+  EXPECT_TRUE(d.part_pooling);
+  EXPECT_NE(DescribeOptions(d).find("part head (6 parts, pooled)"), std::string::npos);
 
   const TrfeNetOptions defaults = DecodeOptions(EncodeOptions(TrfeNetOptions()));
   EXPECT_TRUE(defaults.two_stage);
@@ -390,6 +428,7 @@ TEST(TrfeNetOptions, EncodeDecodeRoundTripsEveryField) {
   EXPECT_EQ(defaults.z_direction, TrfeNetOptions().z_direction);
   EXPECT_FALSE(defaults.face_aligned_frame);
   EXPECT_EQ(defaults.part_classes, 0);
+  EXPECT_FALSE(defaults.part_pooling);
 }
 
 // A record as weights of an older version wrote it: version, then its first 13 + version fields.
@@ -453,12 +492,21 @@ TEST(TrfeNetOptions, AVersion6RecordDecodesWithoutThePartHead) {
   EXPECT_EQ(d.part_classes, 0);
 }
 
+TEST(TrfeNetOptions, AVersion7RecordDecodesWithoutThePartPooling) {
+  TrfeNetOptions o;
+  o.part_classes = 7;
+  o.part_pooling = true;
+  const TrfeNetOptions d = DecodeOptions(RecordOfVersion(o, 7));
+  EXPECT_EQ(d.part_classes, 7);
+  EXPECT_FALSE(d.part_pooling);
+}
+
 TEST(TrfeNetOptions, DecodeRejectsAnUnknownRecord) {
   auto record = EncodeOptions(TrfeNetOptions());
   auto wrong_version = record.clone();
-  wrong_version[0] = 8;
+  wrong_version[0] = 9;
   EXPECT_THROW(DecodeOptions(wrong_version), std::runtime_error);
-  EXPECT_THROW(DecodeOptions(record.slice(0, 0, 20)), std::runtime_error);  // v7 needs 21
+  EXPECT_THROW(DecodeOptions(record.slice(0, 0, 21)), std::runtime_error);  // v8 needs 22
   EXPECT_THROW(DecodeOptions(record.reshape({4, 4})), std::runtime_error);
   EXPECT_THROW(DecodeOptions(torch::zeros({0}, torch::kLong)), std::runtime_error);
 }
