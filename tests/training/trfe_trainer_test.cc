@@ -4,8 +4,10 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ncslam/frontends/trfe/trfe_categories.h"
@@ -333,6 +335,24 @@ TEST(MakeTargets, GivesTheBodyAxesInTheNetworksInputFrame) {
   }
 }
 
+// Adam (learning rate 1e-2) on one fixed batch for `steps` steps, minimising what `objective`
+// picks of the loss of eq. 16; its first and last values.
+std::pair<double, double> OverfitFixedBatch(
+    TrfeNet& net, const torch::Tensor& input, const TrfeTargets& targets, int steps,
+    const std::function<torch::Tensor(const TrfeLoss&)>& objective) {
+  torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(1e-2));
+  net->train();
+  double first = 0.0, last = 0.0;
+  for (int step = 0; step < steps; ++step) {
+    const torch::Tensor value = objective(ComputeTrfeLoss(*net, net->forward(input), targets, {}));
+    optimizer.zero_grad();
+    value.backward();
+    optimizer.step();
+    (step == 0 ? first : last) = value.item<double>();
+  }
+  return {first, last};
+}
+
 // The most reliable "it can learn" check: the network, eq. 16 and Adam overfit one fixed
 // batch of clouds with known body axes.
 TEST(TrfeTraining, OverfitsAFixedBatch) {
@@ -352,16 +372,8 @@ TEST(TrfeTraining, OverfitsAFixedBatch) {
   std::vector<Eigen::Matrix3d> R_cloud_input;
   auto input = StackInput(points, InputFrameOf(net_options), &R_cloud_input);
   const TrfeTargets targets = MakeTargets(clouds, R_cloud_input);
-  torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(1e-2));
-  net->train();
-  double first = 0.0, last = 0.0;
-  for (int step = 0; step < 40; ++step) {
-    TrfeLoss loss = ComputeTrfeLoss(*net, net->forward(input), targets, {});
-    optimizer.zero_grad();
-    loss.total.backward();
-    optimizer.step();
-    (step == 0 ? first : last) = loss.total.item<double>();
-  }
+  const auto [first, last] =
+      OverfitFixedBatch(net, input, targets, 40, [](const TrfeLoss& l) { return l.total; });
   EXPECT_LT(last, 0.25 * first) << "first " << first << ", last " << last;
 }
 
@@ -387,16 +399,8 @@ TEST(TrfeTraining, APartHeadOverfitsThePartsOfAFixedBatch) {
   auto input = StackInput(points, InputFrameOf(net_options), &R_cloud_input);
   const TrfeTargets targets = MakeTargets(clouds, R_cloud_input);
   ASSERT_TRUE(targets.part.defined());
-  torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(1e-2));
-  net->train();
-  double first = 0.0, last = 0.0;
-  for (int step = 0; step < 80; ++step) {
-    TrfeLoss loss = ComputeTrfeLoss(*net, net->forward(input), targets, {});
-    optimizer.zero_grad();
-    loss.part.backward();
-    optimizer.step();
-    (step == 0 ? first : last) = loss.part.item<double>();
-  }
+  const auto [first, last] =
+      OverfitFixedBatch(net, input, targets, 80, [](const TrfeLoss& l) { return l.part; });
   EXPECT_LT(last, 0.05 * first) << "first " << first << ", last " << last;
 }
 
