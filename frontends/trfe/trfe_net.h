@@ -17,10 +17,11 @@
 //   parts       (our addition, off by default) a 1x1 conv on the 256 centres' fused features
 //               that names the part of the spacecraft each centre lies on (solar panel,
 //               aperture door, payload, ...; sim::SpacecraftPart), trained beside eq. 16 by a
-//               cross-entropy (trfe_loss.h). Only a training signal: nothing at inference reads
-//               it. Why: which way Y points on a telescope with equal wings is told by its
-//               aperture door alone (a few percent of the points), and a network trained on
-//               the pose losses alone was measured not to read it (docs/TRFE.md).
+//               cross-entropy (trfe_loss.h). Without part pooling only a training signal:
+//               nothing at inference reads it. Why: which way Y points on a telescope with
+//               equal wings is told by its aperture door alone (a few percent of the points),
+//               and a network trained on the pose losses alone was measured not to read it
+//               (docs/TRFE.md).
 //   part pooling (with the part head, off by default) where each part is: per part, the mean
 //               position of the centres weighted by the head's probability of that part
 //               (relative to the centres' mean) and the part's share of the centres, 4 numbers
