@@ -18,6 +18,7 @@
 #include "ncslam/frontends/trfe/trfe_inference.h"
 #include "ncslam/frontends/trfe/trfe_predictor.h"
 #include "ncslam/frontends/trfe/trfe_weights.h"
+#include "ncslam/io/ply_writer.h"
 #include "ncslam/sim/procedural_spacecraft.h"
 #include "ncslam/sim/spacecraft_model.h"
 #include "ncslam/training/trfe_evaluation.h"
@@ -283,6 +284,7 @@ struct PredictArgs {
   std::string weights;
   int views = 0;
   int threads = 0;
+  std::string parts_out;
 };
 
 void RunPredict(const PredictArgs& args) {
@@ -293,6 +295,15 @@ void RunPredict(const PredictArgs& args) {
   const trfe::TrfePrediction p = predictor.Predict(cloud);
   PrintTrfePrediction(std::cout, args.cloud, p);
   std::cout << fmt::format("weights     {}\n", predictor.Describe());
+  if (!args.parts_out.empty()) {
+    if (p.centres.empty()) {
+      throw std::invalid_argument("trfe predict: --parts-out needs weights with a part head (" +
+                                  weights + " has none; `trfe train --part-weight`)");
+    }
+    io::WritePly(args.parts_out, CentresByPart(p));
+    std::cout << fmt::format("parts       written to {} (the centres, coloured by part)\n",
+                             args.parts_out);
+  }
 }
 
 }  // namespace
@@ -516,6 +527,11 @@ void AddTrfeCommand(CLI::App& app) {
                    "trained with flip views, else 1)")
       ->check(CLI::Range(0, 4))
       ->capture_default_str();
+  predict->add_option(
+      "--parts-out", predict_args->parts_out,
+      "With weights that have a part head: write the network's centres as a PLY point cloud "
+      "coloured by the part it names (aperture door red, solar panels blue, ...; the colours are "
+      "listed in docs/TRFE.md)");
   predict
       ->add_option("--threads", predict_args->threads,
                    "CPU threads for the network (0: Torch's default, every core)")

@@ -2,6 +2,8 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <sstream>
 #include <stdexcept>
 
@@ -112,7 +114,48 @@ void PrintTrfePrediction(std::ostream& out, const std::string& source,
         "origin      {: .5f} {: .5f} {: .5f} (learned: the whole target's surface centroid)\n",
         p.origin.x(), p.origin.y(), p.origin.z());
   }
+  if (!p.centres.empty()) PrintPredictedParts(out, p);
   out << fmt::format("inference   {:.1f} ms\n", p.milliseconds);
+}
+
+void PrintPredictedParts(std::ostream& out, const trfe::TrfePrediction& p) {
+  const int n = static_cast<int>(p.centres.size());
+  out << fmt::format(
+      "parts       what the part head names the network's {} centres, and where each part's "
+      "centres lie on the predicted X, Y, Z (their mean from the centroid, in radii of the "
+      "cloud):\n",
+      n);
+  for (int part = 0; part < sim::kNumSpacecraftParts; ++part) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int count = 0;
+    for (int i = 0; i < n; ++i) {
+      if (p.centre_part[i] == part) sum += p.centres[i], ++count;
+    }
+    if (count == 0) continue;
+    const Eigen::Vector3d at =
+        p.R_cloud_trf.transpose() * (sum / count - p.centroid) / std::max(p.scale, 1e-12);
+    out << fmt::format("  {:<14} {:4d} centres ({:5.1f}%)  X {:+.2f}  Y {:+.2f}  Z {:+.2f}\n",
+                       sim::SpacecraftPartName(static_cast<sim::SpacecraftPart>(part)), count,
+                       100.0 * count / n, at.x(), at.y(), at.z());
+  }
+}
+
+io::Mesh CentresByPart(const trfe::TrfePrediction& p) {
+  // One colour per sim::SpacecraftPart: body, solar_panel, aperture_door, aperture, aft_end,
+  // payload, antenna.
+  static const int kColours[sim::kNumSpacecraftParts][3] = {
+      {170, 170, 170}, {40, 80, 220},  {230, 30, 30}, {250, 160, 20},
+      {40, 170, 60},   {200, 50, 200}, {30, 200, 220}};
+  io::Mesh mesh;
+  const int n = static_cast<int>(p.centres.size());
+  mesh.vertices.resize(n, 3);
+  mesh.colors.resize(n, 3);
+  for (int i = 0; i < n; ++i) {
+    mesh.vertices.row(i) = p.centres[i].transpose();
+    const int part = std::clamp(p.centre_part[i], 0, sim::kNumSpacecraftParts - 1);
+    for (int c = 0; c < 3; ++c) mesh.colors(i, c) = static_cast<std::uint8_t>(kColours[part][c]);
+  }
+  return mesh;
 }
 
 trfe::CloudMatrix6f ReadCloudWithNormals(const std::filesystem::path& path) {

@@ -11,6 +11,7 @@
 
 #include "ncslam/frontends/trfe/pca_frame.h"
 #include "ncslam/frontends/trfe/trfe_predictor.h"
+#include "ncslam/io/mesh.h"
 #include "ncslam/training/trfe_scores.h"
 
 namespace ncslam::apps {
@@ -36,6 +37,13 @@ void WriteTrfeCloudCsv(const std::filesystem::path& path, const std::vector<Trfe
                        const HalfTurnDefects& defects);
 void PrintTrfePrediction(std::ostream& out, const std::string& source,
                          const trfe::TrfePrediction& prediction);
+// For weights with a part head (prediction.centres not empty): per part the centres named it,
+// their share and their mean position on the predicted axes, in radii of the cloud.
+void PrintPredictedParts(std::ostream& out, const trfe::TrfePrediction& prediction);
+// The prediction's centres as a point cloud coloured by the part the head names (body grey,
+// solar_panel blue, aperture_door red, aperture orange, aft_end green, payload magenta, antenna
+// cyan), for `trfe predict --parts-out`.
+io::Mesh CentresByPart(const trfe::TrfePrediction& prediction);
 
 // Throws std::runtime_error naming the file: missing, unreadable, or a point cloud without
 // normals.

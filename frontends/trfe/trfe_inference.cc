@@ -203,6 +203,19 @@ std::vector<TrfePrediction> PredictEnsemble(const std::vector<TrfeNetImpl*>& net
       p.has_origin = true;
       p.origin = origin_sum[b] / static_cast<double>(origin_members);
     }
+    const MemberOutput& first = members.front();
+    if (first.output.part_logits.defined()) {
+      // The centres are rows of the cloud as given here: the input frame only rotated a copy.
+      const int64_t row = b * first.views;
+      const torch::Tensor part = first.output.part_logits[row].argmax(0).contiguous();  // (S)
+      const torch::Tensor index = first.output.centre_index[row].contiguous();          // (S)
+      const auto part_of = part.accessor<int64_t, 1>();
+      const auto source = index.accessor<int64_t, 1>();
+      for (int64_t s = 0; s < index.size(0); ++s) {
+        p.centres.push_back(clouds[b].block<1, 3>(source[s], 0).transpose().cast<double>());
+        p.centre_part.push_back(static_cast<int>(part_of[s]));
+      }
+    }
     const TrfeCombinedView combined = CombineViews(cloud_views[b], p.category);
     p.R_cloud_trf = combined.R_cloud_trf;
     for (int axis = 0; axis < 2 && direction_head; ++axis) {

@@ -83,6 +83,7 @@ TrfePrediction TrfePredictor::Predict(const CloudMatrix6f& cloud) const {
   prediction.centroid = centroid;
   prediction.scale = scale;
   if (prediction.has_origin) prediction.origin = centroid + scale * prediction.origin;
+  for (Eigen::Vector3d& c : prediction.centres) c = centroid + scale * c;
   prediction.milliseconds =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return prediction;

@@ -36,6 +36,12 @@ struct TrfePrediction {
   // Only for weights with a learned origin; an ensemble averages the members that have one.
   bool has_origin = false;
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  // With a part head (TrfeNetOptions::part_classes): the encoder's centres, points of the input
+  // cloud in its frame and units (the normalised frame for batch predictions), and the part the
+  // head names for each (its most probable class, sim::SpacecraftPart's order). From the first
+  // member's first view; empty for weights without a part head.
+  std::vector<Eigen::Vector3d> centres;
+  std::vector<int> centre_part;
 };
 
 // Centres a cloud on its centroid, scales it to unit maximum radius and resamples it to

@@ -11,6 +11,7 @@
 
 #include "ncslam/eval/primitive_meshes.h"
 #include "ncslam/io/mesh.h"
+#include "ncslam/io/mesh_io.h"
 #include "ncslam/io/ply_writer.h"
 #include "tests/apps/run_ncslam.h"
 #include "tests/file_test_util.h"
@@ -236,6 +237,31 @@ TEST_F(TrfeCommandTest, TrainsAPartHeadAndEvalScoresIt) {
   EXPECT_FALSE(Contains(r.stdout_only, "Part head of " + Weights())) << r.stdout_only;
   EXPECT_TRUE(Contains(r.stdout_only, "solar_panel     recall")) << r.stdout_only;
   EXPECT_TRUE(Contains(r.stdout_only, "body            recall")) << r.stdout_only;
+  // predict names each centre's part and writes the centres coloured by it: each a point of the
+  // cloud as given (its frame and units, not the network's normalised one).
+  const io::Mesh box = BoxCloud();
+  io::WritePly(tmp / "cloud.ply", box);
+  const CommandResult predicted =
+      RunNcslam("trfe predict --weights " + (tmp / "p.pt").string() + " --cloud " +
+                (tmp / "cloud.ply").string() + " --parts-out " + (tmp / "parts.ply").string());
+  ASSERT_EQ(predicted.exit_code, 0) << predicted.output;
+  EXPECT_TRUE(Contains(predicted.stdout_only, "what the part head names the network's 256 centres"))
+      << predicted.stdout_only;
+  const io::Mesh parts = io::ReadMesh(tmp / "parts.ply");
+  ASSERT_EQ(parts.NumVertices(), 256);
+  EXPECT_TRUE(parts.HasColors());
+  for (int i = 0; i < parts.NumVertices(); ++i) {
+    const double nearest =
+        (box.vertices.rowwise() - parts.vertices.row(i)).rowwise().norm().minCoeff();
+    ASSERT_LT(nearest, 1e-5) << "centre " << i << " is no point of the cloud";
+  }
+  const CommandResult headless =
+      RunNcslam("trfe predict --weights " + Weights() + " --cloud " + (tmp / "cloud.ply").string() +
+                " --parts-out " + (tmp / "none.ply").string());
+  EXPECT_NE(headless.exit_code, 0);
+  EXPECT_TRUE(Contains(headless.output, "--parts-out needs weights with a part head"))
+      << headless.output;
+  EXPECT_FALSE(std::filesystem::exists(tmp / "none.ply"));
   const CommandResult bad =
       RunNcslam("trfe train --part-weight -1 --out " + (tmp / "x.pt").string());
   EXPECT_NE(bad.exit_code, 0);

@@ -113,6 +113,42 @@ TEST(PredictBatch, APredictionDoesNotDependOnTheRestOfTheBatch) {
   EXPECT_FALSE(batch[0].R_cloud_trf.isApprox(batch[1].R_cloud_trf, 1e-3));
 }
 
+// A part head's answer per centre: the centres are rows of the cloud as given (before the input
+// frame's rotation) and their parts the head's most probable class; none without the head.
+TEST(PredictBatch, NamesThePartOfEachCentreWithAPartHead) {
+  torch::manual_seed(8);
+  TrfeNetOptions options = test::SmallNetOptions();
+  options.part_classes = 7;
+  TrfeNet net(options);
+  {
+    // The head reduced to its bias: part 2 on every centre.
+    torch::NoGradGuard no_grad;
+    auto params = net->named_parameters();
+    params["parts.weight"].zero_();
+    params["parts.bias"].fill_(-5.0);
+    params["parts.bias"][2] = 5.0;
+  }
+  const auto clouds = Clouds(2, 120, 9);
+  const auto batch = PredictBatch(*net, clouds);
+  for (int b = 0; b < 2; ++b) {
+    ASSERT_EQ(batch[b].centres.size(), 32u);
+    ASSERT_EQ(batch[b].centre_part.size(), 32u);
+    for (size_t s = 0; s < 32; ++s) {
+      EXPECT_EQ(batch[b].centre_part[s], 2);
+      const Eigen::RowVector3d c = batch[b].centres[s].transpose();
+      const double nearest =
+          (clouds[b].leftCols<3>().cast<double>().rowwise() - c).rowwise().norm().minCoeff();
+      EXPECT_LT(nearest, 1e-6) << "centre " << s << " of cloud " << b;
+    }
+  }
+  // The centres spread over the cloud: not one point repeated.
+  EXPECT_GT((batch[0].centres.front() - batch[0].centres.back()).norm(), 1e-3);
+  TrfeNet plain(test::SmallNetOptions());
+  const TrfePrediction none = PredictBatch(*plain, {clouds[0]}).front();
+  EXPECT_TRUE(none.centres.empty());
+  EXPECT_TRUE(none.centre_part.empty());
+}
+
 // With every head's last layer reduced to its bias, the outputs are known: the category, the
 // lines, the direction logits, and so the rotation and the direction confidence.
 TEST(PredictBatch, ReportsTheChosenDirectionsProbabilityForTheAxesTheCategoryDefines) {
