@@ -12,13 +12,13 @@
 namespace ncslam::trfe {
 namespace {
 
-// Measured on these 48 clouds (four categories) with the committed weights (recipe 3, one
-// network; 2026-12-24): accuracy 0.92, median 0.48 deg, mean 12.5 deg (PCA baseline: mean
-// 65.5 deg). Recipe 2 (models/trfe_net_recipe2.pt, the default before it) on the same clouds:
-// accuracy 0.94, median 0.35 deg, mean 9.1 deg.
-constexpr double kMinAccuracy = 0.85;
-constexpr double kMaxMedianErrorDeg = 3.0;
-constexpr double kMaxMeanErrorDeg = 20.0;
+// Measured on these 48 clouds (four categories) with the committed weights (recipe 6: the part
+// head and part pooling, seed 2; 2026-12-25): accuracy 0.979, median 0.22 deg, mean 7.0 deg (PCA
+// baseline: mean 65.5 deg). Recipe 3 (models/trfe_net_recipe3.pt, the default before it) on the
+// same clouds: accuracy 0.92, median 0.48 deg, mean 12.5 deg.
+constexpr double kMinAccuracy = 0.9;
+constexpr double kMaxMedianErrorDeg = 1.5;
+constexpr double kMaxMeanErrorDeg = 12.0;
 
 TEST(CommittedWeights, BeatThePcaBaselineOnHeldOutShapes) {
   const std::filesystem::path weights = DefaultTrfeWeights();
