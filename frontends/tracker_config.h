@@ -249,6 +249,9 @@ void VisitTrackerConfig(TrackerConfig& c, Visitor&& visit) {
   visit("trfe.views", trfe.views,
         "input views (principal-axes flips, 1..4) each prediction combines; 0: the weights' "
         "default");
+  visit("trfe.save_clouds", trfe.save_clouds,
+        "write each prediction's input cloud as trfe_clouds/prediction_NN.ply (for `trfe "
+        "predict`)");
   auto& rc = c.recon;
   visit("recon.enabled", rc.enabled, "build the model (model.ply) in a background thread");
   visit("recon.pose_optimisation", rc.pose_optimisation,

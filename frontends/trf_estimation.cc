@@ -106,6 +106,7 @@ const TrfEstimate& TrfFusion::Predict(const MemoryPool& pool, const trfe::TrfePr
                              " target points (64 needed)");
   }
   record.prediction = predictor.Predict(cloud);
+  if (config_.save_clouds) record.cloud = cloud;
   origin_points_ = AreaUniformPoints(cloud, std::max(1e-6, record.prediction.scale / 20.0));
   origin_learned_ = config_.learned_origin && record.prediction.has_origin;
   record.origin = origin_learned_

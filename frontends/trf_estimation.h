@@ -84,6 +84,11 @@ struct TrfeConfig {
   // else 1). More views cost that many times the inference and read the target's direction
   // less from the input frame's signs (docs/TRFE.md).
   int views = 0;
+  // Keep each prediction's input cloud (TrfPrediction::cloud) for the pipeline to write as
+  // trfe_clouds/prediction_NN.ply in the run directory: what the network was given, to run
+  // `ncslam trfe predict` on with other weights or --parts-out. Off by default (8192 points,
+  // 0.3 MB per prediction).
+  bool save_clouds = false;
 };
 
 inline constexpr int kCoverageDirections = 100;
@@ -101,6 +106,7 @@ struct TrfPrediction {
   double coverage = 0.0;
   int keyframes = 0;
   int cloud_points = 0;             // merged points (before resampling to the network's size)
+  trfe::CloudMatrix6f cloud;        // the input cloud (SRF) with trfe.save_clouds, else empty
   trfe::TrfePrediction prediction;  // in the SRF (R_cloud_trf = R_srf_trf as predicted)
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  // area-uniform centroid of its cloud, SRF
   // How much the input counts, against a prediction on the pool's merged cloud (1): set by the

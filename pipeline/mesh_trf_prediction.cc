@@ -29,6 +29,7 @@ TrfPrediction PredictOnMesh(const io::Mesh& mesh_srf, const trfe::TrfePredictor&
   record.cloud_points = static_cast<int>(cloud.rows());
   record.prediction = predictor.Predict(cloud);
   record.origin = latest.origin;
+  record.cloud = std::move(cloud);
   return record;
 }
 

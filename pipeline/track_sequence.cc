@@ -35,6 +35,8 @@ namespace ncslam {
 namespace fs = std::filesystem;
 namespace {
 
+constexpr const char* kTrfeCloudDir = "trfe_clouds";  // trfe.save_clouds
+
 // Removes the pose files (NNNNNN.txt, io::PoseFileName) in `dir`; nothing else.
 void RemoveFile(const fs::path& path) {
   std::error_code ec;
@@ -50,6 +52,28 @@ void RemoveEarlierRunOutputs(const fs::path& out) {
     RemoveFile(out / name);
   }
   io::RemoveFrameFiles(out / "overlay");
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(out / kTrfeCloudDir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("prediction_", 0) == 0 && entry.path().extension() == ".ply") {
+      RemoveFile(entry.path());
+    }
+  }
+}
+
+// trfe.save_clouds: prediction `number`'s input cloud (1-based, the order of run.yaml's trfe
+// history) as a PLY point cloud with normals, in the SRF.
+void SaveTrfeCloud(const fs::path& out, size_t number, const trfe::CloudMatrix6f& cloud) {
+  const fs::path dir = out / kTrfeCloudDir;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error(dir.string() + ": cannot create: " + ec.message());
+  io::Mesh points;
+  points.vertices = cloud.leftCols<3>().cast<double>();
+  points.normals = cloud.rightCols<3>().cast<double>();
+  std::string name = std::to_string(number);
+  if (name.size() < 2) name.insert(0, 2 - name.size(), '0');
+  io::WritePly(dir / ("prediction_" + name + ".ply"), points);
 }
 
 double Median(std::vector<double> v) {
@@ -394,6 +418,10 @@ TrackSummary TrackSequence(const TrackOptions& options) {
       summary.trfe_note = std::string("failed: ") + e.what();
       return;
     }
+    if (trfe_config.save_clouds) {
+      SaveTrfeCloud(options.out, fusion.estimate().predictions.size(),
+                    fusion.estimate().latest().cloud);
+    }
     if (fusion.estimate().confident) use_frame(fusion.estimate().T_srf_trf);
   };
   const fs::path overlay_dir = options.out / "overlay";
@@ -493,13 +521,20 @@ TrackSummary TrackSequence(const TrackOptions& options) {
     mesh_srf = reconstructor->Mesh();
     if (trfe_config.predict_on_model && predictor && fusion.has_estimate() &&
         mesh_srf.NumTriangles() > 0) {
+      bool added = false;
       try {
         TrfPrediction record =
             PredictOnMesh(mesh_srf, *predictor, fusion.estimate().latest(), total - 1);
         record.input_weight = trfe_config.model_weight;
+        if (!trfe_config.save_clouds) record.cloud.resize(0, 6);
         fusion.Add(std::move(record));
+        added = true;
       } catch (const std::exception& e) {
         summary.trfe_note = std::string("the prediction on the model failed: ") + e.what();
+      }
+      if (added && trfe_config.save_clouds) {  // a file that cannot be written stops the run
+        SaveTrfeCloud(options.out, fusion.estimate().predictions.size(),
+                      fusion.estimate().latest().cloud);
       }
     }
     // The TRF origin from the model's surface centroid (area-weighted), when asked.

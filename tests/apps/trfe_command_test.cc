@@ -2,6 +2,7 @@
 // on weights from a tiny training run and on small generated sequences and clouds.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -431,6 +432,53 @@ TEST_F(TrfeCommandTest, TrackCombinesTheConfiguredViews) {
   EXPECT_NE(run.exit_code, 0);
   EXPECT_TRUE(Contains(run.output, raw)) << run.output;
   EXPECT_TRUE(Contains(run.output, "(trfe.views: 2 in the configuration)")) << run.output;
+}
+
+// trfe.save_clouds: every prediction's input cloud is written, one PLY per entry of run.yaml's
+// history, and `trfe predict` on one gives that prediction again; a later run without the key
+// leaves none behind.
+TEST_F(TrfeCommandTest, TrackSavesEachPredictionsCloud) {
+  ASSERT_EQ(train_->exit_code, 0) << train_->output;
+  TempDir tmp;
+  CommandResult r = RunNcslam("generate --preset demo --frames 12 --out " + (tmp / "seq").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ofstream(tmp / "save.yaml") << "trfe: {save_clouds: true}\n";
+  const std::string track = "track --no-plot --no-recon --trfe-weights " + Weights() + " --data " +
+                            (tmp / "seq").string() + " --out " + (tmp / "run").string();
+  r = RunNcslam(track + " --config " + (tmp / "save.yaml").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string yaml = test::ReadFile(tmp / "run" / "run.yaml");
+  std::vector<std::string> confidences;  // each history entry's classifier confidence
+  const std::regex entry(R"(- \{after_frame: \d+, .*?, confidence: ([0-9.e-]+),)");
+  for (std::sregex_iterator it(yaml.begin(), yaml.end(), entry), end; it != end; ++it) {
+    confidences.push_back((*it)[1]);
+  }
+  ASSERT_GE(confidences.size(), 1u) << yaml;
+  for (size_t k = 1; k <= confidences.size() + 1; ++k) {
+    const fs::path ply =
+        tmp / "run" / "trfe_clouds" / ("prediction_0" + std::to_string(k) + ".ply");
+    if (k > confidences.size()) {
+      EXPECT_FALSE(fs::exists(ply)) << "one cloud per prediction, no more";
+      break;
+    }
+    ASSERT_TRUE(fs::exists(ply)) << ply;
+    const io::Mesh cloud = io::ReadMesh(ply);
+    EXPECT_TRUE(cloud.IsPointCloud());
+    EXPECT_TRUE(cloud.HasNormals());
+    EXPECT_GE(cloud.NumVertices(), 64);
+    const CommandResult p =
+        RunNcslam("trfe predict --weights " + Weights() + " --cloud " + ply.string());
+    ASSERT_EQ(p.exit_code, 0) << p.output;
+    const double recorded = std::stod(confidences[k - 1]);
+    char expected[64];
+    std::snprintf(expected, sizeof(expected), "(confidence %.3f;", recorded);
+    EXPECT_TRUE(Contains(p.stdout_only, expected))
+        << "prediction " << k << " recorded " << recorded << "\n"
+        << p.stdout_only;
+  }
+  r = RunNcslam(track);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(tmp / "run" / "trfe_clouds" / "prediction_01.ply"));
 }
 
 // `trfe ensemble` writes one file of several networks; eval scores it as one row and predict
