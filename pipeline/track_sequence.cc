@@ -1,5 +1,6 @@
 #include "ncslam/pipeline/track_sequence.h"
 
+#include <fmt/format.h>
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -71,9 +72,7 @@ void SaveTrfeCloud(const fs::path& out, size_t number, const trfe::CloudMatrix6f
   io::Mesh points;
   points.vertices = cloud.leftCols<3>().cast<double>();
   points.normals = cloud.rightCols<3>().cast<double>();
-  std::string name = std::to_string(number);
-  if (name.size() < 2) name.insert(0, 2 - name.size(), '0');
-  io::WritePly(dir / ("prediction_" + name + ".ply"), points);
+  io::WritePly(dir / fmt::format("prediction_{:02d}.ply", number), points);
 }
 
 double Median(std::vector<double> v) {
@@ -411,6 +410,13 @@ TrackSummary TrackSequence(const TrackOptions& options) {
     in_trf = true;
     RewritePoses(pose_dir, estimates, T_srf_out);
   };
+  // trfe.save_clouds: the latest prediction's cloud, written when it is made (a file that
+  // cannot be written stops the run).
+  auto save_latest_cloud = [&] {
+    if (!trfe_config.save_clouds) return;
+    SaveTrfeCloud(options.out, fusion.estimate().predictions.size(),
+                  fusion.estimate().latest().cloud);
+  };
   auto run_trfe = [&](int frame_index, const std::string& trigger) {
     try {
       fusion.Predict(tracker.pool(), *predictor, frame_index, trigger);
@@ -418,10 +424,7 @@ TrackSummary TrackSequence(const TrackOptions& options) {
       summary.trfe_note = std::string("failed: ") + e.what();
       return;
     }
-    if (trfe_config.save_clouds) {
-      SaveTrfeCloud(options.out, fusion.estimate().predictions.size(),
-                    fusion.estimate().latest().cloud);
-    }
+    save_latest_cloud();
     if (fusion.estimate().confident) use_frame(fusion.estimate().T_srf_trf);
   };
   const fs::path overlay_dir = options.out / "overlay";
@@ -532,10 +535,7 @@ TrackSummary TrackSequence(const TrackOptions& options) {
       } catch (const std::exception& e) {
         summary.trfe_note = std::string("the prediction on the model failed: ") + e.what();
       }
-      if (added && trfe_config.save_clouds) {  // a file that cannot be written stops the run
-        SaveTrfeCloud(options.out, fusion.estimate().predictions.size(),
-                      fusion.estimate().latest().cloud);
-      }
+      if (added) save_latest_cloud();
     }
     // The TRF origin from the model's surface centroid (area-weighted), when asked.
     if (trfe_config.origin_from_model && fusion.has_estimate() && mesh_srf.NumTriangles() > 0) {
