@@ -53,17 +53,19 @@ void RemoveEarlierRunOutputs(const fs::path& out) {
     RemoveFile(out / name);
   }
   io::RemoveFrameFiles(out / "overlay");
-  std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(out / kTrfeCloudDir, ec)) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind("prediction_", 0) == 0 && entry.path().extension() == ".ply") {
-      RemoveFile(entry.path());
-    }
-  }
+  io::RemoveFilesIf(out / kTrfeCloudDir, [](const fs::path& path) {
+    return path.filename().string().rfind("prediction_", 0) == 0 && path.extension() == ".ply";
+  });
 }
 
-// trfe.save_clouds: prediction `number`'s input cloud (1-based, the order of run.yaml's trfe
-// history) as a PLY point cloud with normals, in the SRF.
+// trfe.save_clouds: the file of prediction `number` (1-based, the order of run.yaml's trfe
+// history), relative to the run directory.
+std::string TrfeCloudFile(size_t number) {
+  return fmt::format("{}/prediction_{:02d}.ply", kTrfeCloudDir, number);
+}
+
+// trfe.save_clouds: prediction `number`'s input cloud as a PLY point cloud with normals, in the
+// SRF.
 void SaveTrfeCloud(const fs::path& out, size_t number, const trfe::CloudMatrix6f& cloud) {
   const fs::path dir = out / kTrfeCloudDir;
   std::error_code ec;
@@ -72,7 +74,7 @@ void SaveTrfeCloud(const fs::path& out, size_t number, const trfe::CloudMatrix6f
   io::Mesh points;
   points.vertices = cloud.leftCols<3>().cast<double>();
   points.normals = cloud.rightCols<3>().cast<double>();
-  io::WritePly(dir / fmt::format("prediction_{:02d}.ply", number), points);
+  io::WritePly(out / TrfeCloudFile(number), points);
 }
 
 double Median(std::vector<double> v) {
@@ -100,7 +102,8 @@ StageTimings MedianTimings(const std::vector<FrameResult>& results) {
 
 std::string YamlQuoted(const std::string& text);
 
-void WriteTrfeYaml(std::ostream& out, const TrackSummary& s) {
+// `saved_clouds`: trfe.save_clouds was on, so each history entry names its cloud's file.
+void WriteTrfeYaml(std::ostream& out, const TrackSummary& s, bool saved_clouds) {
   out << "trfe:\n";
   if (!s.trf) {
     out << "  state: not run  # " << s.trfe_note << "\n";
@@ -133,7 +136,8 @@ void WriteTrfeYaml(std::ostream& out, const TrackSummary& s) {
          "trfe.min_support and >= half of all\n  support: "
       << e.support << "\n  total_weight: " << e.total_weight
       << "\n  supporting_predictions: " << e.supporting << "\n  history:\n";
-  for (const TrfPrediction& r : e.predictions) {
+  for (size_t k = 0; k < e.predictions.size(); ++k) {
+    const TrfPrediction& r = e.predictions[k];
     out << "    - {after_frame: " << r.frame_index << ", trigger: " << YamlQuoted(r.trigger)
         << ", coverage: " << r.coverage << ", keyframes: " << r.keyframes
         << ", category: " << r.prediction.category_name
@@ -145,7 +149,9 @@ void WriteTrfeYaml(std::ostream& out, const TrackSummary& s) {
     // frame, R_srf_trf, stored x y z w as everywhere), so that `ncslam eval` can score every
     // prediction.
     const Eigen::Quaterniond& q = r.answer_srf_trf;
-    out << ", q_srf_trf: [" << q.x() << ", " << q.y() << ", " << q.z() << ", " << q.w() << "]}\n";
+    out << ", q_srf_trf: [" << q.x() << ", " << q.y() << ", " << q.z() << ", " << q.w() << "]";
+    if (saved_clouds) out << ", cloud: " << YamlQuoted(TrfeCloudFile(k + 1));
+    out << "}\n";
   }
 }
 
@@ -206,7 +212,7 @@ void WriteRunYaml(const fs::path& path, const TrackOptions& options, const Track
       << "\n  matching: " << m.matching_ms << "\n  filter_3d: " << m.filter_ms
       << "\n  ransac: " << m.ransac_ms << "\n  graph: " << m.graph_ms << "\n  total: " << m.total_ms
       << "\n";
-  WriteTrfeYaml(out, s);
+  WriteTrfeYaml(out, s, options.config.trfe.save_clouds);
   WriteReconYaml(out, s.recon, s.model_vertices, s.model_triangles, s.recon_note);
   out << "states:\n";
   for (const auto& [name, count] : s.states) out << "  " << name << ": " << count << "\n";

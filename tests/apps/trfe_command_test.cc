@@ -448,10 +448,12 @@ TEST_F(TrfeCommandTest, TrackSavesEachPredictionsCloud) {
   r = RunNcslam(track + " --config " + (tmp / "save.yaml").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string yaml = test::ReadFile(tmp / "run" / "run.yaml");
-  std::vector<std::string> confidences;  // each history entry's classifier confidence
-  const std::regex entry(R"(- \{after_frame: \d+, .*?, confidence: ([0-9.e-]+),)");
+  std::vector<std::string> confidences, files;  // each history entry's confidence and cloud
+  const std::regex entry(
+      R"re(- \{after_frame: \d+, .*?, confidence: ([0-9.e-]+),[^\n]*, cloud: "([^"]+)"\})re");
   for (std::sregex_iterator it(yaml.begin(), yaml.end(), entry), end; it != end; ++it) {
     confidences.push_back((*it)[1]);
+    files.push_back((*it)[2]);
   }
   ASSERT_GE(confidences.size(), 1u) << yaml;
   for (size_t k = 1; k <= confidences.size() + 1; ++k) {
@@ -461,6 +463,7 @@ TEST_F(TrfeCommandTest, TrackSavesEachPredictionsCloud) {
       EXPECT_FALSE(fs::exists(ply)) << "one cloud per prediction, no more";
       break;
     }
+    EXPECT_EQ(tmp / "run" / files[k - 1], ply) << "run.yaml names each prediction's cloud";
     ASSERT_TRUE(fs::exists(ply)) << ply;
     const io::Mesh cloud = io::ReadMesh(ply);
     EXPECT_TRUE(cloud.IsPointCloud());
@@ -479,6 +482,8 @@ TEST_F(TrfeCommandTest, TrackSavesEachPredictionsCloud) {
   r = RunNcslam(track);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_FALSE(fs::exists(tmp / "run" / "trfe_clouds" / "prediction_01.ply"));
+  EXPECT_FALSE(Contains(test::ReadFile(tmp / "run" / "run.yaml"), "cloud: \""))
+      << "no cloud files named without trfe.save_clouds";
 }
 
 // `trfe ensemble` writes one file of several networks; eval scores it as one row and predict

@@ -28,5 +28,22 @@ TEST(FrameFiles, RemovesOnlyFilesNamedByFrameIndex) {
   EXPECT_NO_THROW(RemoveFrameFiles(dir / "absent"));
 }
 
+TEST(FrameFiles, RemovesTheFilesAPredicateAccepts) {
+  test::TempDir dir;
+  for (const char* name : {"prediction_01.ply", "prediction_02.ply", "notes.ply", "keep.txt"}) {
+    test::WriteFile(dir / name, "x");
+  }
+  fs::create_directories(dir / "prediction_03.ply");  // a folder is never removed
+  RemoveFilesIf(dir.path(), [](const fs::path& path) {
+    return path.filename().string().rfind("prediction_", 0) == 0;
+  });
+  std::set<std::string> left;
+  for (const auto& entry : fs::directory_iterator(dir.path())) {
+    left.insert(entry.path().filename().string());
+  }
+  EXPECT_EQ(left, (std::set<std::string>{"notes.ply", "keep.txt", "prediction_03.ply"}));
+  EXPECT_NO_THROW(RemoveFilesIf(dir / "absent", [](const fs::path&) { return true; }));
+}
+
 }  // namespace
 }  // namespace ncslam::io
