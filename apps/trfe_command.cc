@@ -58,6 +58,7 @@ struct TrainArgs {
   bool no_two_stage = false, quaternion = false, no_expanded_space = false, raw_frame = false;
   bool no_direction_head = false, flip_views = false, z_direction = false, no_z_direction = false;
   bool face_aligned_frame = false, principal_axes_frame = false, no_sensor_model = false;
+  bool back_faces = false;
   bool resume = false;
   double width_scale = 1.0;
   double part_weight = 0.0;  // 0: no part head
@@ -97,6 +98,7 @@ void RunTrain(TrainArgs args) {
   o.net.flip_views = args.flip_views && !args.raw_frame;
   o.loss.expanded_solution_space = !args.no_expanded_space;
   o.cloud.sensor.enabled = !args.no_sensor_model;
+  o.shape.back_faces = args.back_faces;
   o.net.part_classes = args.part_weight > 0.0 ? sim::kNumSpacecraftParts : 0;
   o.loss.part_weight = args.part_weight;
   o.net.part_pooling = args.part_pooling;
@@ -119,10 +121,11 @@ void RunTrain(TrainArgs args) {
   o.resume = args.resume;
   std::cout << fmt::format(
                    "Training TRFE-Net on {} procedural shapes per category ({} + {} epochs, "
-                   "batch {}, seed {}{})\n  network: {}\n  weights: {} (written after every "
+                   "batch {}, seed {}{}{})\n  network: {}\n  weights: {} (written after every "
                    "epoch)\n",
                    o.train_shapes_per_category, o.pretrain_epochs, o.epochs, o.batch_size, o.seed,
-                   DescribeSelection(o.selection), trfe::DescribeOptions(o.net), args.out)
+                   DescribeSelection(o.selection), args.back_faces ? ", back faces sampled" : "",
+                   trfe::DescribeOptions(o.net), args.out)
             << std::flush;  // before the progress bars (stderr) when both go to one file
   // One bar per epoch, started when the previous epoch ends (so its rate counts whole steps).
   auto bar = std::make_unique<ProgressBar>("epoch 1");
@@ -183,7 +186,7 @@ struct EvalArgs {
   std::vector<std::string> weights;
   int shapes = 40;
   int clouds = 3;
-  bool augment = false, rendered = false;
+  bool augment = false, rendered = false, back_faces = false;
   std::uint64_t seed = 1;
   int threads = 2;
   int views = 0;
@@ -200,12 +203,15 @@ void RunEval(const EvalArgs& args) {
   cloud.augment = args.augment;
   sim::TrfeShapeSelection selection;
   selection.only_families = args.families;
-  std::cout << fmt::format("Test clouds: {} held-out shapes per category x {} clouds each, {}{}\n",
-                           args.shapes, args.clouds,
-                           args.rendered
-                               ? "rendered through the sensors and the tracker's preprocessing"
-                               : (args.augment ? "with augmentation" : "without augmentation"),
-                           DescribeSelection(selection))
+  sim::TrfeShapeOptions shape;
+  shape.back_faces = args.back_faces;
+  std::cout << fmt::format(
+                   "Test clouds: {} held-out shapes per category x {} clouds each, {}{}{}\n",
+                   args.shapes, args.clouds,
+                   args.rendered ? "rendered through the sensors and the tracker's preprocessing"
+                                 : (args.augment ? "with augmentation" : "without augmentation"),
+                   args.back_faces && !args.rendered ? ", back faces sampled" : "",
+                   DescribeSelection(selection))
             << std::flush;
   std::vector<sim::TrfeCloud> clouds;
   if (args.rendered) {
@@ -216,7 +222,7 @@ void RunEval(const EvalArgs& args) {
     bar.Finish();
   } else {
     clouds = trfe::MakeTrfeClouds(sim::TrfeSplit::kTest, args.shapes, args.clouds, cloud, args.seed,
-                                  selection);
+                                  selection, shape);
   }
   std::vector<TrfeTableRow> rows;
   // Every network of every file (an ensemble file holds several), and the file of each.
@@ -448,6 +454,10 @@ void AddTrfeCommand(CLI::App& app) {
                    "measured (docs/TRFE.md; 0: none)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
+  train->add_flag("--back-faces", train_args->back_faces,
+                  "Sample the back sides of open surfaces too where they can be seen from outside "
+                  "(the inside of a telescope's tube through its aperture), with the normal "
+                  "facing the viewer, as the tracker's clouds have them (docs/TRFE.md)");
   train->add_flag("--no-sensor-model", train_args->no_sensor_model,
                   "Ablation: train on clean surface samples only, not on clouds made the way "
                   "the tracker sees a target (pixel density, lidar rows, range and normal noise, "
@@ -479,6 +489,9 @@ void AddTrfeCommand(CLI::App& app) {
   auto* augment =
       eval->add_flag("--augment", eval_args->augment,
                      "Augment the test clouds too (jitter, scaling, panels, crops, dropout)");
+  eval->add_flag("--back-faces", eval_args->back_faces,
+                 "Test clouds with the back sides of open surfaces sampled where they can be seen "
+                 "(as trfe train --back-faces; rendered clouds have them anyway)");
   eval->add_flag("--rendered", eval_args->rendered,
                  "Render the test clouds as the tracker would see them (the generator's depth "
                  "sensors along partial trajectories, the tracker's preprocessing, keyframe "

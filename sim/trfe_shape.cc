@@ -1,6 +1,7 @@
 #include "ncslam/sim/trfe_shape.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <numeric>
@@ -21,6 +22,32 @@ int Find(std::vector<int>& parent, int i) {
   return i;
 }
 
+std::array<long long, 3> WeldKey(const Eigen::Vector3d& p, double quantum) {
+  const Eigen::Vector3d q = p / quantum;
+  return {std::llround(q.x()), std::llround(q.y()), std::llround(q.z())};
+}
+
+// Per triangle: whether another triangle has the same three corners (positions welded as
+// below): a two-faced sheet (a dish) whose back side is that triangle, so its own back side must
+// not be sampled again.
+std::vector<bool> TrianglesWithTwin(const io::Mesh& mesh, double radius) {
+  std::map<std::array<long long, 3>, int> welded;
+  const double quantum = 1e-7 * radius;
+  std::map<std::array<int, 3>, int> count;
+  std::vector<std::array<int, 3>> keys(mesh.NumTriangles());
+  for (int t = 0; t < mesh.NumTriangles(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const auto key = WeldKey(Corner(mesh, t, k), quantum);
+      keys[t][k] = welded.emplace(key, static_cast<int>(welded.size())).first->second;
+    }
+    std::sort(keys[t].begin(), keys[t].end());
+    ++count[keys[t]];
+  }
+  std::vector<bool> twin(mesh.NumTriangles());
+  for (int t = 0; t < mesh.NumTriangles(); ++t) twin[t] = count[keys[t]] > 1;
+  return twin;
+}
+
 // Per triangle: +1 / -1 on a deployed panel of the +Y / -Y wing, 0 otherwise (see the header).
 std::vector<std::int8_t> WingOfTriangles(const SpacecraftModel& model, double radius) {
   const io::Mesh& mesh = model.mesh;
@@ -33,9 +60,7 @@ std::vector<std::int8_t> WingOfTriangles(const SpacecraftModel& model, double ra
     if (model.materials[model.triangle_material[t]].kind != SurfaceKind::kSolarCell) continue;
     cells.push_back(t);
     for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector3d p = Corner(mesh, t, k) / quantum;
-      const std::array<long long, 3> key{std::llround(p.x()), std::llround(p.y()),
-                                         std::llround(p.z())};
+      const std::array<long long, 3> key = WeldKey(Corner(mesh, t, k), quantum);
       corner_ids.push_back(welded.emplace(key, static_cast<int>(welded.size())).first->second);
     }
   }
@@ -147,12 +172,15 @@ TrfeShape MakeTrfeShape(const SpacecraftModel& model, ShapeCategory category,
   std::vector<Eigen::Vector3d> points;
   std::vector<int> triangles;
   // Separate streams, so that the positions do not depend on remove_hidden.
-  std::mt19937_64 rng(options.sampling_seed), ray_rng(options.sampling_seed + 1);
+  std::mt19937_64 rng(options.sampling_seed), ray_rng(options.sampling_seed + 1),
+      back_ray_rng(options.sampling_seed + 2);
   SampleTriangles(model, options.num_samples, rng, &points, &triangles);
   const std::vector<std::int8_t> triangle_wing = WingOfTriangles(model, shape.radius);
   shape.panel_centroids = PanelCentroids(mesh, triangle_wing);
   auto scene = std::make_shared<EmbreeScene>(mesh);
 
+  const std::vector<bool> twin =
+      options.back_faces ? TrianglesWithTwin(mesh, shape.radius) : std::vector<bool>();
   std::vector<int> kept;
   std::vector<Eigen::Vector3d> normals;
   for (int k = 0; k < options.num_samples; ++k) {
@@ -160,14 +188,21 @@ TrfeShape MakeTrfeShape(const SpacecraftModel& model, ShapeCategory category,
     const Eigen::Vector3d n = (Corner(mesh, t, 1) - Corner(mesh, t, 0))
                                   .cross(Corner(mesh, t, 2) - Corner(mesh, t, 0))
                                   .normalized();
+    const double offset = options.ray_offset * shape.radius;
     if (options.remove_hidden &&
-        !ReachableFromOutside(*scene, points[k], n, options.ray_offset * shape.radius,
-                              options.hidden_test_rays, ray_rng)) {
+        !ReachableFromOutside(*scene, points[k], n, offset, options.hidden_test_rays, ray_rng)) {
       ++shape.num_hidden;
-      continue;
+    } else {
+      kept.push_back(k);
+      normals.push_back(n);
     }
-    kept.push_back(k);
-    normals.push_back(n);
+    if (options.remove_hidden && options.back_faces && !twin[t] &&
+        ReachableFromOutside(*scene, points[k], -n, offset, options.hidden_test_rays,
+                             back_ray_rng)) {
+      ++shape.num_back_faces;
+      kept.push_back(k);
+      normals.push_back(-n);
+    }
   }
   if (kept.empty()) {
     throw std::invalid_argument("MakeTrfeShape: no sample of model '" + model.name +

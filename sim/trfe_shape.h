@@ -7,7 +7,12 @@
 // sample uniform in its triangle), normal = the triangle's counter-clockwise normal. With
 // remove_hidden, samples that no ray from outside reaches (faces inside the bus, under mounted
 // parts) are dropped: a sample is kept when one of hidden_test_rays random directions in its
-// outward hemisphere escapes the model.
+// outward hemisphere escapes the model. With back_faces, each sample is also tested on its
+// triangle's back side (normal reversed, its own rays): where that side is reachable too (the
+// inside of an open tube seen through its aperture, a sheet open at both sides), the sample is
+// kept a second time with the reversed normal, as a sensor sees both sides of an open surface
+// and the tracker's normals face the camera. Closed surfaces' back sides face their inside and
+// are never reachable, so closed models get no extra rows.
 //
 // Wings: the solar-cell triangles (SurfaceKind::kSolarCell) are grouped into parts by welding
 // vertices at equal positions; a part is a deployed panel of the +Y (-Y) wing when all of it
@@ -51,6 +56,9 @@ struct TrfeShapeOptions {
   int hidden_test_rays = 32;        // rays per sample over its outward hemisphere
   double ray_offset = 1e-4;         // ray origins lifted along the normal, in model radii
   std::uint64_t sampling_seed = 0;  // seed of the sample positions and hidden-test rays
+  // Keep the back sides that are reachable from outside too (only with remove_hidden; see
+  // above). Their tests draw their own rays, so the front samples do not depend on it.
+  bool back_faces = false;
 };
 
 struct TrfeShape {
@@ -64,6 +72,7 @@ struct TrfeShape {
   std::vector<SE3> symmetries;               // T_trf_trfsym, identity first
   std::shared_ptr<const EmbreeScene> scene;  // the mesh, body frame
   int num_hidden = 0;                        // samples dropped by remove_hidden
+  int num_back_faces = 0;                    // rows added by back_faces
 };
 
 // From MakeRandomSpacecraft(category, seed).

@@ -14,7 +14,8 @@
 namespace ncslam::trfe {
 
 std::vector<sim::TrfeShape> MakeTrfeShapes(sim::TrfeSplit split, int shapes_per_category,
-                                           const sim::TrfeShapeSelection& selection) {
+                                           const sim::TrfeShapeSelection& selection,
+                                           const sim::TrfeShapeOptions& shape) {
   std::vector<std::pair<sim::ShapeCategory, unsigned>> instances;
   for (int c = 0; c < kNumCategories; ++c) {
     const auto category = static_cast<sim::ShapeCategory>(c);
@@ -25,7 +26,7 @@ std::vector<sim::TrfeShape> MakeTrfeShapes(sim::TrfeSplit split, int shapes_per_
   std::vector<sim::TrfeShape> shapes(instances.size());
   at::parallel_for(0, shapes.size(), 1, [&](int64_t begin, int64_t end) {
     for (int64_t i = begin; i < end; ++i) {
-      shapes[i] = sim::MakeTrfeShape(instances[i].first, instances[i].second, {});
+      shapes[i] = sim::MakeTrfeShape(instances[i].first, instances[i].second, shape);
     }
   });
   return shapes;
@@ -34,8 +35,10 @@ std::vector<sim::TrfeShape> MakeTrfeShapes(sim::TrfeSplit split, int shapes_per_
 std::vector<sim::TrfeCloud> MakeTrfeClouds(sim::TrfeSplit split, int shapes_per_category,
                                            int clouds_per_shape,
                                            const sim::TrfeCloudOptions& options, std::uint64_t seed,
-                                           const sim::TrfeShapeSelection& selection) {
-  const std::vector<sim::TrfeShape> shapes = MakeTrfeShapes(split, shapes_per_category, selection);
+                                           const sim::TrfeShapeSelection& selection,
+                                           const sim::TrfeShapeOptions& shape) {
+  const std::vector<sim::TrfeShape> shapes =
+      MakeTrfeShapes(split, shapes_per_category, selection, shape);
   std::vector<sim::TrfeCloud> clouds(shapes.size() * clouds_per_shape);
   at::parallel_for(0, clouds.size(), 1, [&](int64_t begin, int64_t end) {
     for (int64_t index = begin; index < end; ++index) {

@@ -17,15 +17,17 @@ namespace ncslam::trfe {
 
 // The first shapes_per_category shapes of each category of a split that `selection` takes
 // (sim::TrfeSplitSeeds), category by category; a category none of whose families are selected
-// has none.
+// has none. `shape` says how each is sampled (sim::TrfeShapeOptions: the back faces).
 std::vector<sim::TrfeShape> MakeTrfeShapes(sim::TrfeSplit split, int shapes_per_category,
-                                           const sim::TrfeShapeSelection& selection = {});
+                                           const sim::TrfeShapeSelection& selection = {},
+                                           const sim::TrfeShapeOptions& shape = {});
 
 // clouds_per_shape clouds of each shape of MakeTrfeShapes, in its order.
 std::vector<sim::TrfeCloud> MakeTrfeClouds(sim::TrfeSplit split, int shapes_per_category,
                                            int clouds_per_shape,
                                            const sim::TrfeCloudOptions& options, std::uint64_t seed,
-                                           const sim::TrfeShapeSelection& selection = {});
+                                           const sim::TrfeShapeSelection& selection = {},
+                                           const sim::TrfeShapeOptions& shape = {});
 
 // Scores from per-cloud errors and line errors (LineRotationError; radians) and whether the
 // category was right.

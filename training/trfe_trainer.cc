@@ -95,12 +95,12 @@ TrfeNet TrainTrfeNet(const TrfeTrainOptions& o, const TrfeTrainCallbacks& callba
 
   // Shapes are built once (a few ms each); clouds are drawn from them every epoch.
   const std::vector<sim::TrfeShape> shapes =
-      MakeTrfeShapes(sim::TrfeSplit::kTrain, o.train_shapes_per_category, o.selection);
+      MakeTrfeShapes(sim::TrfeSplit::kTrain, o.train_shapes_per_category, o.selection, o.shape);
   sim::TrfeCloudOptions validation_cloud = o.cloud;
   validation_cloud.augment = false;
   const std::vector<sim::TrfeCloud> validation = MakeTrfeClouds(
       sim::TrfeSplit::kValidation, o.validation_shapes_per_category, o.validation_clouds_per_shape,
-      validation_cloud, o.seed + 7, ValidationSelection(o.selection));
+      validation_cloud, o.seed + 7, ValidationSelection(o.selection), o.shape);
 
   std::vector<std::vector<TrfeMergedCloud>> rendered;
   if (o.rendered_share > 0.0) {

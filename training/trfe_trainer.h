@@ -27,6 +27,9 @@ struct TrfeTrainOptions {
   // The validation shapes leave out the same families, with the generator's own mix of
   // telescopes.
   sim::TrfeShapeSelection selection;
+  // How the training and validation shapes are sampled (sim::TrfeShapeOptions::back_faces: the
+  // inside of open tubes as a sensor sees it).
+  sim::TrfeShapeOptions shape;
   // The share of the training clouds rendered through the generator's sensors and the
   // tracker's preprocessing (trfe_rendered_cloud.h) instead of made from surface samples:
   // rendered_clouds_per_shape merged clouds of every training shape are rendered once, before

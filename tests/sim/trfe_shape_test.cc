@@ -65,6 +65,60 @@ TEST(TrfeShape, HiddenSamplesAreDropped) {
   EXPECT_EQ(shape.samples.size() + shape.num_hidden, 8192);
 }
 
+TEST(TrfeShape, BackFacesAreSampledOnlyWhereAnOpenSurfaceShowsThem) {
+  TrfeShapeOptions back;
+  back.back_faces = true;
+  // A closed model: its back sides face its inside, nothing is added or changed.
+  const TrfeShape closed = MakeTrfeShape(CubeWithSunkenCube(), ShapeCategory::kNoSymmetry, back);
+  const TrfeShape closed_plain =
+      MakeTrfeShape(CubeWithSunkenCube(), ShapeCategory::kNoSymmetry, {});
+  EXPECT_EQ(closed.num_back_faces, 0);
+  EXPECT_EQ(closed.samples.points, closed_plain.samples.points);
+  EXPECT_EQ(closed.samples.normals, closed_plain.samples.normals);
+
+  // An open tube along X (radius 1, 12 long, no caps): its inside is seen through both ends.
+  MeshBuilder b;
+  b.AddCylinder(SE3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(-6, 0, 0)), 1.0, 12.0, 48,
+                b.AddMaterial(Material::Of(SurfaceKind::kWhitePaint)), false, false);
+  const SpacecraftModel tube_model = b.Build("tube", {SE3()});
+  const TrfeShape tube = MakeTrfeShape(tube_model, ShapeCategory::kAxial, back);
+  const TrfeShape plain = MakeTrfeShape(tube_model, ShapeCategory::kAxial, {});
+  ASSERT_EQ(plain.samples.size(), 8192);
+  ASSERT_EQ(tube.samples.size(), 8192 + tube.num_back_faces);
+  int inside_ends = 0, inside_middle = 0, ends = 0, middle = 0, outward = 0;
+  for (int i = 0; i < tube.samples.size(); ++i) {
+    const Eigen::Vector3d p = tube.samples.points.row(i), n = tube.samples.normals.row(i);
+    const Eigen::Vector3d radial(0.0, p.y(), p.z());
+    ASSERT_NEAR(radial.norm(), 1.0, 0.01) << "on the wall, row " << i;
+    ASSERT_NEAR(std::abs(n.dot(radial.normalized())), 1.0, 0.01) << "radial normal, row " << i;
+    const bool inside = n.dot(radial) < 0.0;
+    if (!inside) {
+      // The outward rows are those of the one-sided sampling, in its order.
+      ASSERT_LT(outward, plain.samples.size());
+      ASSERT_EQ(p.transpose(), plain.samples.points.row(outward)) << "row " << i;
+      ++outward;
+    }
+    const bool end = std::abs(p.x()) > 5.5;
+    const bool mid = std::abs(p.x()) < 1.0;
+    ends += end && !inside;
+    middle += mid && !inside;
+    inside_ends += end && inside;
+    inside_middle += mid && inside;
+  }
+  EXPECT_EQ(outward, 8192);
+  // Near the open ends nearly every inside sample sees out; in the middle fewer do (each end
+  // spans a smaller solid angle there), and some are dropped.
+  EXPECT_GT(inside_ends, 0.95 * ends);
+  EXPECT_LT(inside_middle, 0.95 * middle);
+  EXPECT_GT(inside_middle, 0.2 * middle);
+
+  // A two-faced sheet (a dish: each triangle has its reversed twin): its back sides are the
+  // twins, already sampled as front faces, so none is added.
+  MeshBuilder d;
+  d.AddDish(SE3(), 1.0, 0.3, 24, 3, d.AddMaterial(Material::Of(SurfaceKind::kWhitePaint)));
+  EXPECT_EQ(MakeTrfeShape(d.Build("dish", {SE3()}), ShapeCategory::kAxial, back).num_back_faces, 0);
+}
+
 TEST(TrfeShape, WingsAreTheDeployedSolarPanelsOnly) {
   // Body-mounted cells are no wing.
   const TrfeShape cubesat = MakeTrfeShape(MakeCubeSat({3, false}), ShapeCategory::kTwoFold, {});
