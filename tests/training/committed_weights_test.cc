@@ -12,10 +12,12 @@
 namespace ncslam::trfe {
 namespace {
 
-// Measured on these 48 clouds (four categories) with the committed weights (recipe 6: the part
-// head and part pooling, seed 2; 2026-12-25): accuracy 0.979, median 0.22 deg, mean 7.0 deg (PCA
-// baseline: mean 65.5 deg). Recipe 3 (models/trfe_net_recipe3.pt, the default before it) on the
-// same clouds: accuracy 0.92, median 0.48 deg, mean 12.5 deg.
+// Measured on these 48 clouds (four categories) with the committed weights (recipe 7: recipe 6
+// trained with the back faces of open surfaces sampled, seed 1; 2026-12-25): accuracy 1.000,
+// median 0.34 deg, mean 3.2 deg (PCA baseline: mean 65.5 deg). Recipe 6 (models/
+// trfe_net_recipe6.pt, the default before it) on the same clouds: accuracy 0.979, median 0.22
+// deg, mean 7.0 deg; recipe 3 (models/trfe_net_recipe3.pt): 0.92, 0.48 deg, 12.5 deg. The bounds
+// were set for recipe 6 and are kept.
 constexpr double kMinAccuracy = 0.9;
 constexpr double kMaxMedianErrorDeg = 1.5;
 constexpr double kMaxMeanErrorDeg = 12.0;
