@@ -22,24 +22,32 @@ int Find(std::vector<int>& parent, int i) {
   return i;
 }
 
-std::array<long long, 3> WeldKey(const Eigen::Vector3d& p, double quantum) {
-  const Eigen::Vector3d q = p / quantum;
-  return {std::llround(q.x()), std::llround(q.y()), std::llround(q.z())};
-}
+// Welds positions equal to 1e-7 model radii into one id each (0, 1, ... in order of first use),
+// so that corners of triangles that do not share vertex indices are matched.
+class CornerWelder {
+ public:
+  explicit CornerWelder(double radius) : quantum_(1e-7 * radius) {}
+  int Id(const Eigen::Vector3d& p) {
+    const Eigen::Vector3d q = p / quantum_;
+    const std::array<long long, 3> key{std::llround(q.x()), std::llround(q.y()),
+                                       std::llround(q.z())};
+    return ids_.emplace(key, static_cast<int>(ids_.size())).first->second;
+  }
+  int size() const { return static_cast<int>(ids_.size()); }
 
-// Per triangle: whether another triangle has the same three corners (positions welded as
-// below): a two-faced sheet (a dish) whose back side is that triangle, so its own back side must
-// not be sampled again.
+ private:
+  double quantum_;
+  std::map<std::array<long long, 3>, int> ids_;
+};
+
+// Per triangle: whether another triangle has the same three corners (welded): a two-faced sheet
+// (a dish) whose back side is that triangle, so its own back side must not be sampled again.
 std::vector<bool> TrianglesWithTwin(const io::Mesh& mesh, double radius) {
-  std::map<std::array<long long, 3>, int> welded;
-  const double quantum = 1e-7 * radius;
+  CornerWelder welder(radius);
   std::map<std::array<int, 3>, int> count;
   std::vector<std::array<int, 3>> keys(mesh.NumTriangles());
   for (int t = 0; t < mesh.NumTriangles(); ++t) {
-    for (int k = 0; k < 3; ++k) {
-      const auto key = WeldKey(Corner(mesh, t, k), quantum);
-      keys[t][k] = welded.emplace(key, static_cast<int>(welded.size())).first->second;
-    }
+    for (int k = 0; k < 3; ++k) keys[t][k] = welder.Id(Corner(mesh, t, k));
     std::sort(keys[t].begin(), keys[t].end());
     ++count[keys[t]];
   }
@@ -53,18 +61,14 @@ std::vector<std::int8_t> WingOfTriangles(const SpacecraftModel& model, double ra
   const io::Mesh& mesh = model.mesh;
   std::vector<std::int8_t> wing(mesh.NumTriangles(), 0);
   // Weld the vertices of solar-cell triangles at equal positions, then join triangles sharing one.
-  std::map<std::array<long long, 3>, int> welded;
+  CornerWelder welder(radius);
   std::vector<int> cells, corner_ids;
-  const double quantum = 1e-7 * radius;
   for (int t = 0; t < mesh.NumTriangles(); ++t) {
     if (model.materials[model.triangle_material[t]].kind != SurfaceKind::kSolarCell) continue;
     cells.push_back(t);
-    for (int k = 0; k < 3; ++k) {
-      const std::array<long long, 3> key = WeldKey(Corner(mesh, t, k), quantum);
-      corner_ids.push_back(welded.emplace(key, static_cast<int>(welded.size())).first->second);
-    }
+    for (int k = 0; k < 3; ++k) corner_ids.push_back(welder.Id(Corner(mesh, t, k)));
   }
-  std::vector<int> parent(welded.size());
+  std::vector<int> parent(welder.size());
   std::iota(parent.begin(), parent.end(), 0);
   for (size_t c = 0; c < cells.size(); ++c) {
     for (int k = 1; k < 3; ++k) {
@@ -181,6 +185,7 @@ TrfeShape MakeTrfeShape(const SpacecraftModel& model, ShapeCategory category,
 
   const std::vector<bool> twin =
       options.back_faces ? TrianglesWithTwin(mesh, shape.radius) : std::vector<bool>();
+  const double offset = options.ray_offset * shape.radius;
   std::vector<int> kept;
   std::vector<Eigen::Vector3d> normals;
   for (int k = 0; k < options.num_samples; ++k) {
@@ -188,7 +193,6 @@ TrfeShape MakeTrfeShape(const SpacecraftModel& model, ShapeCategory category,
     const Eigen::Vector3d n = (Corner(mesh, t, 1) - Corner(mesh, t, 0))
                                   .cross(Corner(mesh, t, 2) - Corner(mesh, t, 0))
                                   .normalized();
-    const double offset = options.ray_offset * shape.radius;
     if (options.remove_hidden &&
         !ReachableFromOutside(*scene, points[k], n, offset, options.hidden_test_rays, ray_rng)) {
       ++shape.num_hidden;
